@@ -1,0 +1,1 @@
+# lfh-bench (transport first; actor, learner, relabeler modes come with their issues)

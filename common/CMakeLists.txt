@@ -1,0 +1,22 @@
+# lfh_common: everything shared by the processes that has nothing to do with torch:
+# message types, DDS transport, QoS, config, logging, MCAP, heartbeats, shutdown.
+add_library(lfh_common SHARED
+  error.cpp
+  messages.cpp
+  messages_dds.cpp
+  dds.cpp
+  topics.cpp
+  raw.cpp
+  heartbeat.cpp
+  shutdown.cpp
+  config_node.cpp
+  config.cpp
+  log.cpp
+  process.cpp
+  mcap.cpp
+  recording.cpp
+)
+target_include_directories(lfh_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lfh_common
+  PUBLIC CycloneDDS::ddsc spdlog::spdlog yaml-cpp CLI11::CLI11 Threads::Threads
+  PRIVATE lfh_idl PkgConfig::ZSTD lfh_idl_text_iface)

@@ -1,0 +1,145 @@
+#include "common/config_node.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace lfh::config {
+namespace {
+
+std::string scalar_text(const YAML::Node& n) {
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a list";
+  if (n.IsMap()) return "a mapping";
+  return "nothing";
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+}  // namespace
+
+Node::Node(YAML::Node node, std::string file, std::string path)
+    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)),
+      asked_(std::make_shared<std::set<std::string>>()) {}
+
+Node Node::load_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open config file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse(ss.str(), path);
+}
+
+Node Node::parse(const std::string& text, const std::string& name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(name + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                      ": YAML syntax error: " + e.msg);
+  }
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap()) throw ConfigError(name + ": the top level must be a mapping of keys to values");
+  return Node(root, name, "");
+}
+
+std::string Node::key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+std::string Node::where(const YAML::Node& n) const {
+  const auto m = n.Mark();
+  if (m.line < 0) return file_;
+  return file_ + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+}
+
+void Node::fail(const std::string& key, const YAML::Node& at, const std::string& expected) const {
+  throw ConfigError(where(at) + ": '" + key_path(key) + "': expected " + expected + ", got " + scalar_text(at));
+}
+
+YAML::Node Node::lookup(const std::string& key) {
+  asked_->insert(key);
+  if (!node_.IsMap()) return YAML::Node();
+  return node_[key];
+}
+
+bool Node::has(const std::string& key) const { return node_.IsMap() && node_[key].IsDefined(); }
+
+Node Node::section(const std::string& key) {
+  YAML::Node n = lookup(key);
+  if (!n.IsDefined() || n.IsNull()) return Node(YAML::Node(YAML::NodeType::Map), file_, key_path(key));
+  if (!n.IsMap()) fail(key, n, "a mapping");
+  return Node(n, file_, key_path(key));
+}
+
+int64_t Node::get_int(const std::string& key, int64_t def, int64_t min, int64_t max) {
+  YAML::Node n = lookup(key);
+  if (!n.IsDefined() || n.IsNull()) return def;
+  const std::string range = "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  int64_t v;
+  if (!n.IsScalar() || !YAML::convert<int64_t>::decode(n, v)) fail(key, n, range);
+  if (v < min || v > max) fail(key, n, range);
+  return v;
+}
+
+double Node::get_double(const std::string& key, double def, double min, double max) {
+  YAML::Node n = lookup(key);
+  if (!n.IsDefined() || n.IsNull()) return def;
+  std::ostringstream range;
+  range << "a number in [" << min << ", " << max << "]";
+  double v;
+  if (!n.IsScalar() || !YAML::convert<double>::decode(n, v) || !std::isfinite(v)) fail(key, n, range.str());
+  if (v < min || v > max) fail(key, n, range.str());
+  return v;
+}
+
+bool Node::get_bool(const std::string& key, bool def) {
+  YAML::Node n = lookup(key);
+  if (!n.IsDefined() || n.IsNull()) return def;
+  bool v;
+  if (!n.IsScalar() || !YAML::convert<bool>::decode(n, v)) fail(key, n, "true or false");
+  return v;
+}
+
+std::string Node::get_string(const std::string& key, const std::string& def) {
+  YAML::Node n = lookup(key);
+  if (!n.IsDefined() || n.IsNull()) return def;
+  if (!n.IsScalar()) fail(key, n, "a string");
+  return n.Scalar();
+}
+
+std::string Node::get_enum(const std::string& key, const std::string& def, const std::vector<std::string>& allowed) {
+  YAML::Node n = lookup(key);
+  if (!n.IsDefined() || n.IsNull()) return def;
+  if (n.IsScalar())
+    for (const auto& a : allowed)
+      if (n.Scalar() == a) return a;
+  fail(key, n, "one of " + join(allowed));
+}
+
+std::vector<std::string> Node::get_string_list(const std::string& key, const std::vector<std::string>& def) {
+  YAML::Node n = lookup(key);
+  if (!n.IsDefined() || n.IsNull()) return def;
+  if (!n.IsSequence()) fail(key, n, "a list of strings");
+  std::vector<std::string> v;
+  for (const auto& e : n) {
+    if (!e.IsScalar()) fail(key, e, "a list of strings");
+    v.push_back(e.Scalar());
+  }
+  return v;
+}
+
+void Node::finish() const {
+  if (!node_.IsMap()) return;
+  for (const auto& kv : node_) {
+    const std::string k = kv.first.Scalar();
+    if (asked_->count(k)) continue;
+    std::vector<std::string> known(asked_->begin(), asked_->end());
+    throw ConfigError(where(kv.first) + ": unknown key '" + key_path(k) + "'" +
+                      (path_.empty() ? " at the top level" : " in '" + path_ + "'") + " (known: " + join(known) + ")");
+  }
+}
+
+}  // namespace lfh::config

@@ -1,0 +1,60 @@
+// A checked view of one YAML mapping: typed getters with defaults and ranges, and finish(),
+// which rejects every key that no getter asked for. Errors name the file, line, key path and
+// what was expected.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "common/error.hpp"
+
+namespace lfh::config {
+
+class ConfigError : public Error {
+ public:
+  using Error::Error;
+};
+
+class Node {
+ public:
+  // Parses a file; a missing file or a YAML syntax error throws ConfigError naming the file.
+  static Node load_file(const std::string& path);
+  // Parses text; `name` stands for the file in messages.
+  static Node parse(const std::string& text, const std::string& name);
+
+  // A nested mapping; a missing key gives an empty mapping (all defaults).
+  Node section(const std::string& key);
+  bool has(const std::string& key) const;
+
+  int64_t get_int(const std::string& key, int64_t def, int64_t min, int64_t max);
+  double get_double(const std::string& key, double def, double min, double max);
+  bool get_bool(const std::string& key, bool def);
+  std::string get_string(const std::string& key, const std::string& def);
+  std::string get_enum(const std::string& key, const std::string& def, const std::vector<std::string>& allowed);
+  std::vector<std::string> get_string_list(const std::string& key, const std::vector<std::string>& def);
+
+  // Throws ConfigError on the first key in this mapping that no getter or section() asked for.
+  void finish() const;
+
+  const std::string& path() const { return path_; }  // "transport.peers" etc., "" at the top
+  const std::string& file() const { return file_; }
+
+ private:
+  Node(YAML::Node node, std::string file, std::string path);
+  std::string key_path(const std::string& key) const;
+  std::string where(const YAML::Node& n) const;
+  [[noreturn]] void fail(const std::string& key, const YAML::Node& at, const std::string& expected) const;
+  YAML::Node lookup(const std::string& key);
+
+  YAML::Node node_;
+  std::string file_;
+  std::string path_;
+  std::shared_ptr<std::set<std::string>> asked_;  // keys asked for in this mapping
+};
+
+}  // namespace lfh::config

@@ -1,0 +1,117 @@
+#include "common/dds.hpp"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <thread>
+
+#include "common/error.hpp"
+#include "common/topics.hpp"
+
+namespace lfh {
+
+Entity& Entity::operator=(Entity&& o) noexcept {
+  if (this != &o) {
+    reset();
+    handle_ = o.handle_;
+    o.handle_ = 0;
+  }
+  return *this;
+}
+
+void Entity::reset() {
+  // A parent deleted first has deleted this entity already: ALREADY_DELETED is not an error.
+  if (handle_ > 0) dds_delete(handle_);
+  handle_ = 0;
+}
+
+std::string cyclone_xml(const TransportConfig& t) {
+  std::ostringstream x;
+  const bool is_address = t.interface.find_first_not_of("0123456789.:") == std::string::npos;
+  x << "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain id=\"any\">"
+    << "<General><Interfaces><NetworkInterface " << (is_address ? "address" : "name") << "=\"" << t.interface
+    << "\"/></Interfaces>"
+    << "<AllowMulticast>false</AllowMulticast>"
+    << "<MaxMessageSize>" << t.max_message_size << "B</MaxMessageSize>"
+    << "<FragmentSize>" << t.fragment_size << "B</FragmentSize></General>"
+    << "<Discovery><ParticipantIndex>auto</ParticipantIndex>"
+    << "<MaxAutoParticipantIndex>" << t.max_participant_index << "</MaxAutoParticipantIndex><Peers>";
+  for (const auto& p : t.peers) x << "<Peer address=\"" << p << "\"/>";
+  x << "</Peers></Discovery>"
+    << "<Internal><Watermarks><WhcHigh>" << t.whc_high << "B</WhcHigh></Watermarks>";
+  if (t.socket_receive_buffer > 0)
+    x << "<SocketReceiveBufferSize min=\"default\" max=\"" << t.socket_receive_buffer << "B\"/>";
+  x << "</Internal></Domain></CycloneDDS>";
+  return x.str();
+}
+
+Domain::Domain(const TransportConfig& t) : id_(t.domain_id) {
+  if (t.cyclone_config == "env") {
+    const char* uri = std::getenv("CYCLONEDDS_URI");
+    config_uri_ = uri ? uri : "";
+    return;
+  }
+  std::string config;
+  if (t.cyclone_config.empty()) {
+    config = cyclone_xml(t);
+    config_uri_ = config;
+  } else {
+    if (!std::filesystem::exists(t.cyclone_config))
+      throw Error("transport.cyclone_config: file '" + t.cyclone_config + "' does not exist");
+    config = "file://" + std::filesystem::absolute(t.cyclone_config).string();
+    config_uri_ = config;
+  }
+  const dds_entity_t d = dds_create_domain(t.domain_id, config.c_str());
+  if (d == DDS_RETCODE_PRECONDITION_NOT_MET)
+    throw Error("dds_create_domain(" + std::to_string(t.domain_id) +
+                "): the domain already exists in this process (one lfh::Domain per domain id)");
+  domain_ = dds_check(d, "dds_create_domain(" + std::to_string(t.domain_id) + ")");
+}
+
+Domain::~Domain() {
+  if (domain_ > 0) dds_delete(domain_);
+}
+
+Qos::Qos() : q_(dds_create_qos()) {}
+Qos::~Qos() { dds_delete_qos(q_); }
+Qos::Qos(const Qos& o) : q_(dds_create_qos()) { dds_copy_qos(q_, o.q_); }
+
+Participant::Participant(const Domain& domain, const std::string& partition) : partition_(partition) {
+  participant_ = Entity(dds_check(dds_create_participant(domain.id(), nullptr, nullptr),
+                                  "dds_create_participant(domain " + std::to_string(domain.id()) + ")"));
+  Qos q;
+  dds_qset_partition1(q.get(), partition.c_str());
+  publisher_ = Entity(dds_check(dds_create_publisher(participant_.get(), q.get(), nullptr), "dds_create_publisher"));
+  subscriber_ = Entity(dds_check(dds_create_subscriber(participant_.get(), q.get(), nullptr), "dds_create_subscriber"));
+}
+
+dds_entity_t Participant::topic(TopicId id) {
+  auto it = topics_.find(static_cast<int>(id));
+  if (it != topics_.end()) return it->second;
+  const TopicInfo& info = topic_info(id);
+  const dds_entity_t t = dds_check(dds_create_topic(participant_.get(), info.descriptor, info.name, nullptr, nullptr),
+                                   std::string("dds_create_topic(") + info.name + ")");
+  topics_[static_cast<int>(id)] = t;
+  return t;
+}
+
+size_t matched_count(dds_entity_t e) {
+  dds_publication_matched_status_t pm;
+  if (dds_get_publication_matched_status(e, &pm) == DDS_RETCODE_OK) return pm.current_count;
+  dds_subscription_matched_status_t sm;
+  dds_check(dds_get_subscription_matched_status(e, &sm), "dds_get_subscription_matched_status");
+  return sm.current_count;
+}
+
+bool wait_for_matches(dds_entity_t e, size_t n, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (matched_count(e) < n) {
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
+}  // namespace lfh

@@ -1,0 +1,139 @@
+// The C++ value types of every topic: the only form the rest of lfh sees.
+//
+// They mirror idl/lfh.idl field for field (see there for the meaning of each field);
+// common/messages_dds.cpp converts between them and the idlc-generated C types.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lfh {
+
+inline constexpr uint32_t kSchemaVersion = 1;  // must equal lfh::SCHEMA_VERSION in the IDL
+
+enum class ImageEncoding : int32_t { RawRgb8 = 0, Png = 1, Jpeg = 2 };
+enum class GroupKind : int32_t { Train = 0, Eval = 1, Demo = 2 };
+enum class HindsightStatus : int32_t { NotSelected = 0, Relabeled = 1, Nothing = 2, SameInstruction = 3, BackendFailed = 4 };
+enum class RelabelMode : int32_t { Lfh = 0, RephraseOnly = 1, RewardOnly = 2, RandomReward = 3 };
+enum class ProcessState : int32_t { Starting = 0, Waiting = 1, Running = 2, Stopping = 3, Stopped = 4, Failed = 5 };
+
+const char* to_string(GroupKind k);
+const char* to_string(HindsightStatus s);
+const char* to_string(RelabelMode m);
+const char* to_string(ProcessState s);
+
+struct Image {
+  uint16_t width = 0;
+  uint16_t height = 0;
+  uint16_t channels = 0;
+  ImageEncoding encoding = ImageEncoding::RawRgb8;
+  std::vector<uint8_t> data;
+  bool operator==(const Image&) const = default;
+};
+
+struct PrivilegedState {
+  std::vector<float> object_pose;   // 7 per scene object
+  std::vector<float> fixture_qpos;
+  std::vector<uint8_t> touching;    // 1 per scene object
+  bool operator==(const PrivilegedState&) const = default;
+};
+
+struct Step {
+  Image frame;
+  std::vector<float> proprio;
+  std::vector<float> action;
+  float logprob = 0.f;
+  PrivilegedState state;
+  bool operator==(const Step&) const = default;
+};
+
+struct Trajectory {
+  std::vector<Step> steps;
+  float reward = 0.f;
+  bool success = false;
+  std::string termination;
+  std::vector<Image> relabel_frames;
+  std::vector<uint32_t> relabel_frame_steps;
+  bool operator==(const Trajectory&) const = default;
+};
+
+struct TrajectoryGroup {
+  uint32_t schema_version = kSchemaVersion;
+  std::string experiment;
+  std::string group_id;
+  GroupKind kind = GroupKind::Train;
+  std::string actor_id;
+  uint64_t policy_version = 0;
+  std::string task_id;
+  std::string instruction;
+  std::vector<std::string> scene_objects;
+  std::vector<std::string> fixture_joints;
+  uint64_t seed = 0;
+  int64_t created_ns = 0;
+  std::vector<Trajectory> trajectories;
+  bool operator==(const TrajectoryGroup&) const = default;
+};
+
+struct HindsightGroup {
+  uint32_t schema_version = kSchemaVersion;
+  std::string experiment;
+  std::string group_id;
+  uint64_t policy_version = 0;
+  HindsightStatus status = HindsightStatus::NotSelected;
+  RelabelMode mode = RelabelMode::Lfh;
+  int32_t anchor_index = -1;
+  std::string original_instruction;
+  std::string instruction;
+  std::vector<float> rewards;
+  std::string reasoning;
+  std::string backend;
+  double latency_s = 0.0;
+  uint32_t queries = 0;
+  std::string relabeler_id;
+  std::string error;
+  int64_t created_ns = 0;
+  bool operator==(const HindsightGroup&) const = default;
+};
+
+struct PolicyWeights {
+  uint32_t schema_version = kSchemaVersion;
+  std::string experiment;
+  uint64_t version = 0;
+  std::string architecture;
+  std::string architecture_hash;
+  std::vector<uint8_t> parameters;
+  uint64_t checksum = 0;
+  std::string learner_id;
+  int64_t created_ns = 0;
+  bool operator==(const PolicyWeights&) const = default;
+};
+
+struct Counter {
+  std::string name;
+  double value = 0.0;
+  bool operator==(const Counter&) const = default;
+};
+
+struct Status {
+  uint32_t schema_version = kSchemaVersion;
+  std::string experiment;
+  std::string role;
+  std::string process_id;
+  ProcessState state = ProcessState::Starting;
+  std::string host;
+  int32_t pid = 0;
+  uint64_t seq = 0;
+  int64_t time_ns = 0;
+  std::vector<Counter> counters;
+  std::string last_error;
+  bool operator==(const Status&) const = default;
+};
+
+// FNV-1a 64 over bytes: the PolicyWeights checksum.
+uint64_t fnv1a64(const uint8_t* data, size_t size);
+
+// Approximate serialized size in bytes (for logs and benchmarks).
+size_t payload_bytes(const TrajectoryGroup& g);
+
+}  // namespace lfh

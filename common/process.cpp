@@ -1,0 +1,54 @@
+#include "common/process.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "common/log.hpp"
+#include "common/shutdown.hpp"
+
+namespace lfh {
+
+void add_process_options(CLI::App& app, ProcessOptions& o) {
+  app.add_option("--config", o.config_path, "experiment config (YAML)");
+  app.add_option("--experiment", o.experiment, "experiment id (the DDS partition); overrides the config");
+  app.add_option("--domain", o.domain_id, "DDS domain id; overrides transport.domain_id")->check(CLI::Range(0, 230));
+  app.add_option("--id", o.id, "this process's id within its role");
+  app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error");
+  app.add_option("--log-file", o.log_file, "also append the log to this file");
+}
+
+Config start_process(const std::string& role, const ProcessOptions& o) {
+  Config c = o.config_path.empty() ? parse_config("", "<defaults>") : load_config(o.config_path);
+  if (!o.experiment.empty()) {
+    check_experiment_id(o.experiment);
+    c.experiment = o.experiment;
+  }
+  if (o.domain_id >= 0) c.transport.domain_id = static_cast<uint32_t>(o.domain_id);
+  if (!o.log_level.empty()) c.logging.level = o.log_level;
+  log::Options lo{role, o.id, c.logging.level, o.log_file};
+  if (lo.file.empty() && !c.logging.dir.empty()) {
+    std::filesystem::create_directories(c.logging.dir);
+    lo.file = c.logging.dir + "/" + role + "-" + o.id + ".log";
+  }
+  log::init(lo);
+  shutdown::install_handlers();
+  return c;
+}
+
+int run_main(const std::string& role, int (*body)(int, char**), int argc, char** argv) {
+  try {
+    return body(argc, argv);
+  } catch (const std::exception& e) {
+    if (spdlog::default_logger()->name() != "") {
+      spdlog::critical("{}", e.what());
+      spdlog::default_logger()->flush();
+    } else {
+      std::cerr << role << ": " << e.what() << "\n";
+    }
+    return 1;
+  }
+}
+
+}  // namespace lfh

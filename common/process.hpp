@@ -1,0 +1,31 @@
+// What every lfh binary does first: the common command-line options, the experiment config
+// they select, logging with role and id, and the shutdown handlers.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+
+#include "common/config.hpp"
+
+namespace lfh {
+
+struct ProcessOptions {
+  std::string config_path;  // --config: the experiment YAML ("" = defaults)
+  std::string experiment;   // --experiment: overrides `experiment` from the config
+  int domain_id = -1;       // --domain: overrides transport.domain_id
+  std::string id = "0";     // --id: this process's id within its role
+  std::string log_level;    // --log-level: overrides logging.level
+  std::string log_file;     // --log-file: also log here
+};
+
+void add_process_options(CLI::App& app, ProcessOptions& o);
+
+// Loads the config, applies the overrides, starts logging as `role` and installs the
+// shutdown handlers. Throws lfh::Error (config errors name file, line and key).
+Config start_process(const std::string& role, const ProcessOptions& o);
+
+// Runs `body`, turning an escaped exception into one logged line and exit code 1.
+int run_main(const std::string& role, int (*body)(int, char**), int argc, char** argv);
+
+}  // namespace lfh

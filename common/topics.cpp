@@ -1,0 +1,231 @@
+#include "common/topics.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "common/error.hpp"
+#include "common/messages_dds.hpp"
+
+static_assert(lfh::kSchemaVersion == lfh_SCHEMA_VERSION, "messages.hpp and lfh.idl disagree on the schema version");
+
+namespace lfh {
+
+const std::vector<TopicInfo>& all_topics() {
+  static const std::vector<TopicInfo> topics = {
+      {TopicId::TrajectoryGroup, "lfh/TrajectoryGroup", "TrajectoryGroup", "lfh::TrajectoryGroup", &lfh_TrajectoryGroup_desc, true},
+      {TopicId::HindsightGroup, "lfh/HindsightGroup", "HindsightGroup", "lfh::HindsightGroup", &lfh_HindsightGroup_desc, true},
+      {TopicId::PolicyWeights, "lfh/PolicyWeights", "PolicyWeights", "lfh::PolicyWeights", &lfh_PolicyWeights_desc, false},
+      {TopicId::Status, "lfh/Status", "Status", "lfh::Status", &lfh_Status_desc, true},
+  };
+  return topics;
+}
+
+const TopicInfo& topic_info(TopicId id) { return all_topics().at(static_cast<size_t>(id)); }
+
+std::optional<TopicId> topic_from_name(const std::string& name) {
+  for (const auto& t : all_topics())
+    if (name == t.name || name == t.short_name) return t.id;
+  return std::nullopt;
+}
+
+// ---------------------------------------------------------------- QoS profiles
+namespace qos {
+namespace {
+constexpr int32_t kStreamWriterDepth = 64;   // groups a writer keeps for readers still catching up
+constexpr int32_t kStreamReaderDepth = 256;  // groups a reader buffers before back-pressure
+constexpr dds_duration_t kMaxBlocking = DDS_SECS(10);
+}  // namespace
+
+Qos stream_writer() {
+  Qos q;
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, kMaxBlocking);
+  dds_qset_durability(q.get(), DDS_DURABILITY_VOLATILE);
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, 0);
+  dds_qset_resource_limits(q.get(), kStreamWriterDepth, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+  return q;
+}
+
+Qos stream_reader() {
+  Qos q;
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, kMaxBlocking);
+  dds_qset_durability(q.get(), DDS_DURABILITY_VOLATILE);
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, 0);
+  dds_qset_resource_limits(q.get(), kStreamReaderDepth, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+  return q;
+}
+
+Qos weights_writer() {
+  Qos q;
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, kMaxBlocking);
+  dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+  dds_qset_durability_service(q.get(), 0, DDS_HISTORY_KEEP_LAST, 1, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED,
+                              DDS_LENGTH_UNLIMITED);
+  return q;
+}
+
+Qos weights_reader() {
+  Qos q;
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, kMaxBlocking);
+  dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+  return q;
+}
+
+Qos status_writer() {
+  Qos q;
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+  return q;
+}
+
+Qos status_reader() {
+  Qos q;
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
+  dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+  return q;
+}
+
+Qos writer_for(TopicId id) {
+  switch (id) {
+    case TopicId::PolicyWeights: return weights_writer();
+    case TopicId::Status: return status_writer();
+    default: return stream_writer();
+  }
+}
+
+Qos reader_for(TopicId id) {
+  switch (id) {
+    case TopicId::PolicyWeights: return weights_reader();
+    case TopicId::Status: return status_reader();
+    default: return stream_reader();
+  }
+}
+
+Qos recorder_reader(TopicId id) {
+  Qos q = reader_for(id);
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, 0);
+  dds_qset_resource_limits(q.get(), kStreamReaderDepth, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+  return q;
+}
+
+std::map<std::string, std::string> describe(TopicId id) {
+  switch (id) {
+    case TopicId::PolicyWeights:
+      return {{"reliability", "reliable"}, {"durability", "transient_local"}, {"history", "keep_last"}, {"depth", "1"}};
+    case TopicId::Status:
+      return {{"reliability", "reliable"}, {"durability", "transient_local"}, {"history", "keep_last"}, {"depth", "1"}};
+    default:
+      return {{"reliability", "reliable"},
+              {"durability", "volatile"},
+              {"history", "keep_all"},
+              {"max_samples", std::to_string(kStreamWriterDepth)}};
+  }
+}
+}  // namespace qos
+
+// ---------------------------------------------------------------- typed endpoints
+
+template <class Msg>
+Writer<Msg>::Writer(Participant& p) : Writer(p, qos::writer_for(topic_of<Msg>())) {}
+
+template <class Msg>
+Writer<Msg>::Writer(Participant& p, const Qos& q) {
+  const TopicInfo& info = topic_info(topic_of<Msg>());
+  writer_ = Entity(dds_check(dds_create_writer(p.publisher(), p.topic(info.id), q.get(), nullptr),
+                             std::string("dds_create_writer(") + info.name + ")"));
+  unregister_after_write_ = info.id == TopicId::TrajectoryGroup || info.id == TopicId::HindsightGroup;
+}
+
+template <class Msg>
+void Writer<Msg>::write(const Msg& m) {
+  const char* name = topic_info(topic_of<Msg>()).name;
+  Arena arena;
+  typename CType<Msg>::type c{};
+  to_c(m, c, arena);
+  const dds_return_t rc = dds_write(writer_.get(), &c);
+  if (rc == DDS_RETCODE_TIMEOUT)
+    throw DdsError(std::string("dds_write(") + name + "): readers did not accept the sample within max_blocking_time",
+                   rc);
+  dds_check(rc, std::string("dds_write(") + name + ")");
+  if (unregister_after_write_) dds_check(dds_unregister_instance(writer_.get(), &c), std::string("dds_unregister_instance(") + name + ")");
+}
+
+template <class Msg>
+Reader<Msg>::Reader(Participant& p) : Reader(p, qos::reader_for(topic_of<Msg>())) {}
+
+template <class Msg>
+Reader<Msg>::Reader(Participant& p, const Qos& q) {
+  const TopicInfo& info = topic_info(topic_of<Msg>());
+  topic_name_ = info.name;
+  reader_ = Entity(dds_check(dds_create_reader(p.subscriber(), p.topic(info.id), q.get(), nullptr),
+                             "dds_create_reader(" + topic_name_ + ")"));
+  waitset_ = Entity(dds_check(dds_create_waitset(p.handle()), "dds_create_waitset"));
+  const dds_entity_t cond =
+      dds_check(dds_create_readcondition(reader_.get(), DDS_ANY_STATE), "dds_create_readcondition(" + topic_name_ + ")");
+  dds_check(dds_waitset_attach(waitset_.get(), cond, 0), "dds_waitset_attach");
+  dds_check(dds_set_status_mask(reader_.get(), DDS_REQUESTED_INCOMPATIBLE_QOS_STATUS), "dds_set_status_mask");
+}
+
+template <class Msg>
+Reader<Msg>::~Reader() {
+  waitset_.reset();  // before the reader, whose read condition it holds
+  reader_.reset();
+}
+
+template <class Msg>
+std::vector<Msg> Reader<Msg>::take(std::chrono::milliseconds timeout, size_t max) {
+  std::vector<Msg> out;
+  if (!wait_for_data(waitset_.get(), timeout)) {
+    report_incompatible_qos(reader_.get(), topic_name_);
+    return out;
+  }
+  std::vector<void*> ptrs(max, nullptr);
+  std::vector<dds_sample_info_t> infos(max);
+  const int n = dds_check(dds_take(reader_.get(), ptrs.data(), infos.data(), max, static_cast<uint32_t>(max)),
+                          "dds_take(" + topic_name_ + ")");
+  for (int i = 0; i < n; ++i) {
+    if (!infos[i].valid_data) continue;
+    const auto* c = static_cast<const typename CType<Msg>::type*>(ptrs[i]);
+    if (c->schema_version != kSchemaVersion) {
+      ++schema_mismatches_;
+      if (!warned_writers_[infos[i].publication_handle]) {
+        warned_writers_[infos[i].publication_handle] = true;
+        spdlog::error("{}: skipping a sample of schema version {} (this build reads version {}); further ones from "
+                      "that writer are skipped silently",
+                      topic_name_, c->schema_version, kSchemaVersion);
+      }
+      continue;
+    }
+    Msg m;
+    from_c(*c, m);
+    out.push_back(std::move(m));
+  }
+  dds_return_loan(reader_.get(), ptrs.data(), n);
+  return out;
+}
+
+bool wait_for_data(dds_entity_t waitset, std::chrono::milliseconds timeout) {
+  const dds_return_t rc = dds_waitset_wait(waitset, nullptr, 0, DDS_MSECS(timeout.count()));
+  return dds_check(rc, "dds_waitset_wait") > 0;
+}
+
+void report_incompatible_qos(dds_entity_t reader, const std::string& topic) {
+  dds_requested_incompatible_qos_status_t st;
+  if (dds_get_requested_incompatible_qos_status(reader, &st) != DDS_RETCODE_OK) return;
+  if (st.total_count_change > 0)
+    spdlog::error("{}: a writer offers QoS incompatible with this reader (policy id {}); it will not be matched",
+                  topic, st.last_policy_id);
+}
+
+template class Writer<TrajectoryGroup>;
+template class Writer<HindsightGroup>;
+template class Writer<PolicyWeights>;
+template class Writer<Status>;
+template class Reader<TrajectoryGroup>;
+template class Reader<HindsightGroup>;
+template class Reader<PolicyWeights>;
+template class Reader<Status>;
+
+}  // namespace lfh

@@ -1,0 +1,57 @@
+// lfh-status: prints the Status heartbeats of an experiment.
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <map>
+
+#include "common/dds.hpp"
+#include "common/process.hpp"
+#include "common/shutdown.hpp"
+#include "common/topics.hpp"
+
+namespace {
+
+void print_table(const std::map<std::string, lfh::Status>& seen, int64_t now_ns) {
+  std::printf("%-12s %-8s %-9s %-6s %-8s %s\n", "role", "id", "state", "pid", "age(s)", "counters / last error");
+  for (const auto& [key, s] : seen) {
+    std::string counters;
+    for (const auto& c : s.counters) counters += c.name + "=" + fmt::format("{:g}", c.value) + " ";
+    if (!s.last_error.empty()) counters += "| error: " + s.last_error;
+    std::printf("%-12s %-8s %-9s %-6d %-8.1f %s\n", s.role.c_str(), s.process_id.c_str(), lfh::to_string(s.state),
+                s.pid, (now_ns - s.time_ns) / 1e9, counters.c_str());
+  }
+  std::fflush(stdout);
+}
+
+int body(int argc, char** argv) {
+  CLI::App app{"lfh-status: show the heartbeats of an experiment's processes"};
+  lfh::ProcessOptions po;
+  lfh::add_process_options(app, po);
+  double wait_s = 2.0;
+  bool watch = false;
+  app.add_option("--wait", wait_s, "seconds to listen before printing");
+  app.add_flag("--watch", watch, "keep printing every second until interrupted");
+  CLI11_PARSE(app, argc, argv);
+
+  const lfh::Config config = lfh::start_process("status", po);
+  lfh::Domain domain(config.transport);
+  lfh::Participant participant(domain, config.experiment);
+  lfh::Reader<lfh::Status> reader(participant);
+  std::map<std::string, lfh::Status> seen;
+  auto collect = [&](std::chrono::milliseconds d) {
+    const auto end = std::chrono::steady_clock::now() + d;
+    while (!lfh::shutdown::requested() && std::chrono::steady_clock::now() < end)
+      for (auto& s : reader.take(std::chrono::milliseconds(100), 64)) seen[s.role + "/" + s.process_id] = s;
+  };
+  collect(std::chrono::milliseconds(static_cast<int64_t>(wait_s * 1000)));
+  print_table(seen, dds_time());
+  while (watch && !lfh::shutdown::requested()) {
+    collect(std::chrono::milliseconds(1000));
+    print_table(seen, dds_time());
+  }
+  return seen.empty() ? 2 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return lfh::run_main("lfh-status", body, argc, argv); }
