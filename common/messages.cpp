@@ -45,7 +45,7 @@ const char* to_string(ProcessState s) {
 }
 
 uint64_t fnv1a64(const uint8_t* data, size_t size) {
-  uint64_t h = 1469598103934665603ull;
+  uint64_t h = 14695981039346656037ull;  // FNV-1a 64 offset basis
   for (size_t i = 0; i < size; ++i) {
     h ^= data[i];
     h *= 1099511628211ull;

@@ -211,12 +211,30 @@ bool wait_for_data(dds_entity_t waitset, std::chrono::milliseconds timeout) {
   return dds_check(rc, "dds_waitset_wait") > 0;
 }
 
+const char* qos_policy_name(int id) {
+  switch (id) {
+    case DDS_DURABILITY_QOS_POLICY_ID: return "durability";
+    case DDS_PRESENTATION_QOS_POLICY_ID: return "presentation";
+    case DDS_DEADLINE_QOS_POLICY_ID: return "deadline";
+    case DDS_LATENCYBUDGET_QOS_POLICY_ID: return "latency budget";
+    case DDS_OWNERSHIP_QOS_POLICY_ID: return "ownership";
+    case DDS_LIVELINESS_QOS_POLICY_ID: return "liveliness";
+    case DDS_RELIABILITY_QOS_POLICY_ID: return "reliability";
+    case DDS_DESTINATIONORDER_QOS_POLICY_ID: return "destination order";
+    case DDS_DATA_REPRESENTATION_QOS_POLICY_ID: return "data representation";
+    case DDS_TYPE_CONSISTENCY_ENFORCEMENT_QOS_POLICY_ID: return "type consistency";
+    default: return "other";
+  }
+}
+
 void report_incompatible_qos(dds_entity_t reader, const std::string& topic) {
   dds_requested_incompatible_qos_status_t st;
   if (dds_get_requested_incompatible_qos_status(reader, &st) != DDS_RETCODE_OK) return;
-  if (st.total_count_change > 0)
-    spdlog::error("{}: a writer offers QoS incompatible with this reader (policy id {}); it will not be matched",
-                  topic, st.last_policy_id);
+  // Cyclone counts a writer in another partition as a PARTITION mismatch: that is isolation
+  // working as meant, not a problem.
+  if (st.total_count_change > 0 && st.last_policy_id != DDS_PARTITION_QOS_POLICY_ID)
+    spdlog::error("{}: a writer offers QoS incompatible with this reader ({} policy); it will not be matched", topic,
+                  qos_policy_name(static_cast<int>(st.last_policy_id)));
 }
 
 template class Writer<TrajectoryGroup>;

@@ -1,1 +1,34 @@
+# Tests mirror the source tree. One Catch2 main object; ctest labels: quick (in-process, a few
+# seconds) and slow (several processes over DDS, or long loops).
+add_library(lfh_catch_main OBJECT support/catch_main.cpp)
+target_link_libraries(lfh_catch_main PUBLIC Catch2::Catch2)
 
+add_library(lfh_test_support STATIC support/process.cpp support/samples.cpp)
+target_link_libraries(lfh_test_support PUBLIC lfh_common Catch2::Catch2)
+target_compile_definitions(lfh_test_support PUBLIC
+  LFH_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  LFH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(lfh-test-peer support/peer.cpp)
+target_link_libraries(lfh-test-peer PRIVATE lfh_test_support)
+
+# lfh_add_test(NAME LABEL SOURCES... [DEPENDS targets...])
+function(lfh_add_test name label)
+  cmake_parse_arguments(T "" "" "SOURCES;DEPENDS" ${ARGN})
+  add_executable(${name} ${T_SOURCES} $<TARGET_OBJECTS:lfh_catch_main>)
+  target_link_libraries(${name} PRIVATE lfh_test_support Catch2::Catch2)
+  if(T_DEPENDS)
+    add_dependencies(${name} ${T_DEPENDS})
+  endif()
+  add_test(NAME ${name} COMMAND ${name} --reporter compact)
+  set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT 600)
+endfunction()
+
+lfh_add_test(test_mcap quick SOURCES common/test_mcap.cpp)
+lfh_add_test(test_config quick SOURCES common/test_config.cpp)
+lfh_add_test(test_messages quick SOURCES common/test_messages.cpp)
+target_include_directories(test_messages PRIVATE ${PROJECT_BINARY_DIR}/idl)
+add_dependencies(test_messages lfh_idl_generate)
+lfh_add_test(test_transport slow SOURCES common/test_transport.cpp DEPENDS lfh-test-peer)
+lfh_add_test(test_record_replay slow SOURCES tools/test_record_replay.cpp
+  DEPENDS lfh-record lfh-replay lfh-status)

@@ -1,0 +1,107 @@
+// The experiment config: defaults, and an error naming file, line and key for each bad input.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+
+#include "common/config.hpp"
+#include "common/config_node.hpp"
+#include "common/dds.hpp"
+#include "tests/support/process.hpp"
+
+using namespace lfh;
+using Catch::Contains;
+
+TEST_CASE("an empty config gives the defaults", "[config]") {
+  const Config c = parse_config("", "empty.yaml");
+  CHECK(c.experiment == "default");
+  CHECK(c.transport.domain_id == 0);
+  CHECK(c.transport.peers == std::vector<std::string>{"127.0.0.1"});
+  CHECK(c.logging.level == "info");
+}
+
+TEST_CASE("a full config is read field by field", "[config]") {
+  const Config c = parse_config(R"(
+experiment: exp-1.lfh
+transport:
+  domain_id: 17
+  interface: lo
+  peers: [127.0.0.1, 127.0.0.2]
+  max_participant_index: 20
+logging:
+  level: debug
+  dir: /tmp/logs
+)",
+                                "full.yaml");
+  CHECK(c.experiment == "exp-1.lfh");
+  CHECK(c.transport.domain_id == 17);
+  CHECK(c.transport.interface == "lo");
+  CHECK(c.transport.peers == std::vector<std::string>{"127.0.0.1", "127.0.0.2"});
+  CHECK(c.transport.max_participant_index == 20);
+  CHECK(c.logging.level == "debug");
+  CHECK(c.logging.dir == "/tmp/logs");
+}
+
+TEST_CASE("an unknown key names the file, the line, the key and the known keys", "[config]") {
+  CHECK_THROWS_WITH(parse_config("experiment: a\ntransport:\n  domain_idd: 3\n", "my.yaml"),
+                    Contains("my.yaml:3:3") && Contains("unknown key 'transport.domain_idd'") &&
+                        Contains("domain_id"));
+  CHECK_THROWS_WITH(parse_config("experimnt: a\n", "my.yaml"),
+                    Contains("my.yaml:1:1") && Contains("unknown key 'experimnt' at the top level"));
+}
+
+TEST_CASE("a wrong type names what was expected", "[config]") {
+  CHECK_THROWS_WITH(parse_config("transport:\n  domain_id: seven\n", "t.yaml"),
+                    Contains("t.yaml:2:14") && Contains("'transport.domain_id'") &&
+                        Contains("expected an integer in [0, 230]") && Contains("got 'seven'"));
+  CHECK_THROWS_WITH(parse_config("transport:\n  peers: 127.0.0.1\n", "t.yaml"),
+                    Contains("'transport.peers'") && Contains("a list of strings"));
+  CHECK_THROWS_WITH(parse_config("transport: 3\n", "t.yaml"), Contains("'transport'") && Contains("a mapping"));
+  CHECK_THROWS_WITH(parse_config("logging:\n  level: loud\n", "t.yaml"),
+                    Contains("'logging.level'") && Contains("one of trace, debug, info, warn, error"));
+}
+
+TEST_CASE("an out-of-range value is refused", "[config]") {
+  CHECK_THROWS_WITH(parse_config("transport:\n  domain_id: 231\n", "r.yaml"),
+                    Contains("r.yaml:2:14") && Contains("got '231'"));
+  CHECK_THROWS_WITH(parse_config("transport:\n  max_message_size: 70000\n", "r.yaml"),
+                    Contains("'transport.max_message_size'"));
+  CHECK_THROWS_WITH(parse_config("transport:\n  fragment_size: 64000\n  max_message_size: 50000\n", "r.yaml"),
+                    Contains("'transport.fragment_size'") && Contains("below"));
+}
+
+TEST_CASE("bad YAML and bad experiment ids are refused", "[config]") {
+  CHECK_THROWS_WITH(parse_config("transport: [1, 2\n", "y.yaml"), Contains("y.yaml:") && Contains("YAML syntax error"));
+  CHECK_THROWS_WITH(parse_config("- a\n- b\n", "y.yaml"), Contains("top level must be a mapping"));
+  CHECK_THROWS_WITH(parse_config("experiment: 'has space'\n", "y.yaml"),
+                    Contains("'experiment'") && Contains("letters, digits"));
+  CHECK_THROWS_WITH(load_config("/nonexistent/x.yaml"), Contains("/nonexistent/x.yaml: cannot open"));
+}
+
+TEST_CASE("config files load from disk", "[config]") {
+  const std::string path = test::scratch_dir() + "/exp.yaml";
+  std::ofstream(path) << "experiment: disk\ntransport:\n  domain_id: 9\n";
+  const Config c = load_config(path);
+  CHECK(c.experiment == "disk");
+  CHECK(c.transport.domain_id == 9);
+  CHECK(c.source == path);
+}
+
+TEST_CASE("the built-in Cyclone config carries the transport settings", "[config]") {
+  TransportConfig t;
+  t.peers = {"127.0.0.1", "10.0.0.2"};
+  t.max_participant_index = 33;
+  const std::string xml = cyclone_xml(t);
+  CHECK_THAT(xml, Contains("<NetworkInterface address=\"127.0.0.1\"/>") && Contains("<Peer address=\"10.0.0.2\"/>") &&
+                      Contains("<AllowMulticast>false</AllowMulticast>") &&
+                      Contains("<MaxAutoParticipantIndex>33</MaxAutoParticipantIndex>") &&
+                      Contains("<MaxMessageSize>65500B</MaxMessageSize>"));
+  t.interface = "eth0";
+  CHECK_THAT(cyclone_xml(t), Contains("<NetworkInterface name=\"eth0\"/>"));
+}
+
+TEST_CASE("a missing Cyclone config file is a clear error", "[config]") {
+  TransportConfig t;
+  t.domain_id = 90;
+  t.cyclone_config = "/nonexistent/cyclone.xml";
+  CHECK_THROWS_WITH(Domain(t), Contains("transport.cyclone_config") && Contains("/nonexistent/cyclone.xml"));
+}
