@@ -4,6 +4,7 @@ add_library(lfh_common SHARED
   error.cpp
   messages.cpp
   messages_dds.cpp
+  cdr_decode.cpp
   dds.cpp
   topics.cpp
   raw.cpp
@@ -15,6 +16,7 @@ add_library(lfh_common SHARED
   process.cpp
   mcap.cpp
   recording.cpp
+  subprocess.cpp
 )
 target_include_directories(lfh_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lfh_common

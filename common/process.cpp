@@ -1,5 +1,6 @@
 #include "common/process.hpp"
 
+#include <malloc.h>
 #include <spdlog/spdlog.h>
 
 #include <filesystem>
@@ -34,7 +35,14 @@ Config start_process(const std::string& role, const ProcessOptions& o) {
   }
   log::init(lo);
   shutdown::install_handlers();
+  tune_allocator_for_large_samples();
   return c;
+}
+
+void tune_allocator_for_large_samples() {
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);  // blocks below 256 MiB come from the heap
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);    // and freed ones stay there for reuse
+  mallopt(M_TOP_PAD, 64 << 20);
 }
 
 int run_main(const std::string& role, int (*body)(int, char**), int argc, char** argv) {

@@ -25,6 +25,12 @@ void add_process_options(CLI::App& app, ProcessOptions& o);
 // shutdown handlers. Throws lfh::Error (config errors name file, line and key).
 Config start_process(const std::string& role, const ProcessOptions& o);
 
+// Keeps freed large blocks in the heap instead of returning them to the kernel, so that the
+// next multi-MiB sample reuses warm pages: without it every TrajectoryGroup or PolicyWeights
+// sample costs a page fault per 4 KiB twice over (measured: 5-10x on 16 MiB samples, see
+// docs/PERFORMANCE.md). Called by start_process(); idempotent.
+void tune_allocator_for_large_samples();
+
 // Runs `body`, turning an escaped exception into one logged line and exit code 1.
 int run_main(const std::string& role, int (*body)(int, char**), int argc, char** argv);
 

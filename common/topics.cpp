@@ -2,6 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <dds/ddsi/ddsi_serdata.h>
+
+#include "common/cdr_decode.hpp"
 #include "common/error.hpp"
 #include "common/messages_dds.hpp"
 
@@ -174,6 +177,21 @@ Reader<Msg>::~Reader() {
   reader_.reset();
 }
 
+namespace {
+
+// Cyclone's own deserializer, for encodings cdr::decode does not read (e.g. XCDR2 from another
+// vendor's writer): into the generated C type, then copied.
+template <class Msg>
+bool deserialize_with_cyclone(const ddsi_serdata* sd, Msg& out) {
+  typename CType<Msg>::type c{};
+  const bool ok = ddsi_serdata_to_sample(sd, &c, nullptr, nullptr);
+  if (ok) from_c(c, out);
+  dds_sample_free(&c, CType<Msg>::desc(), DDS_FREE_CONTENTS);
+  return ok;
+}
+
+}  // namespace
+
 template <class Msg>
 std::vector<Msg> Reader<Msg>::take(std::chrono::milliseconds timeout, size_t max) {
   std::vector<Msg> out;
@@ -181,28 +199,42 @@ std::vector<Msg> Reader<Msg>::take(std::chrono::milliseconds timeout, size_t max
     report_incompatible_qos(reader_.get(), topic_name_);
     return out;
   }
-  std::vector<void*> ptrs(max, nullptr);
+  // Serialized samples, decoded straight into C++ values from Cyclone's buffer (one copy).
+  std::vector<ddsi_serdata*> sds(max, nullptr);
   std::vector<dds_sample_info_t> infos(max);
-  const int n = dds_check(dds_take(reader_.get(), ptrs.data(), infos.data(), max, static_cast<uint32_t>(max)),
-                          "dds_take(" + topic_name_ + ")");
+  const int n = dds_check(dds_takecdr(reader_.get(), sds.data(), static_cast<uint32_t>(max), infos.data(), DDS_ANY_STATE),
+                          "dds_takecdr(" + topic_name_ + ")");
   for (int i = 0; i < n; ++i) {
-    if (!infos[i].valid_data) continue;
-    const auto* c = static_cast<const typename CType<Msg>::type*>(ptrs[i]);
-    if (c->schema_version != kSchemaVersion) {
-      ++schema_mismatches_;
-      if (!warned_writers_[infos[i].publication_handle]) {
-        warned_writers_[infos[i].publication_handle] = true;
-        spdlog::error("{}: skipping a sample of schema version {} (this build reads version {}); further ones from "
-                      "that writer are skipped silently",
-                      topic_name_, c->schema_version, kSchemaVersion);
+    ddsi_serdata* sd = sds[i];
+    if (infos[i].valid_data) {
+      const uint32_t size = ddsi_serdata_size(sd);
+      ddsrt_iovec_t iov{};
+      ddsi_serdata* ref = ddsi_serdata_to_ser_ref(sd, 0, size, &iov);
+      const auto* bytes = static_cast<const uint8_t*>(iov.iov_base);
+      const bool contiguous = iov.iov_len == size;
+      const uint32_t version = contiguous ? cdr::schema_version(bytes, size) : 0;
+      Msg m;
+      bool ok = false;
+      if (contiguous && version != kSchemaVersion) {
+        ++schema_mismatches_;
+        if (!warned_writers_[infos[i].publication_handle]) {
+          warned_writers_[infos[i].publication_handle] = true;
+          spdlog::error("{}: skipping a sample of schema version {} (this build reads version {}); further ones from "
+                        "that writer are skipped silently",
+                        topic_name_, version, kSchemaVersion);
+        }
+      } else if (contiguous && cdr::decodable(bytes, size)) {
+        ok = cdr::decode(bytes, size, m);
+        if (!ok) spdlog::error("{}: skipping a malformed sample of {} bytes", topic_name_, size);
+      } else {
+        ok = deserialize_with_cyclone(sd, m) && m.schema_version == kSchemaVersion;
+        if (!ok) spdlog::error("{}: skipping a sample Cyclone could not deserialize ({} bytes)", topic_name_, size);
       }
-      continue;
+      ddsi_serdata_to_ser_unref(ref, &iov);
+      if (ok) out.push_back(std::move(m));
     }
-    Msg m;
-    from_c(*c, m);
-    out.push_back(std::move(m));
+    ddsi_serdata_unref(sd);
   }
-  dds_return_loan(reader_.get(), ptrs.data(), n);
   return out;
 }
 

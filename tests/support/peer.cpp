@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "common/dds.hpp"
+#include "common/process.hpp"
 #include "common/topics.hpp"
 #include "tests/support/samples.hpp"
 
@@ -103,6 +104,7 @@ int main(int argc, char** argv) {
   g->add_flag("--bad-schema", bad_schema, "every other group carries another schema version");
   CLI11_PARSE(app, argc, argv);
   try {
+    tune_allocator_for_large_samples();
     TransportConfig t;
     t.domain_id = static_cast<uint32_t>(domain);
     Domain d(t);

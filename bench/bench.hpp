@@ -1,0 +1,12 @@
+// lfh-bench: each mode measures one part of lfh and, in the same run, a baseline for it, and
+// prints both and their ratio.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace lfh::bench {
+
+// `transport`: TrajectoryGroup throughput and latency between two processes, against ddsperf.
+void add_transport(CLI::App& app);
+
+}  // namespace lfh::bench

@@ -1,0 +1,16 @@
+#include <spdlog/spdlog.h>
+
+#include "bench/bench.hpp"
+#include "common/process.hpp"
+
+namespace {
+int body(int argc, char** argv) {
+  CLI::App app{"lfh-bench: measured figures with a baseline from the same run"};
+  app.require_subcommand(1);
+  lfh::bench::add_transport(app);
+  CLI11_PARSE(app, argc, argv);
+  return 0;
+}
+}  // namespace
+
+int main(int argc, char** argv) { return lfh::run_main("lfh-bench", body, argc, argv); }
