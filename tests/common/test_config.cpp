@@ -105,3 +105,13 @@ TEST_CASE("a missing Cyclone config file is a clear error", "[config]") {
   t.cyclone_config = "/nonexistent/cyclone.xml";
   CHECK_THROWS_WITH(Domain(t), Contains("transport.cyclone_config") && Contains("/nonexistent/cyclone.xml"));
 }
+
+TEST_CASE("the configs shipped in launch_scripts/configs load", "[config]") {
+  const std::string dir = std::string(LFH_SOURCE_DIR) + "/launch_scripts/configs/";
+  const Config local = load_config(dir + "local.yaml");
+  CHECK(local.experiment == "local");
+  CHECK(local.transport.interface == "127.0.0.1");
+  const Config cluster = load_config(dir + "cluster.example.yaml");
+  CHECK(cluster.transport.peers.size() == 3);
+  CHECK(cluster.transport.domain_id == 7);
+}
