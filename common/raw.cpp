@@ -22,15 +22,15 @@ const ddsi_sertype* probe_sertype(Participant& p, TopicId id) {
   static std::atomic<int> counter{0};
   const TopicInfo& info = topic_info(id);
   const std::string partition = "lfh.sertype-probe." + std::to_string(getpid()) + "." + std::to_string(counter++);
-  Qos q;
-  dds_qset_partition1(q.get(), partition.c_str());
-  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
-  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
-  Entity pub(dds_check(dds_create_publisher(p.handle(), q.get(), nullptr), "dds_create_publisher(probe)"));
-  Entity sub(dds_check(dds_create_subscriber(p.handle(), q.get(), nullptr), "dds_create_subscriber(probe)"));
+  Qos pq;
+  dds_qset_partition1(pq.get(), partition.c_str());
+  Entity pub(dds_check(dds_create_publisher(p.handle(), pq.get(), nullptr), "dds_create_publisher(probe)"));
+  Entity sub(dds_check(dds_create_subscriber(p.handle(), pq.get(), nullptr), "dds_create_subscriber(probe)"));
   const dds_entity_t topic = p.topic(id);
-  Entity w(dds_check(dds_create_writer(pub.get(), topic, q.get(), nullptr), "dds_create_writer(probe)"));
-  Entity r(dds_check(dds_create_reader(sub.get(), topic, q.get(), nullptr), "dds_create_reader(probe)"));
+  // The topic's own profiles: other processes' endpoints then differ from the probe's only in
+  // partition, which readers do not report as a QoS problem.
+  Entity w(dds_check(dds_create_writer(pub.get(), topic, qos::writer_for(id).get(), nullptr), "dds_create_writer(probe)"));
+  Entity r(dds_check(dds_create_reader(sub.get(), topic, qos::reader_for(id).get(), nullptr), "dds_create_reader(probe)"));
   std::unique_ptr<void, decltype(&std::free)> sample(std::calloc(1, info.descriptor->m_size), &std::free);
   dds_check(dds_write(w.get(), sample.get()), std::string("dds_write(probe ") + info.name + ")");
   ddsi_serdata* sd = nullptr;

@@ -160,7 +160,8 @@ TEST_CASE("replay at recorded speed keeps the recorded spacing", "[record]") {
     mcap::Writer w(spaced);
     mcap::Reader r(f.path);
     mcap::Message m;
-    REQUIRE(r.next(m));
+    do REQUIRE(r.next(m));
+    while (r.channels().at(m.channel_id).topic != "lfh/TrajectoryGroup");
     const auto& ch = r.channels().at(m.channel_id);
     const auto& schema = r.schemas().at(ch.schema_id);
     const uint16_t c = w.add_channel(w.add_schema(schema.name, schema.encoding, schema.data), ch.topic,
@@ -182,7 +183,9 @@ TEST_CASE("replay at recorded speed keeps the recorded spacing", "[record]") {
         (void)g;
         arrivals.push_back(std::chrono::steady_clock::now());
       }
-    REQUIRE(replay.wait(20s) == 0);
+    const int rc = replay.wait(20s);
+    INFO(replay.err());
+    REQUIRE(rc == 0);
     REQUIRE(arrivals.size() == 2);
     const double gap = std::chrono::duration<double>(arrivals[1] - arrivals[0]).count();
     INFO("rate " << rate << " gap " << gap);
