@@ -33,11 +33,14 @@ find_package(Catch2 2 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 find_package(Threads REQUIRED)
+# Imported torch targets are visible in the directory that finds them and below: find it here.
+find_package(Torch REQUIRED)
 
 enable_testing()
 
 add_subdirectory(idl)
 add_subdirectory(common)
+add_subdirectory(policy)
 add_subdirectory(tools)
 add_subdirectory(bench)
 add_subdirectory(tests)

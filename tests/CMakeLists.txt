@@ -33,3 +33,7 @@ add_dependencies(test_messages lfh_idl_generate)
 lfh_add_test(test_transport slow SOURCES common/test_transport.cpp DEPENDS lfh-test-peer)
 lfh_add_test(test_record_replay slow SOURCES tools/test_record_replay.cpp
   DEPENDS lfh-record lfh-replay lfh-status)
+
+lfh_add_test(test_weights_codec quick SOURCES policy/test_weights_codec.cpp)
+target_link_libraries(test_weights_codec PRIVATE lfh_policy)
+lfh_use_torch_pch(test_weights_codec)
