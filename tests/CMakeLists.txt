@@ -37,3 +37,6 @@ lfh_add_test(test_record_replay slow SOURCES tools/test_record_replay.cpp
 lfh_add_test(test_weights_codec quick SOURCES policy/test_weights_codec.cpp)
 target_link_libraries(test_weights_codec PRIVATE lfh_policy)
 lfh_use_torch_pch(test_weights_codec)
+
+lfh_add_test(test_sim quick SOURCES actor/test_sim.cpp)
+target_link_libraries(test_sim PRIVATE lfh_sim)

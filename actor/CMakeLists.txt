@@ -1,0 +1,13 @@
+# The simulated robot and (with its issue) lfh-actor. lfh_sim renders with OSMesa only: nothing
+# here may link EGL or GLFW (mjr_makeContext then fails with a GLAD error).
+find_package(mujoco REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+add_library(lfh_sim SHARED sim/sim.cpp)
+target_include_directories(lfh_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lfh_sim PUBLIC lfh_common mujoco::mujoco PkgConfig::OSMESA)
+target_compile_definitions(lfh_sim PUBLIC LFH_SIM_ASSETS="${CMAKE_CURRENT_SOURCE_DIR}/sim/assets")
+
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+add_executable(lfh-render-scene render_scene.cpp)
+target_link_libraries(lfh-render-scene PRIVATE lfh_sim ${OpenCV_LIBS})

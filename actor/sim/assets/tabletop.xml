@@ -1,0 +1,176 @@
+<!-- lfh tabletop: an FR3-like 7-DoF arm (Craig DH and joint limits of the FR3) with a parallel
+     gripper, on a kitchen table with a bowl, a plate, a mug, three cubes and a drawer.
+     World frame: z up, the table top at z = 0, the robot base at x = -0.5 facing +x. -->
+<mujoco model="lfh_tabletop">
+  <compiler angle="radian" autolimits="true"/>
+  <!-- Grasps hold through friction: elliptic cones, a large impratio, condim 4 pads. -->
+  <option timestep="0.002" cone="elliptic" impratio="10" noslip_iterations="3"/>
+  <visual>
+    <global offwidth="256" offheight="256"/>
+    <quality shadowsize="0" offsamples="0"/>
+    <map znear="0.01" zfar="10"/>
+    <headlight ambient="0.45 0.45 0.45" diffuse="0.5 0.5 0.5" specular="0 0 0"/>
+  </visual>
+
+  <default>
+    <joint damping="0.5"/>
+    <geom solref="0.004 1" solimp="0.95 0.99 0.001"/>
+    <default class="arm">
+      <joint axis="0 0 1" damping="20" armature="0.1"/>
+    </default>
+    <default class="link">
+      <geom type="capsule" rgba="0.92 0.92 0.92 1" contype="1" conaffinity="1" group="1" mass="1.5"/>
+    </default>
+    <default class="finger">
+      <joint type="slide" range="0 0.04" damping="10" armature="0.01"/>
+      <geom rgba="0.25 0.25 0.25 1" mass="0.05" contype="1" conaffinity="1" friction="1 0.005 0.0001"/>
+    </default>
+    <default class="pad">
+      <geom condim="4" friction="1.5 0.05 0.001" rgba="0.15 0.15 0.15 1" mass="0.01" priority="1"/>
+    </default>
+    <default class="object">
+      <geom condim="4" friction="1 0.01 0.001" density="400"/>
+    </default>
+  </default>
+
+  <asset>
+    <texture name="floor" type="2d" builtin="checker" rgb1="0.25 0.27 0.3" rgb2="0.3 0.32 0.35" width="64" height="64"/>
+    <material name="floor" texture="floor" texrepeat="8 8"/>
+  </asset>
+
+  <worldbody>
+    <light name="top" directional="true" pos="0 0 2" dir="0 0 -1" castshadow="false" diffuse="0.6 0.6 0.6"/>
+    <geom name="floor" type="plane" pos="0 0 -0.75" size="3 3 0.1" material="floor" contype="0" conaffinity="0"/>
+    <geom name="table" type="box" pos="0 0 -0.025" size="0.5 0.6 0.025" rgba="0.72 0.58 0.42 1" friction="1 0.005 0.0001"/>
+    <!-- agentview: in front of the table looking back at the robot, as in LIBERO. -->
+    <camera name="agentview" pos="0.7 0 0.85" xyaxes="0 1 0 -0.68 0 0.73" fovy="50"/>
+
+    <body name="link0" pos="-0.5 0 0">
+      <geom class="link" type="cylinder" size="0.07 0.05" pos="0 0 0.05"/>
+      <body name="link1" pos="0 -0 0.333" quat="1 0 0 0">
+        <joint name="joint1" class="arm" range="-2.9007 2.9007"/>
+        <geom class="link" fromto="0 0 -0.06 0 0 0.06" size="0.055"/>
+        <body name="link2" pos="0 -0 0" quat="0.707107 -0.707107 0 0">
+          <joint name="joint2" class="arm" range="-1.8361 1.8361"/>
+          <geom class="link" fromto="0 0 -0.06 0 0 0.06" size="0.055"/>
+          <body name="link3" pos="0 -0.316 1.93494e-17" quat="0.707107 0.707107 0 0">
+            <joint name="joint3" class="arm" range="-2.9007 2.9007"/>
+            <geom class="link" fromto="0 0 -0.06 0 0 0.06" size="0.055"/>
+            <body name="link4" pos="0.0825 0 0" quat="0.707107 0.707107 0 0">
+              <joint name="joint4" class="arm" range="-3.077 -0.1169"/>
+              <geom class="link" fromto="0 0 -0.06 0 0 0.06" size="0.055"/>
+              <body name="link5" pos="-0.0825 0.384 2.35132e-17" quat="0.707107 -0.707107 0 0">
+                <joint name="joint5" class="arm" range="-2.8763 2.8763"/>
+                <geom class="link" fromto="0 0 -0.06 0 0 0.06" size="0.055"/>
+                <body name="link6" pos="0 0 0" quat="0.707107 0.707107 0 0">
+                  <joint name="joint6" class="arm" range="0.4398 4.6216"/>
+                  <geom class="link" fromto="0 0 -0.06 0 0 0.06" size="0.055"/>
+                  <body name="link7" pos="0.088 0 0" quat="0.707107 0.707107 0 0">
+                    <joint name="joint7" class="arm" range="-3.0508 3.0508"/>
+                    <geom class="link" fromto="0 0 -0.06 0 0 0.06" size="0.055"/>
+                    <body name="hand" pos="0 0 0.107" quat="0.92388 0 0 -0.382683">
+                      <geom class="link" type="box" size="0.02 0.1 0.025" pos="0 0 0.03" rgba="0.9 0.9 0.9 1"/>
+                      <site name="grip" pos="0 0 0.1034" size="0.005" rgba="1 0 1 0"/>
+                      <body name="finger_left" pos="0 0 0.0584">
+                        <joint name="finger_left" class="finger" axis="0 1 0"/>
+                        <geom class="finger" type="box" size="0.008 0.004 0.025" pos="0 0.004 0.025"/>
+                        <geom name="pad_left" class="pad" type="box" size="0.008 0.002 0.012" pos="0 -0.0005 0.038"/>
+                      </body>
+                      <body name="finger_right" pos="0 0 0.0584">
+                        <joint name="finger_right" class="finger" axis="0 -1 0"/>
+                        <geom class="finger" type="box" size="0.008 0.004 0.025" pos="0 -0.004 0.025"/>
+                        <geom name="pad_right" class="pad" type="box" size="0.008 0.002 0.012" pos="0 0.0005 0.038"/>
+                      </body>
+                    </body>
+                  </body>
+                </body>
+              </body>
+            </body>
+          </body>
+        </body>
+      </body>
+    </body>
+
+    <!-- Objects: generic names as the task grammar uses them. -->
+    <body name="red cube" pos="0 0 0.02">
+      <freejoint name="red cube"/>
+      <geom name="red cube" class="object" type="box" size="0.02 0.02 0.02" rgba="0.85 0.1 0.1 1"/>
+    </body>
+    <body name="green cube" pos="0.05 0.15 0.02">
+      <freejoint name="green cube"/>
+      <geom name="green cube" class="object" type="box" size="0.02 0.02 0.02" rgba="0.1 0.7 0.15 1"/>
+    </body>
+    <body name="blue cube" pos="0.05 -0.15 0.02">
+      <freejoint name="blue cube"/>
+      <geom name="blue cube" class="object" type="box" size="0.02 0.02 0.02" rgba="0.1 0.25 0.85 1"/>
+    </body>
+    <body name="plate" pos="0.2 0.2 0.006">
+      <freejoint name="plate"/>
+      <geom name="plate" class="object" type="cylinder" size="0.075 0.006" rgba="0.95 0.95 0.9 1"/>
+    </body>
+    <body name="bowl" pos="0.2 -0.2 0.005">
+      <freejoint name="bowl"/>
+      <geom name="bowl" class="object" type="cylinder" size="0.05 0.005" rgba="0.85 0.75 0.3 1"/>
+      <geom class="object" type="box" size="0.006 0.02 0.022" pos="0.0600 0.0000 0.022" quat="1.00000 0 0 0.00000" rgba="0.85 0.75 0.3 1"/>
+      <geom class="object" type="box" size="0.006 0.02 0.022" pos="0.0485 0.0353 0.022" quat="0.95106 0 0 0.30902" rgba="0.85 0.75 0.3 1"/>
+      <geom class="object" type="box" size="0.006 0.02 0.022" pos="0.0185 0.0571 0.022" quat="0.80902 0 0 0.58779" rgba="0.85 0.75 0.3 1"/>
+      <geom class="object" type="box" size="0.006 0.02 0.022" pos="-0.0185 0.0571 0.022" quat="0.58779 0 0 0.80902" rgba="0.85 0.75 0.3 1"/>
+      <geom class="object" type="box" size="0.006 0.02 0.022" pos="-0.0485 0.0353 0.022" quat="0.30902 0 0 0.95106" rgba="0.85 0.75 0.3 1"/>
+      <geom class="object" type="box" size="0.006 0.02 0.022" pos="-0.0600 0.0000 0.022" quat="0.00000 0 0 1.00000" rgba="0.85 0.75 0.3 1"/>
+      <geom class="object" type="box" size="0.006 0.02 0.022" pos="-0.0485 -0.0353 0.022" quat="-0.30902 0 0 0.95106" rgba="0.85 0.75 0.3 1"/>
+      <geom class="object" type="box" size="0.006 0.02 0.022" pos="-0.0185 -0.0571 0.022" quat="-0.58779 0 0 0.80902" rgba="0.85 0.75 0.3 1"/>
+      <geom class="object" type="box" size="0.006 0.02 0.022" pos="0.0185 -0.0571 0.022" quat="-0.80902 0 0 0.58779" rgba="0.85 0.75 0.3 1"/>
+      <geom class="object" type="box" size="0.006 0.02 0.022" pos="0.0485 -0.0353 0.022" quat="-0.95106 0 0 0.30902" rgba="0.85 0.75 0.3 1"/>
+    </body>
+    <body name="mug" pos="-0.05 0.25 0.045">
+      <freejoint name="mug"/>
+      <geom name="mug" class="object" type="cylinder" size="0.03 0.045" rgba="0.75 0.4 0.2 1"/>
+      <geom class="object" type="box" size="0.006 0.012 0.025" pos="0.038 0 0.005" rgba="0.75 0.4 0.2 1"/>
+    </body>
+
+    <!-- The drawer: a fixed cabinet on the table's far left, the drawer sliding out along +x. -->
+    <body name="cabinet" pos="0.25 -0.42 0">
+      <geom type="box" size="0.12 0.1 0.005" pos="0 0 0.005" rgba="0.45 0.3 0.2 1"/>
+      <geom type="box" size="0.12 0.1 0.005" pos="0 0 0.155" rgba="0.45 0.3 0.2 1"/>
+      <geom type="box" size="0.12 0.005 0.08" pos="0 0.095 0.08" rgba="0.45 0.3 0.2 1"/>
+      <geom type="box" size="0.12 0.005 0.08" pos="0 -0.095 0.08" rgba="0.45 0.3 0.2 1"/>
+      <geom type="box" size="0.005 0.1 0.08" pos="-0.115 0 0.08" rgba="0.45 0.3 0.2 1"/>
+      <body name="drawer" pos="0.005 0 0.05">
+        <joint name="drawer" type="slide" axis="1 0 0" range="0 0.16" damping="5"/>
+        <geom type="box" size="0.11 0.085 0.004" pos="0 0 -0.03" rgba="0.6 0.42 0.28 1" mass="0.3"/>
+        <geom type="box" size="0.004 0.085 0.035" pos="0.113 0 0" rgba="0.6 0.42 0.28 1" mass="0.1"/>
+        <geom type="box" size="0.11 0.004 0.03" pos="0 0.081 0" rgba="0.6 0.42 0.28 1" mass="0.05"/>
+        <geom type="box" size="0.11 0.004 0.03" pos="0 -0.081 0" rgba="0.6 0.42 0.28 1" mass="0.05"/>
+        <geom name="drawer handle" type="box" size="0.012 0.04 0.008" pos="0.13 0 0.01" rgba="0.2 0.2 0.2 1" mass="0.02"/>
+      </body>
+    </body>
+  </worldbody>
+
+  <contact>
+    <exclude body1="link0" body2="link1"/>
+    <exclude body1="hand" body2="finger_left"/>
+    <exclude body1="hand" body2="finger_right"/>
+  </contact>
+
+  <equality>
+    <joint joint1="finger_left" joint2="finger_right" polycoef="0 1 0 0 0"/>
+  </equality>
+
+  <actuator>
+    <position name="joint1" joint="joint1" kp="4000" ctrlrange="-2.9007 2.9007"/>
+    <position name="joint2" joint="joint2" kp="4000" ctrlrange="-1.8361 1.8361"/>
+    <position name="joint3" joint="joint3" kp="3000" ctrlrange="-2.9007 2.9007"/>
+    <position name="joint4" joint="joint4" kp="3000" ctrlrange="-3.0770 -0.1169"/>
+    <position name="joint5" joint="joint5" kp="2000" ctrlrange="-2.8763 2.8763"/>
+    <position name="joint6" joint="joint6" kp="2000" ctrlrange="0.4398 4.6216"/>
+    <position name="joint7" joint="joint7" kp="1000" ctrlrange="-3.0508 3.0508"/>
+    <position name="gripper" joint="finger_left" kp="300" ctrlrange="0 0.04" forcerange="-40 40"/>
+  </actuator>
+
+  <keyframe>
+    <key name="home" qpos="0 -0.785 0 -2.356 0 1.571 0.785 0.04 0.04
+                           0 0 0.02 1 0 0 0  0.05 0.15 0.02 1 0 0 0  0.05 -0.15 0.02 1 0 0 0
+                           0.2 0.2 0.006 1 0 0 0  0.2 -0.2 0.005 1 0 0 0  -0.05 0.25 0.045 1 0 0 0  0"
+         ctrl="0 -0.785 0 -2.356 0 1.571 0.785 0.04"/>
+  </keyframe>
+</mujoco>
