@@ -131,6 +131,16 @@ std::vector<std::string> Node::get_string_list(const std::string& key, const std
   return v;
 }
 
+std::vector<std::string> Node::keys() {
+  std::vector<std::string> k;
+  if (!node_.IsMap()) return k;
+  for (const auto& kv : node_) {
+    k.push_back(kv.first.Scalar());
+    asked_->insert(k.back());
+  }
+  return k;
+}
+
 void Node::finish() const {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {

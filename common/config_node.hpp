@@ -38,6 +38,10 @@ class Node {
   std::string get_enum(const std::string& key, const std::string& def, const std::vector<std::string>& allowed);
   std::vector<std::string> get_string_list(const std::string& key, const std::vector<std::string>& def);
 
+  // The keys of this mapping, for sections whose keys are names (e.g. object names); they
+  // count as asked for.
+  std::vector<std::string> keys();
+
   // Throws ConfigError on the first key in this mapping that no getter or section() asked for.
   void finish() const;
 

@@ -40,3 +40,7 @@ lfh_use_torch_pch(test_weights_codec)
 
 lfh_add_test(test_sim quick SOURCES actor/test_sim.cpp)
 target_link_libraries(test_sim PRIVATE lfh_sim)
+lfh_add_test(test_grammar quick SOURCES actor/test_grammar.cpp)
+target_link_libraries(test_grammar PRIVATE lfh_sim)
+lfh_add_test(test_expert slow SOURCES actor/test_expert.cpp)
+target_link_libraries(test_expert PRIVATE lfh_sim)

@@ -19,14 +19,16 @@
       <joint axis="0 0 1" damping="20" armature="0.1"/>
     </default>
     <default class="link">
-      <geom type="capsule" rgba="0.92 0.92 0.92 1" contype="1" conaffinity="1" group="1" mass="1.5"/>
+      <!-- contype 2 / conaffinity 1: the robot's own parts never collide with each other, and
+           still collide with the table, the objects and the fixtures (contype 1). -->
+      <geom type="capsule" rgba="0.92 0.92 0.92 1" contype="2" conaffinity="1" group="1" mass="1.5"/>
     </default>
     <default class="finger">
       <joint type="slide" range="0 0.04" damping="10" armature="0.01"/>
-      <geom rgba="0.25 0.25 0.25 1" mass="0.05" contype="1" conaffinity="1" friction="1 0.005 0.0001"/>
+      <geom rgba="0.25 0.25 0.25 1" mass="0.05" contype="2" conaffinity="1" friction="1 0.005 0.0001"/>
     </default>
     <default class="pad">
-      <geom condim="4" friction="1.5 0.05 0.001" rgba="0.15 0.15 0.15 1" mass="0.01" priority="1"/>
+      <geom condim="4" friction="1.5 0.05 0.001" rgba="0.15 0.15 0.15 1" mass="0.01" priority="1" contype="2" conaffinity="1"/>
     </default>
     <default class="object">
       <geom condim="4" friction="1 0.01 0.001" density="400"/>

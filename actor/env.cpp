@@ -1,0 +1,139 @@
+#include "actor/env.hpp"
+
+#include <mujoco/mujoco.h>
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+
+#include "common/error.hpp"
+
+namespace lfh::actor {
+namespace {
+// The scene's movable objects and fixtures, by the generic names the grammar uses.
+const std::vector<std::string> kObjects = {"red cube", "green cube", "blue cube", "bowl", "plate", "mug"};
+const std::vector<std::string> kFixtures = {"drawer"};
+}  // namespace
+
+Env::Env(std::shared_ptr<const sim::Model> model, EnvSpec spec, tasks::Thresholds thresholds)
+    : model_(std::move(model)),
+      spec_(std::move(spec)),
+      thresholds_(std::move(thresholds)),
+      sim_(model_),
+      controller_(*model_, spec_.controller),
+      camera_(model_->camera(spec_.camera)),
+      objects_(kObjects),
+      fixtures_(kFixtures) {
+  renderer_ = std::make_unique<sim::Renderer>(*model_, spec_.image_size, spec_.image_size);
+  for (const auto& o : objects_) {
+    object_bodies_.push_back(model_->body(o));
+    object_joints_.push_back(model_->joint(o));
+  }
+  for (const auto& f : fixtures_) fixture_joints_.push_back(model_->joint(f));
+  pad_left_ = mj_name2id(model_->get(), mjOBJ_GEOM, "pad_left");
+  pad_right_ = mj_name2id(model_->get(), mjOBJ_GEOM, "pad_right");
+  finger_left_joint_ = model_->joint("finger_left");
+  if (pad_left_ < 0 || pad_right_ < 0) throw Error("env: the scene has no finger pad geoms");
+}
+
+Observation Env::reset(const InitialState& init, const tasks::Goal& goal) {
+  const mjModel* m = model_->get();
+  sim_.reset_to_key("home");
+  mjData* d = sim_.data();
+  for (const auto& [name, xyyaw] : init.objects) {
+    const auto it = std::find(objects_.begin(), objects_.end(), name);
+    if (it == objects_.end()) throw Error("env: initial state names '" + name + "', which is not in the scene");
+    const int j = object_joints_[it - objects_.begin()];
+    double* q = d->qpos + m->jnt_qposadr[j];
+    q[0] = xyyaw[0];
+    q[1] = xyyaw[1];
+    q[3] = std::cos(xyyaw[2] / 2);
+    q[4] = q[5] = 0;
+    q[6] = std::sin(xyyaw[2] / 2);
+  }
+  for (const auto& [name, pos] : init.fixtures) {
+    const auto it = std::find(fixtures_.begin(), fixtures_.end(), name);
+    if (it == fixtures_.end()) throw Error("env: initial state names fixture '" + name + "', which is not in the scene");
+    d->qpos[m->jnt_qposadr[fixture_joints_[it - fixtures_.begin()]]] = pos;
+  }
+  mj_forward(m, d);
+  if (!sim_.step(static_cast<int>(spec_.settle_s / m->opt.timestep)))
+    throw Error("env: the initial state is unstable: " + sim_.instability());
+  controller_.reset(sim_);
+  goal_ = goal;
+  steps_ = 0;
+  warned_action_ = false;
+  initial_ = world();
+  return observe();
+}
+
+StepResult Env::step(const float* action, Observation* next) {
+  StepResult r;
+  float a[sim::kActionDim];
+  r.check = controller_.check_action(action, a);
+  if ((r.check.refused || r.check.clipped) && !warned_action_) {
+    warned_action_ = true;  // once per episode
+    spdlog::warn("env: action [{}, {}, {}, {}] {} at step {} (further ones this episode not logged)", action[0],
+                 action[1], action[2], action[3], r.check.refused ? "is not finite: held still" : "clipped to [-1, 1]",
+                 steps_);
+  }
+  ++steps_;
+  if (!controller_.apply(sim_, a)) {
+    r.done = true;
+    r.termination = sim_.instability();
+    spdlog::warn("env: episode ended at step {}: {}", steps_, r.termination);
+    if (next) *next = observe();
+    return r;
+  }
+  const tasks::Judgement j = tasks::judge(goal_, initial_, world(), thresholds_);
+  if (j.holds) {
+    r.done = r.success = true;
+    r.reward = 1.f;
+    r.termination = "success";
+  } else if (steps_ >= spec_.max_steps) {
+    r.done = true;
+    r.termination = "timeout";
+  }
+  if (next) *next = observe();
+  return r;
+}
+
+tasks::WorldState Env::world() const {
+  const mjModel* m = model_->get();
+  const mjData* d = sim_.data();
+  tasks::WorldState w;
+  for (size_t k = 0; k < objects_.size(); ++k) {
+    const double* p = d->xpos + 3 * object_bodies_[k];
+    w.objects[objects_[k]] = {p[0], p[1], p[2]};
+  }
+  for (size_t k = 0; k < fixtures_.size(); ++k) w.fixtures[fixtures_[k]] = d->qpos[m->jnt_qposadr[fixture_joints_[k]]];
+  for (int c = 0; c < d->ncon; ++c) {
+    const mjContact& con = d->contact[c];
+    int other = -1;
+    if (con.geom1 == pad_left_ || con.geom1 == pad_right_) other = con.geom2;
+    else if (con.geom2 == pad_left_ || con.geom2 == pad_right_) other = con.geom1;
+    if (other < 0) continue;
+    const int body = m->geom_bodyid[other];
+    for (size_t k = 0; k < objects_.size(); ++k)
+      if (object_bodies_[k] == body) w.touching.insert(objects_[k]);
+  }
+  return w;
+}
+
+Observation Env::observe() {
+  Observation o;
+  o.rgb.resize(static_cast<size_t>(3) * spec_.image_size * spec_.image_size);
+  renderer_->render(sim_.data(), camera_, o.rgb.data());
+  const mjData* d = sim_.data();
+  const int site = mj_name2id(model_->get(), mjOBJ_SITE, "grip");
+  for (int k = 0; k < 3; ++k) o.proprio[k] = static_cast<float>(d->site_xpos[3 * site + k]);
+  o.proprio[3] = static_cast<float>(2 * d->qpos[model_->get()->jnt_qposadr[finger_left_joint_]]);
+  o.world = world();
+  return o;
+}
+
+void Env::render(int size, uint8_t* rgb) {
+  if (!big_renderer_ || big_renderer_->width() != size) big_renderer_ = std::make_unique<sim::Renderer>(*model_, size, size);
+  big_renderer_->render(sim_.data(), camera_, rgb);
+}
+
+}  // namespace lfh::actor

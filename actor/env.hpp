@@ -1,0 +1,88 @@
+// One tabletop environment: a spec (scene, image sizes, episode length, controller) and the
+// reset/step of one episode toward one goal. A pool of these (lock-stepped by the actor) is
+// separate from any one env.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "actor/sim/controller.hpp"
+#include "actor/sim/sim.hpp"
+#include "actor/tasks/grammar.hpp"
+#include "actor/tasks/predicates.hpp"
+
+namespace lfh::actor {
+
+struct EnvSpec {
+  std::string scene = std::string(LFH_SIM_ASSETS) + "/tabletop.xml";
+  std::string camera = "agentview";
+  int image_size = 64;          // policy frames, square
+  int max_steps = 40;           // control steps per episode
+  double settle_s = 0.3;        // physics time after a reset before the first observation
+  sim::ControllerConfig controller;
+};
+
+// Where things start: the movable objects' (x, y, yaw) and the fixtures' joint positions.
+struct InitialState {
+  std::map<std::string, std::array<double, 3>> objects;  // name -> x, y, yaw (rad)
+  std::map<std::string, double> fixtures;
+};
+
+struct Observation {
+  std::vector<uint8_t> rgb;        // image_size^2 * 3, top row first
+  std::array<float, 4> proprio{};  // grip site x, y, z; gripper opening (m between pads)
+  tasks::WorldState world;         // privileged state
+};
+
+struct StepResult {
+  bool done = false;
+  float reward = 0.f;   // 1 when the goal holds (the episode then ends), else 0
+  bool success = false;
+  std::string termination;  // "success", "timeout", "unstable: ..."
+  sim::ActionCheck check;   // what the env did to the action
+};
+
+class Env {
+ public:
+  Env(std::shared_ptr<const sim::Model> model, EnvSpec spec, tasks::Thresholds thresholds);
+
+  // The scene's names, in the order the privileged state lists them.
+  const std::vector<std::string>& objects() const { return objects_; }
+  const std::vector<std::string>& fixtures() const { return fixtures_; }
+  tasks::SceneVocabulary vocabulary() const { return {objects_, fixtures_}; }
+  const EnvSpec& spec() const { return spec_; }
+
+  // Starts an episode; throws lfh::Error for an initial state naming unknown things.
+  Observation reset(const InitialState& init, const tasks::Goal& goal);
+  // One control step with the raw action (kActionDim floats).
+  StepResult step(const float* action, Observation* next);
+
+  tasks::WorldState world() const;
+  const tasks::WorldState& initial_world() const { return initial_; }
+  void render(int size, uint8_t* rgb);  // any size up to the scene's offscreen buffer
+  sim::Sim& sim() { return sim_; }
+  const sim::Controller& controller() const { return controller_; }
+  int steps() const { return steps_; }
+
+ private:
+  Observation observe();
+
+  std::shared_ptr<const sim::Model> model_;
+  EnvSpec spec_;
+  tasks::Thresholds thresholds_;
+  sim::Sim sim_;
+  sim::Controller controller_;
+  std::unique_ptr<sim::Renderer> renderer_;
+  std::unique_ptr<sim::Renderer> big_renderer_;
+  int camera_;
+  std::vector<std::string> objects_, fixtures_;
+  std::vector<int> object_bodies_, object_joints_, fixture_joints_;
+  int pad_left_, pad_right_, finger_left_joint_;
+  tasks::Goal goal_;
+  tasks::WorldState initial_;
+  int steps_ = 0;
+  bool warned_action_ = false;
+};
+
+}  // namespace lfh::actor

@@ -1,0 +1,112 @@
+#include "actor/expert.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/error.hpp"
+
+namespace lfh::actor {
+namespace {
+
+using tasks::Pred;
+using tasks::Vec3;
+
+constexpr double kHover = 0.10;      // above the object before descending, m
+constexpr double kCarry = 0.16;      // carrying height, m
+constexpr double kReached = 0.012;   // a waypoint counts as reached within this, m
+constexpr int kGripSteps = 4;        // control steps to close or open the gripper
+
+Vec3 grip(const Observation& o) { return {o.proprio[0], o.proprio[1], o.proprio[2]}; }
+
+double dist(const Vec3& a, const Vec3& b) { return std::hypot(std::hypot(a[0] - b[0], a[1] - b[1]), a[2] - b[2]); }
+
+// Height of a held object's centre that places it on / in a receptacle, above that receptacle's origin.
+double place_height(Pred p) { return p == Pred::In ? 0.045 : 0.045; }
+
+}  // namespace
+
+Expert::Expert(const tasks::Goal& goal) : goal_(goal) {
+  switch (goal.pred) {
+    case Pred::Lifted:
+    case Pred::On:
+    case Pred::In:
+    case Pred::Pushed:
+    case Pred::Near: break;
+    default: throw Error(std::string("expert: no scripted plan for ") + tasks::to_string(goal.pred) + " yet");
+  }
+}
+
+std::array<float, sim::kActionDim> Expert::act(const Observation& o, const sim::ControllerConfig& c) {
+  const Vec3 g = grip(o);
+  const Vec3 x = o.world.objects.at(goal_.object);
+  Vec3 aim = g;
+  bool open = true;
+  bool advance = false;
+
+  auto toward = [&](const Vec3& w, bool gripper_open) {
+    aim = w;
+    open = gripper_open;
+    advance = dist(g, w) < kReached;
+  };
+  auto hold = [&](bool gripper_open) {
+    aim = g;
+    open = gripper_open;
+    advance = ++wait_ >= kGripSteps;
+  };
+
+  const bool pick_family = goal_.pred == Pred::Lifted || goal_.pred == Pred::On || goal_.pred == Pred::In;
+  if (pick_family) {
+    switch (phase_) {
+      case 0: toward({x[0], x[1], x[2] + kHover}, true); break;
+      case 1: toward({x[0], x[1], x[2]}, true); break;
+      case 2: hold(false); break;
+      case 3: toward({g[0], g[1], kCarry}, false); break;
+      default:
+        if (goal_.pred == Pred::Lifted) {
+          toward({g[0], g[1], kCarry}, false);
+          break;
+        }
+        const Vec3 y = o.world.objects.at(goal_.target);
+        if (phase_ == 4) toward({y[0], y[1], kCarry}, false);
+        else if (phase_ == 5) toward({y[0], y[1], y[2] + place_height(goal_.pred)}, false);
+        else if (phase_ == 6) hold(true);
+        else toward({y[0], y[1], kCarry}, true);
+    }
+  } else {
+    // Push along a direction (Pushed) or toward a target (Near), fingers closed, at the
+    // object's height, starting behind it.
+    Vec3 u{0, 0, 0};
+    double travel = 0.09;
+    if (goal_.pred == Pred::Pushed) {
+      if (goal_.direction == tasks::Direction::Left) u = {0, 1, 0};
+      if (goal_.direction == tasks::Direction::Right) u = {0, -1, 0};
+      if (goal_.direction == tasks::Direction::Forward) u = {1, 0, 0};
+      if (goal_.direction == tasks::Direction::Back) u = {-1, 0, 0};
+    } else {
+      const Vec3 y = o.world.objects.at(goal_.target);
+      const double d = std::hypot(y[0] - x[0], y[1] - x[1]);
+      u = {(y[0] - x[0]) / d, (y[1] - x[1]) / d, 0};
+      travel = std::max(0.0, d - 0.06) + 0.035;  // stop with the object short of the target
+    }
+    if (!anchored_) {
+      anchor_ = {x[0] - 0.055 * u[0], x[1] - 0.055 * u[1], x[2]};
+      anchored_ = true;
+    }
+    switch (phase_) {
+      case 0: toward({anchor_[0], anchor_[1], x[2] + kHover}, false); break;
+      case 1: toward({anchor_[0], anchor_[1], 0.018}, false); break;
+      case 2: toward({anchor_[0] + travel * u[0], anchor_[1] + travel * u[1], 0.018}, false); break;
+      default: toward({g[0], g[1], kHover}, false);
+    }
+  }
+  if (advance) {
+    ++phase_;
+    wait_ = 0;
+  }
+  std::array<float, sim::kActionDim> a{};
+  for (int k = 0; k < 3; ++k) a[k] = static_cast<float>(std::clamp((aim[k] - g[k]) / c.max_delta, -1.0, 1.0));
+  a[3] = open ? 1.f : -1.f;
+  return a;
+}
+
+}  // namespace lfh::actor

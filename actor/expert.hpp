@@ -1,0 +1,28 @@
+// Scripted experts: one waypoint plan per task family, driven through the same controller and
+// action space as the policy, from the privileged state. They give SFT its demonstrations and
+// show that every task is solvable.
+#pragma once
+
+#include <array>
+
+#include "actor/env.hpp"
+
+namespace lfh::actor {
+
+class Expert {
+ public:
+  // Throws lfh::Error for a goal family it has no plan for.
+  explicit Expert(const tasks::Goal& goal);
+  // The next action for the current observation.
+  std::array<float, sim::kActionDim> act(const Observation& obs, const sim::ControllerConfig& c);
+  int phase() const { return phase_; }
+
+ private:
+  tasks::Goal goal_;
+  int phase_ = 0;
+  int wait_ = 0;
+  tasks::Vec3 anchor_{};  // where the current phase aims (fixed when the phase starts)
+  bool anchored_ = false;
+};
+
+}  // namespace lfh::actor
