@@ -13,6 +13,6 @@ add_executable(lfh-render-scene render_scene.cpp)
 target_link_libraries(lfh-render-scene PRIVATE lfh_sim ${OpenCV_LIBS})
 
 find_package(Eigen3 REQUIRED NO_MODULE)
-target_sources(lfh_sim PRIVATE sim/controller.cpp tasks/grammar.cpp tasks/predicates.cpp env.cpp expert.cpp)
+target_sources(lfh_sim PRIVATE sim/controller.cpp tasks/grammar.cpp tasks/predicates.cpp tasks/suite.cpp env.cpp expert.cpp)
 target_link_libraries(lfh_sim PUBLIC Eigen3::Eigen)
 target_compile_definitions(lfh_sim PUBLIC LFH_TASKS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tasks")

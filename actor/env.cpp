@@ -14,6 +14,12 @@ const std::vector<std::string> kObjects = {"red cube", "green cube", "blue cube"
 const std::vector<std::string> kFixtures = {"drawer"};
 }  // namespace
 
+const std::map<std::string, double>& Env::footprints() {
+  static const std::map<std::string, double> f = {{"red cube", 0.029}, {"green cube", 0.029}, {"blue cube", 0.029},
+                                                  {"bowl", 0.081},     {"plate", 0.075},      {"mug", 0.045}};
+  return f;
+}
+
 Env::Env(std::shared_ptr<const sim::Model> model, EnvSpec spec, tasks::Thresholds thresholds)
     : model_(std::move(model)),
       spec_(std::move(spec)),

@@ -51,6 +51,8 @@ class Env {
   const std::vector<std::string>& objects() const { return objects_; }
   const std::vector<std::string>& fixtures() const { return fixtures_; }
   tasks::SceneVocabulary vocabulary() const { return {objects_, fixtures_}; }
+  // Radius of each object's footprint on the table, m (for layout checks).
+  static const std::map<std::string, double>& footprints();
   const EnvSpec& spec() const { return spec_; }
 
   // Starts an episode; throws lfh::Error for an initial state naming unknown things.

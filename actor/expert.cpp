@@ -14,6 +14,7 @@ using tasks::Vec3;
 constexpr double kHover = 0.10;      // above the object before descending, m
 constexpr double kCarry = 0.16;      // carrying height, m
 constexpr double kReached = 0.012;   // a waypoint counts as reached within this, m
+constexpr double kAligned = 0.006;   // horizontal error allowed before going down, m
 constexpr int kGripSteps = 4;        // control steps to close or open the gripper
 
 Vec3 grip(const Observation& o) { return {o.proprio[0], o.proprio[1], o.proprio[2]}; }
@@ -48,6 +49,12 @@ std::array<float, sim::kActionDim> Expert::act(const Observation& o, const sim::
     open = gripper_open;
     advance = dist(g, w) < kReached;
   };
+  // Going down onto something: first line up above it, so the fingers do not land on it.
+  auto descend = [&](const Vec3& w, bool gripper_open) {
+    const double off = std::hypot(w[0] - g[0], w[1] - g[1]);
+    toward(off > kAligned ? Vec3{w[0], w[1], g[2]} : w, gripper_open);
+    if (off > kAligned) advance = false;
+  };
   auto hold = [&](bool gripper_open) {
     aim = g;
     open = gripper_open;
@@ -58,7 +65,7 @@ std::array<float, sim::kActionDim> Expert::act(const Observation& o, const sim::
   if (pick_family) {
     switch (phase_) {
       case 0: toward({x[0], x[1], x[2] + kHover}, true); break;
-      case 1: toward({x[0], x[1], x[2]}, true); break;
+      case 1: descend({x[0], x[1], x[2]}, true); break;
       case 2: hold(false); break;
       case 3: toward({g[0], g[1], kCarry}, false); break;
       default:
@@ -68,34 +75,37 @@ std::array<float, sim::kActionDim> Expert::act(const Observation& o, const sim::
         }
         const Vec3 y = o.world.objects.at(goal_.target);
         if (phase_ == 4) toward({y[0], y[1], kCarry}, false);
-        else if (phase_ == 5) toward({y[0], y[1], y[2] + place_height(goal_.pred)}, false);
+        else if (phase_ == 5) descend({y[0], y[1], y[2] + place_height(goal_.pred)}, false);
         else if (phase_ == 6) hold(true);
         else toward({y[0], y[1], kCarry}, true);
     }
   } else {
     // Push along a direction (Pushed) or toward a target (Near), fingers closed, at the
     // object's height, starting behind it.
-    Vec3 u{0, 0, 0};
-    double travel = 0.09;
-    if (goal_.pred == Pred::Pushed) {
-      if (goal_.direction == tasks::Direction::Left) u = {0, 1, 0};
-      if (goal_.direction == tasks::Direction::Right) u = {0, -1, 0};
-      if (goal_.direction == tasks::Direction::Forward) u = {1, 0, 0};
-      if (goal_.direction == tasks::Direction::Back) u = {-1, 0, 0};
-    } else {
-      const Vec3 y = o.world.objects.at(goal_.target);
-      const double d = std::hypot(y[0] - x[0], y[1] - x[1]);
-      u = {(y[0] - x[0]) / d, (y[1] - x[1]) / d, 0};
-      travel = std::max(0.0, d - 0.06) + 0.035;  // stop with the object short of the target
-    }
     if (!anchored_) {
+      Vec3 u{0, 0, 0};
+      double travel = 0.11;
+      if (goal_.pred == Pred::Pushed) {
+        if (goal_.direction == tasks::Direction::Left) u = {0, 1, 0};
+        if (goal_.direction == tasks::Direction::Right) u = {0, -1, 0};
+        if (goal_.direction == tasks::Direction::Forward) u = {1, 0, 0};
+        if (goal_.direction == tasks::Direction::Back) u = {-1, 0, 0};
+      } else {
+        const Vec3 y = o.world.objects.at(goal_.target);
+        const double d = std::hypot(y[0] - x[0], y[1] - x[1]);
+        u = {(y[0] - x[0]) / d, (y[1] - x[1]) / d, 0};
+        travel = std::max(0.0, d - 0.075) + 0.03;  // stop with ~7.5 cm between centres, short of the target
+      }
       anchor_ = {x[0] - 0.055 * u[0], x[1] - 0.055 * u[1], x[2]};
+      push_dir_ = u;
+      push_travel_ = travel;
       anchored_ = true;
     }
+    const Vec3& u = push_dir_;
     switch (phase_) {
       case 0: toward({anchor_[0], anchor_[1], x[2] + kHover}, false); break;
-      case 1: toward({anchor_[0], anchor_[1], 0.018}, false); break;
-      case 2: toward({anchor_[0] + travel * u[0], anchor_[1] + travel * u[1], 0.018}, false); break;
+      case 1: descend({anchor_[0], anchor_[1], 0.018}, false); break;
+      case 2: toward({anchor_[0] + push_travel_ * u[0], anchor_[1] + push_travel_ * u[1], 0.018}, false); break;
       default: toward({g[0], g[1], kHover}, false);
     }
   }

@@ -21,7 +21,9 @@ class Expert {
   tasks::Goal goal_;
   int phase_ = 0;
   int wait_ = 0;
-  tasks::Vec3 anchor_{};  // where the current phase aims (fixed when the phase starts)
+  // A push is planned once, when it starts: where the fingers go down, the direction, how far.
+  tasks::Vec3 anchor_{}, push_dir_{};
+  double push_travel_ = 0;
   bool anchored_ = false;
 };
 

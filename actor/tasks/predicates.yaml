@@ -10,6 +10,6 @@ closed_position: 0.02     # Closed(drawer): at most this far out
 # between 0 and `max_height` above y's origin.
 on:
   plate: {radius: 0.06, max_height: 0.05}
-  bowl: {radius: 0.05, max_height: 0.06}
+  bowl: {radius: 0.065, max_height: 0.06}
 in:
-  bowl: {radius: 0.045, max_height: 0.05}
+  bowl: {radius: 0.06, max_height: 0.05}

@@ -6,6 +6,11 @@
 
 #include "actor/env.hpp"
 #include "actor/expert.hpp"
+#include "actor/tasks/suite.hpp"
+#include "common/config_node.hpp"
+#include "tests/support/process.hpp"
+
+#include <fstream>
 
 using namespace lfh;
 using namespace lfh::actor;
@@ -23,14 +28,13 @@ Env make_env(int max_steps) {
   return Env(scene(), spec, tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml"));
 }
 
+// Seeded starts from the training suite's layout.
 InitialState jittered(uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> j(-0.03, 0.03);
-  InitialState s;
-  s.objects = {{"red cube", {0.0 + j(rng), 0.0 + j(rng), 0}},    {"green cube", {0.05 + j(rng), 0.15 + j(rng), 0}},
-               {"blue cube", {0.05 + j(rng), -0.12 + j(rng), 0}}, {"plate", {0.2 + j(rng), 0.2 + j(rng), 0}},
-               {"bowl", {0.2 + j(rng), -0.2 + j(rng), 0}},        {"mug", {-0.12 + j(rng), 0.25 + j(rng), 0}}};
-  return s;
+  static const tasks::Suite train = [] {
+    Env env = make_env(40);
+    return tasks::load_suite(std::string(LFH_TASKS_DIR) + "/suites/train.yaml", env.vocabulary());
+  }();
+  return train.initial_state(train.tasks[0], static_cast<int>(seed));
 }
 
 int successes(const std::string& instruction, int episodes, int max_steps) {
@@ -85,4 +89,64 @@ TEST_CASE("a NaN action is refused and an out-of-range one clipped", "[expert][e
   CHECK(r.check.clipped);
   CHECK_FALSE(r.check.refused);
   CHECK(obs.proprio[2] - before[2] < env.spec().controller.max_delta + 0.01);  // moved one step's worth at most
+}
+
+TEST_CASE("the experts solve every task of every suite from its seeded initial states", "[expert][suite]") {
+  // A small seeded sample here; lfh-bench actor sweeps every initial state.
+  constexpr int kSample = 6;
+  for (const char* name : {"train", "heldout_task", "heldout_position"}) {
+    Env env = make_env(40);
+    const auto suite = tasks::load_suite(std::string(LFH_TASKS_DIR) + "/suites/" + name + ".yaml", env.vocabulary());
+    CHECK_NOTHROW(tasks::check_layout(suite, Env::footprints()));
+    for (const auto& task : suite.tasks) {
+      EnvSpec spec;
+      spec.max_steps = task.max_steps;
+      Env e(scene(), spec, tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml"));
+      int ok = 0;
+      for (int k = 0; k < kSample; ++k) {
+        Observation obs = e.reset(suite.initial_state(task, k), task.goal);
+        Expert expert(task.goal);
+        StepResult r;
+        while (!r.done) r = e.step(expert.act(obs, spec.controller).data(), &obs);
+        ok += r.success;
+      }
+      INFO(name << "/" << task.id << ": " << ok << "/" << kSample);
+      CHECK(ok >= kSample - 0);  // >= 90 % of 6 is all 6
+    }
+  }
+}
+
+TEST_CASE("suite files with bad tasks are refused at load, naming file and task", "[suite]") {
+  Env env = make_env(40);
+  const std::string path = test::scratch_dir() + "/suite.yaml";
+  std::ofstream(path) << "suite: s\nlayout: {red cube: [0, 0, 0]}\ntasks:\n  t1: {instruction: pick up the toaster}\n";
+  CHECK_THROWS_WITH(tasks::load_suite(path, env.vocabulary()),
+                    Catch::Contains("suite.yaml") && Catch::Contains("task 't1'") && Catch::Contains("unknown word 'toaster'"));
+  std::ofstream(path) << "suite: s\nlayout: {teapot: [0, 0, 0]}\ntasks:\n  t1: {instruction: pick up the red cube}\n";
+  CHECK_THROWS_WITH(tasks::load_suite(path, env.vocabulary()), Catch::Contains("'layout.teapot': not an object"));
+  std::ofstream(path) << "suite: s\ntasks:\n  t1: {instruction: pick up the red cube, max_step: 3}\n";
+  CHECK_THROWS_WITH(tasks::load_suite(path, env.vocabulary()), Catch::Contains("unknown key 'tasks.t1.max_step'"));
+}
+
+TEST_CASE("a suite's initial states are seeded per task and index", "[suite]") {
+  Env env = make_env(40);
+  const auto suite = tasks::load_suite(std::string(LFH_TASKS_DIR) + "/suites/train.yaml", env.vocabulary());
+  const auto& t = suite.tasks[0];
+  CHECK(suite.initial_state(t, 3).objects == suite.initial_state(t, 3).objects);
+  CHECK(suite.initial_state(t, 3).objects != suite.initial_state(t, 4).objects);
+  CHECK(suite.initial_state(t, 3).objects != suite.initial_state(suite.tasks[1], 3).objects);
+  for (const auto& [name, p] : suite.initial_state(t, 7).objects) {
+    CHECK(std::abs(p[0] - suite.layout.objects.at(name)[0]) <= suite.jitter);
+    CHECK(std::abs(p[1] - suite.layout.objects.at(name)[1]) <= suite.jitter);
+  }
+}
+
+TEST_CASE("a layout whose jittered objects could overlap is refused", "[suite]") {
+  Env env = make_env(40);
+  const std::string path = test::scratch_dir() + "/overlap.yaml";
+  std::ofstream(path) << "suite: s\njitter: 0.03\nlayout: {red cube: [0, 0, 0], plate: [0.05, 0, 0]}\n"
+                         "tasks:\n  t1: {instruction: pick up the red cube}\n";
+  const auto suite = tasks::load_suite(path, env.vocabulary());
+  CHECK_THROWS_WITH(tasks::check_layout(suite, Env::footprints()),
+                    Catch::Contains("overlap.yaml") && Catch::Contains("plate") && Catch::Contains("red cube"));
 }

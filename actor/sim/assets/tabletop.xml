@@ -1,10 +1,12 @@
 <!-- lfh tabletop: an FR3-like 7-DoF arm (Craig DH and joint limits of the FR3) with a parallel
      gripper, on a kitchen table with a bowl, a plate, a mug, three cubes and a drawer.
-     World frame: z up, the table top at z = 0, the robot base at x = -0.5 facing +x. -->
+     World frame: z up, the table top at z = 0, the robot base at x = -0.45 facing +x. -->
 <mujoco model="lfh_tabletop">
   <compiler angle="radian" autolimits="true"/>
   <!-- Grasps hold through friction: elliptic cones, a large impratio, condim 4 pads. -->
   <option timestep="0.002" cone="elliptic" impratio="10" noslip_iterations="3"/>
+  <!-- The bowl's wall boxes alone make ~50 contacts with the table. -->
+  <size nconmax="500" njmax="3000"/>
   <visual>
     <global offwidth="256" offheight="256"/>
     <quality shadowsize="0" offsamples="0"/>
@@ -47,7 +49,7 @@
     <!-- agentview: in front of the table looking back at the robot, as in LIBERO. -->
     <camera name="agentview" pos="0.7 0 0.85" xyaxes="0 1 0 -0.68 0 0.73" fovy="50"/>
 
-    <body name="link0" pos="-0.5 0 0">
+    <body name="link0" pos="-0.45 0 0">
       <geom class="link" type="cylinder" size="0.07 0.05" pos="0 0 0.05"/>
       <body name="link1" pos="0 -0 0.333" quat="1 0 0 0">
         <joint name="joint1" class="arm" range="-2.9007 2.9007"/>
@@ -98,33 +100,35 @@
       <freejoint name="red cube"/>
       <geom name="red cube" class="object" type="box" size="0.02 0.02 0.02" rgba="0.85 0.1 0.1 1"/>
     </body>
-    <body name="green cube" pos="0.05 0.15 0.02">
+    <body name="green cube" pos="0 0.14 0.02">
       <freejoint name="green cube"/>
       <geom name="green cube" class="object" type="box" size="0.02 0.02 0.02" rgba="0.1 0.7 0.15 1"/>
     </body>
-    <body name="blue cube" pos="0.05 -0.15 0.02">
+    <body name="blue cube" pos="0 -0.14 0.02">
       <freejoint name="blue cube"/>
       <geom name="blue cube" class="object" type="box" size="0.02 0.02 0.02" rgba="0.1 0.25 0.85 1"/>
     </body>
-    <body name="plate" pos="0.2 0.2 0.006">
+    <body name="plate" pos="0.17 0.2 0.006">
       <freejoint name="plate"/>
       <geom name="plate" class="object" type="cylinder" size="0.075 0.006" rgba="0.95 0.95 0.9 1"/>
     </body>
-    <body name="bowl" pos="0.2 -0.2 0.005">
+    <body name="bowl" pos="0.17 -0.2 0.005">
       <freejoint name="bowl"/>
-      <geom name="bowl" class="object" type="cylinder" size="0.05 0.005" rgba="0.85 0.75 0.3 1"/>
-      <geom class="object" type="box" size="0.006 0.02 0.022" pos="0.0600 0.0000 0.022" quat="1.00000 0 0 0.00000" rgba="0.85 0.75 0.3 1"/>
-      <geom class="object" type="box" size="0.006 0.02 0.022" pos="0.0485 0.0353 0.022" quat="0.95106 0 0 0.30902" rgba="0.85 0.75 0.3 1"/>
-      <geom class="object" type="box" size="0.006 0.02 0.022" pos="0.0185 0.0571 0.022" quat="0.80902 0 0 0.58779" rgba="0.85 0.75 0.3 1"/>
-      <geom class="object" type="box" size="0.006 0.02 0.022" pos="-0.0185 0.0571 0.022" quat="0.58779 0 0 0.80902" rgba="0.85 0.75 0.3 1"/>
-      <geom class="object" type="box" size="0.006 0.02 0.022" pos="-0.0485 0.0353 0.022" quat="0.30902 0 0 0.95106" rgba="0.85 0.75 0.3 1"/>
-      <geom class="object" type="box" size="0.006 0.02 0.022" pos="-0.0600 0.0000 0.022" quat="0.00000 0 0 1.00000" rgba="0.85 0.75 0.3 1"/>
-      <geom class="object" type="box" size="0.006 0.02 0.022" pos="-0.0485 -0.0353 0.022" quat="-0.30902 0 0 0.95106" rgba="0.85 0.75 0.3 1"/>
-      <geom class="object" type="box" size="0.006 0.02 0.022" pos="-0.0185 -0.0571 0.022" quat="-0.58779 0 0 0.80902" rgba="0.85 0.75 0.3 1"/>
-      <geom class="object" type="box" size="0.006 0.02 0.022" pos="0.0185 -0.0571 0.022" quat="-0.80902 0 0 0.58779" rgba="0.85 0.75 0.3 1"/>
-      <geom class="object" type="box" size="0.006 0.02 0.022" pos="0.0485 -0.0353 0.022" quat="-0.95106 0 0 0.30902" rgba="0.85 0.75 0.3 1"/>
+      <geom name="bowl" class="object" type="cylinder" size="0.072 0.005" rgba="0.85 0.75 0.3 1"/>
+      <geom class="object" type="box" size="0.006 0.021 0.022" pos="0.0750 0.0000 0.022" quat="1.00000 0 0 0.00000" rgba="0.85 0.75 0.3 1"/>
+      <geom class="object" type="box" size="0.006 0.021 0.022" pos="0.0650 0.0375 0.022" quat="0.96593 0 0 0.25882" rgba="0.85 0.75 0.3 1"/>
+      <geom class="object" type="box" size="0.006 0.021 0.022" pos="0.0375 0.0650 0.022" quat="0.86603 0 0 0.50000" rgba="0.85 0.75 0.3 1"/>
+      <geom class="object" type="box" size="0.006 0.021 0.022" pos="0.0000 0.0750 0.022" quat="0.70711 0 0 0.70711" rgba="0.85 0.75 0.3 1"/>
+      <geom class="object" type="box" size="0.006 0.021 0.022" pos="-0.0375 0.0650 0.022" quat="0.50000 0 0 0.86603" rgba="0.85 0.75 0.3 1"/>
+      <geom class="object" type="box" size="0.006 0.021 0.022" pos="-0.0650 0.0375 0.022" quat="0.25882 0 0 0.96593" rgba="0.85 0.75 0.3 1"/>
+      <geom class="object" type="box" size="0.006 0.021 0.022" pos="-0.0750 0.0000 0.022" quat="0.00000 0 0 1.00000" rgba="0.85 0.75 0.3 1"/>
+      <geom class="object" type="box" size="0.006 0.021 0.022" pos="-0.0650 -0.0375 0.022" quat="-0.25882 0 0 0.96593" rgba="0.85 0.75 0.3 1"/>
+      <geom class="object" type="box" size="0.006 0.021 0.022" pos="-0.0375 -0.0650 0.022" quat="-0.50000 0 0 0.86603" rgba="0.85 0.75 0.3 1"/>
+      <geom class="object" type="box" size="0.006 0.021 0.022" pos="-0.0000 -0.0750 0.022" quat="-0.70711 0 0 0.70711" rgba="0.85 0.75 0.3 1"/>
+      <geom class="object" type="box" size="0.006 0.021 0.022" pos="0.0375 -0.0650 0.022" quat="-0.86603 0 0 0.50000" rgba="0.85 0.75 0.3 1"/>
+      <geom class="object" type="box" size="0.006 0.021 0.022" pos="0.0650 -0.0375 0.022" quat="-0.96593 0 0 0.25882" rgba="0.85 0.75 0.3 1"/>
     </body>
-    <body name="mug" pos="-0.05 0.25 0.045">
+    <body name="mug" pos="-0.15 0.25 0.045">
       <freejoint name="mug"/>
       <geom name="mug" class="object" type="cylinder" size="0.03 0.045" rgba="0.75 0.4 0.2 1"/>
       <geom class="object" type="box" size="0.006 0.012 0.025" pos="0.038 0 0.005" rgba="0.75 0.4 0.2 1"/>
@@ -171,8 +175,8 @@
 
   <keyframe>
     <key name="home" qpos="0 -0.785 0 -2.356 0 1.571 0.785 0.04 0.04
-                           0 0 0.02 1 0 0 0  0.05 0.15 0.02 1 0 0 0  0.05 -0.15 0.02 1 0 0 0
-                           0.2 0.2 0.006 1 0 0 0  0.2 -0.2 0.005 1 0 0 0  -0.05 0.25 0.045 1 0 0 0  0"
+                           0 0 0.02 1 0 0 0  0 0.14 0.02 1 0 0 0  0 -0.14 0.02 1 0 0 0
+                           0.17 0.2 0.006 1 0 0 0  0.17 -0.2 0.005 1 0 0 0  -0.15 0.25 0.045 1 0 0 0  0"
          ctrl="0 -0.785 0 -2.356 0 1.571 0.785 0.04"/>
   </keyframe>
 </mujoco>

@@ -1,0 +1,108 @@
+#include "actor/tasks/suite.hpp"
+
+#include <cmath>
+#include <random>
+
+#include "common/config_node.hpp"
+#include "common/error.hpp"
+
+namespace lfh::tasks {
+namespace {
+
+uint64_t mix(uint64_t h, uint64_t v) {  // splitmix64 step
+  h ^= v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
+  h += 0x9e3779b97f4a7c15ull;
+  h = (h ^ (h >> 30)) * 0xbf58476d1ce4e5b9ull;
+  h = (h ^ (h >> 27)) * 0x94d049bb133111ebull;
+  return h ^ (h >> 31);
+}
+
+uint64_t hash_text(const std::string& s) {
+  uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+}  // namespace
+
+actor::InitialState Suite::initial_state(const Task& task, int k) const {
+  std::mt19937_64 rng(mix(mix(seed, hash_text(task.id)), static_cast<uint64_t>(k)));
+  std::uniform_real_distribution<double> xy(-jitter, jitter), yaw(-yaw_jitter, yaw_jitter);
+  actor::InitialState s = layout;
+  for (auto& [name, p] : s.objects) {  // map order: deterministic
+    p[0] += xy(rng);
+    p[1] += xy(rng);
+    p[2] += yaw(rng);
+  }
+  return s;
+}
+
+Suite load_suite(const std::string& path, const SceneVocabulary& scene) {
+  config::Node root = config::Node::load_file(path);
+  Suite s;
+  s.file = path;
+  s.name = root.get_string("suite", "");
+  if (s.name.empty()) throw config::ConfigError(path + ": 'suite': a name is required");
+  root.get_string("description", "");
+  s.max_steps = static_cast<int>(root.get_int("max_steps", s.max_steps, 1, 1000));
+  s.initial_states = static_cast<int>(root.get_int("initial_states", s.initial_states, 1, 100000));
+  s.seed = static_cast<uint64_t>(root.get_int("seed", 0, 0, INT64_MAX));
+  s.jitter = root.get_double("jitter", s.jitter, 0, 0.2);
+  s.yaw_jitter = root.get_double("yaw_jitter", s.yaw_jitter, 0, 3.2);
+
+  config::Node layout = root.section("layout");
+  for (const auto& name : layout.keys()) {
+    if (std::find(scene.objects.begin(), scene.objects.end(), name) == scene.objects.end())
+      throw config::ConfigError(path + ": 'layout." + name + "': not an object of the scene");
+    const auto v = layout.get_string_list(name, {});
+    if (v.size() != 3) throw config::ConfigError(path + ": 'layout." + name + "': expected [x, y, yaw]");
+    try {
+      s.layout.objects[name] = {std::stod(v[0]), std::stod(v[1]), std::stod(v[2])};
+    } catch (const std::exception&) {
+      throw config::ConfigError(path + ": 'layout." + name + "': expected three numbers");
+    }
+  }
+  layout.finish();
+  config::Node fixtures = root.section("fixtures");
+  for (const auto& name : fixtures.keys()) {
+    if (std::find(scene.fixtures.begin(), scene.fixtures.end(), name) == scene.fixtures.end())
+      throw config::ConfigError(path + ": 'fixtures." + name + "': not a fixture of the scene");
+    s.layout.fixtures[name] = fixtures.get_double(name, 0, -10, 10);
+  }
+  fixtures.finish();
+
+  config::Node tasks = root.section("tasks");
+  for (const auto& id : tasks.keys()) {
+    config::Node t = tasks.section(id);
+    Task task;
+    task.id = id;
+    task.instruction = t.get_string("instruction", "");
+    task.max_steps = static_cast<int>(t.get_int("max_steps", s.max_steps, 1, 1000));
+    t.finish();
+    try {
+      task.goal = parse(task.instruction, scene);
+    } catch (const Error& e) {
+      throw config::ConfigError(path + ": task '" + id + "': " + e.what());
+    }
+    s.tasks.push_back(task);
+  }
+  tasks.finish();
+  root.finish();
+  if (s.tasks.empty()) throw config::ConfigError(path + ": 'tasks': the suite has no task");
+  return s;
+}
+
+void check_layout(const Suite& suite, const std::map<std::string, double>& footprints) {
+  const double slack = 2 * std::sqrt(2.0) * suite.jitter;  // two objects jittered toward each other
+  for (auto a = suite.layout.objects.begin(); a != suite.layout.objects.end(); ++a)
+    for (auto b = std::next(a); b != suite.layout.objects.end(); ++b) {
+      const double d = std::hypot(a->second[0] - b->second[0], a->second[1] - b->second[1]);
+      const double need = footprints.at(a->first) + footprints.at(b->first) + slack;
+      if (d < need)
+        throw config::ConfigError(suite.file + ": 'layout': the " + a->first + " and the " + b->first + " are " +
+                                  std::to_string(d) + " m apart; with jitter " + std::to_string(suite.jitter) +
+                                  " they need " + std::to_string(need) + " m");
+    }
+}
+
+}  // namespace lfh::tasks

@@ -1,0 +1,45 @@
+// Task suites: data files (actor/tasks/suites/*.yaml) listing tasks by instruction, a base
+// layout with seeded jitter, and how many initial states each task has. Every instruction is
+// parsed at load, so an unknown word or an object the scene lacks stops the load, naming the
+// file and the task.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "actor/env.hpp"
+#include "actor/tasks/grammar.hpp"
+
+namespace lfh::tasks {
+
+struct Task {
+  std::string id;
+  std::string instruction;
+  Goal goal;
+  int max_steps = 0;
+};
+
+struct Suite {
+  std::string name;
+  std::string file;
+  int max_steps = 40;
+  int initial_states = 20;  // per task
+  uint64_t seed = 0;
+  double jitter = 0.03;     // +- m on x and y, per object
+  double yaw_jitter = 0.3;  // +- rad
+  actor::InitialState layout;
+  std::vector<Task> tasks;
+
+  // The k-th initial state of a task: the layout with jitter drawn from hash(seed, task id, k),
+  // so it is the same whatever else the suite holds.
+  actor::InitialState initial_state(const Task& task, int k) const;
+};
+
+Suite load_suite(const std::string& path, const SceneVocabulary& scene);
+
+// Refuses a layout whose jittered initial states could put two objects' footprints (radius by
+// object name) into each other: such a start launches objects off the table.
+void check_layout(const Suite& suite, const std::map<std::string, double>& footprints);
+
+}  // namespace lfh::tasks
