@@ -8,7 +8,12 @@ target_include_directories(lfh_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lfh_sim PUBLIC lfh_common mujoco::mujoco PkgConfig::OSMESA)
 target_compile_definitions(lfh_sim PUBLIC LFH_SIM_ASSETS="${CMAKE_CURRENT_SOURCE_DIR}/sim/assets")
 
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+target_sources(lfh_sim PRIVATE rollout.cpp video.cpp)
+target_link_libraries(lfh_sim PUBLIC ${OpenCV_LIBS})
+
+add_executable(lfh-actor main.cpp)
+target_link_libraries(lfh-actor PRIVATE lfh_sim)
 add_executable(lfh-render-scene render_scene.cpp)
 target_link_libraries(lfh-render-scene PRIVATE lfh_sim ${OpenCV_LIBS})
 

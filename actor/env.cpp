@@ -41,7 +41,7 @@ Env::Env(std::shared_ptr<const sim::Model> model, EnvSpec spec, tasks::Threshold
   if (pad_left_ < 0 || pad_right_ < 0) throw Error("env: the scene has no finger pad geoms");
 }
 
-Observation Env::reset(const InitialState& init, const tasks::Goal& goal) {
+Observation Env::reset(const InitialState& init, const tasks::Goal& goal, int max_steps) {
   const mjModel* m = model_->get();
   sim_.reset_to_key("home");
   mjData* d = sim_.data();
@@ -67,6 +67,7 @@ Observation Env::reset(const InitialState& init, const tasks::Goal& goal) {
   controller_.reset(sim_);
   goal_ = goal;
   steps_ = 0;
+  max_steps_ = max_steps > 0 ? max_steps : spec_.max_steps;
   warned_action_ = false;
   initial_ = world();
   return observe();
@@ -95,7 +96,7 @@ StepResult Env::step(const float* action, Observation* next) {
     r.done = r.success = true;
     r.reward = 1.f;
     r.termination = "success";
-  } else if (steps_ >= spec_.max_steps) {
+  } else if (steps_ >= max_steps_) {
     r.done = true;
     r.termination = "timeout";
   }

@@ -55,8 +55,9 @@ class Env {
   static const std::map<std::string, double>& footprints();
   const EnvSpec& spec() const { return spec_; }
 
-  // Starts an episode; throws lfh::Error for an initial state naming unknown things.
-  Observation reset(const InitialState& init, const tasks::Goal& goal);
+  // Starts an episode (max_steps 0: the spec's); throws lfh::Error for an initial state
+  // naming unknown things.
+  Observation reset(const InitialState& init, const tasks::Goal& goal, int max_steps = 0);
   // One control step with the raw action (kActionDim floats).
   StepResult step(const float* action, Observation* next);
 
@@ -84,6 +85,7 @@ class Env {
   tasks::Goal goal_;
   tasks::WorldState initial_;
   int steps_ = 0;
+  int max_steps_ = 0;
   bool warned_action_ = false;
 };
 

@@ -1,0 +1,51 @@
+// One group's rollouts: K envs reset to the same initial state and goal, stepped in lock-step
+// (one batched decision per step for all envs still running), recorded as a TrajectoryGroup.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "actor/env.hpp"
+#include "actor/tasks/suite.hpp"
+#include "common/messages.hpp"
+
+namespace lfh::actor {
+
+// One decision for every env still running: env_ids[b] is the env of obs[b]; step 0 starts
+// an episode.
+struct PolicyInput {
+  const std::vector<int>& env_ids;
+  const std::vector<const Observation*>& obs;
+  const tasks::Goal& goal;
+  int step;
+};
+// Fills actions[b] (kActionDim floats) and the log-prob of each action under the distribution
+// it was sampled from.
+using BatchPolicy = std::function<void(const PolicyInput& in, std::vector<std::array<float, sim::kActionDim>>& actions,
+                                       std::vector<float>& logprobs)>;
+
+struct RolloutOptions {
+  int relabel_size = 128;   // relabeler frames, square
+  int relabel_every = 5;    // control steps between relabeler frames (10 Hz -> 2 fps)
+  int jpeg_quality = 90;
+};
+
+class EnvPool {
+ public:
+  EnvPool(std::shared_ptr<const sim::Model> model, const EnvSpec& spec, const tasks::Thresholds& thresholds, int k);
+  int size() const { return static_cast<int>(envs_.size()); }
+  Env& env(int i) { return *envs_[i]; }
+
+  // Runs the K episodes of one group and fills `group.trajectories` (and the scene names).
+  void rollout(const tasks::Task& task, const InitialState& init, const BatchPolicy& policy,
+               const RolloutOptions& options, TrajectoryGroup& group);
+
+ private:
+  std::vector<std::unique_ptr<Env>> envs_;
+};
+
+// The scripted expert of the goal as a BatchPolicy (one expert per env; log-prob 0).
+BatchPolicy expert_policy(int k, const sim::ControllerConfig& controller);
+
+}  // namespace lfh::actor

@@ -1,0 +1,32 @@
+#include "actor/video.hpp"
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "common/error.hpp"
+
+namespace lfh::actor {
+
+void write_video(const std::string& path, const Trajectory& t, const std::vector<std::string>& captions, int fps,
+                 int size) {
+  cv::VideoWriter out(path, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps, cv::Size(size, size));
+  if (!out.isOpened()) throw Error("video: cannot open '" + path + "' for writing (OpenCV FFmpeg backend)");
+  for (const auto& s : t.steps) {
+    const Image& f = s.frame;
+    if (f.encoding != ImageEncoding::RawRgb8 || f.data.size() != size_t{f.width} * f.height * 3u)
+      throw Error("video: step frames must be raw RGB");
+    cv::Mat rgb(f.height, f.width, CV_8UC3, const_cast<uint8_t*>(f.data.data()));
+    cv::Mat big, bgr;
+    cv::resize(rgb, big, cv::Size(size, size), 0, 0, cv::INTER_NEAREST);
+    cv::cvtColor(big, bgr, cv::COLOR_RGB2BGR);
+    int y = 14;
+    for (const auto& c : captions) {
+      cv::putText(bgr, c, {4, y}, cv::FONT_HERSHEY_SIMPLEX, 0.38, {0, 0, 0}, 3, cv::LINE_AA);
+      cv::putText(bgr, c, {4, y}, cv::FONT_HERSHEY_SIMPLEX, 0.38, {255, 255, 255}, 1, cv::LINE_AA);
+      y += 14;
+    }
+    out.write(bgr);
+  }
+}
+
+}  // namespace lfh::actor

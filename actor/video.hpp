@@ -1,0 +1,16 @@
+// Rollout videos: mp4 through OpenCV's FFmpeg backend, frames scaled up and captioned.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "common/messages.hpp"
+
+namespace lfh::actor {
+
+// Writes the policy frames of `t` (RGB, raw) as an mp4 at `fps`, scaled to `size` pixels, with
+// each caption line drawn at the top. Throws lfh::Error when the file cannot be written.
+void write_video(const std::string& path, const Trajectory& t, const std::vector<std::string>& captions, int fps = 10,
+                 int size = 256);
+
+}  // namespace lfh::actor

@@ -1,0 +1,109 @@
+// lfh-actor as a separate process: the groups it publishes, field by field, and the same
+// groups again from the same seed.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+
+#include "common/dds.hpp"
+#include "common/topics.hpp"
+#include "tests/support/process.hpp"
+
+using namespace lfh;
+using namespace std::chrono_literals;
+using Catch::Contains;
+
+namespace {
+
+std::vector<TrajectoryGroup> run_actor(uint32_t domain, const std::string& exp, const std::vector<std::string>& extra,
+                                       size_t expect) {
+  TransportConfig t;
+  t.domain_id = domain;
+  Domain d(t);
+  Participant p(d, exp);
+  Reader<TrajectoryGroup> r(p);
+  std::vector<std::string> argv = {test::bin("lfh-actor"), "--domain", std::to_string(domain), "--experiment", exp};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  test::Process actor(argv);
+  std::vector<TrajectoryGroup> got;
+  const auto deadline = std::chrono::steady_clock::now() + 120s;
+  while (got.size() < expect && std::chrono::steady_clock::now() < deadline && (actor.running() || !got.empty()))
+    for (auto& g : r.take(100ms)) got.push_back(std::move(g));
+  for (auto& g : r.take(200ms)) got.push_back(std::move(g));
+  const int rc = actor.wait(30s);
+  INFO(actor.err());
+  REQUIRE(rc == 0);
+  return got;
+}
+
+}  // namespace
+
+TEST_CASE("lfh-actor --demos publishes complete DEMO groups", "[actor]") {
+  const auto groups = run_actor(31, "act", {"--demos", "--groups", "2", "--k", "3", "--seed", "5"}, 2);
+  REQUIRE(groups.size() == 2);
+  for (const auto& g : groups) {
+    INFO(g.group_id << " " << g.instruction);
+    CHECK(g.schema_version == kSchemaVersion);
+    CHECK(g.experiment == "act");
+    CHECK(g.kind == GroupKind::Demo);
+    CHECK(g.actor_id == "actor0");
+    CHECK(g.task_id.rfind("train/", 0) == 0);
+    CHECK_FALSE(g.instruction.empty());
+    CHECK(g.scene_objects == std::vector<std::string>{"red cube", "green cube", "blue cube", "bowl", "plate", "mug"});
+    CHECK(g.fixture_joints == std::vector<std::string>{"drawer"});
+    REQUIRE(g.trajectories.size() == 3);
+    for (const auto& t : g.trajectories) {
+      REQUIRE_FALSE(t.steps.empty());
+      CHECK(t.success);  // the experts solve training tasks
+      CHECK(t.reward == 1.f);
+      CHECK(t.termination == "success");
+      for (const auto& s : t.steps) {
+        CHECK(s.frame.encoding == ImageEncoding::RawRgb8);
+        CHECK(s.frame.width == 64);
+        CHECK(s.frame.data.size() == 64u * 64u * 3u);
+        CHECK(s.proprio.size() == 4);
+        CHECK(s.action.size() == 4);
+        CHECK(s.state.object_pose.size() == 6u * 7u);
+        CHECK(s.state.touching.size() == 6);
+        CHECK(s.state.fixture_qpos.size() == 1);
+      }
+      // Relabeler frames: JPEG, every 5 steps from step 0, and the final one.
+      REQUIRE(t.relabel_frames.size() == t.relabel_frame_steps.size());
+      REQUIRE(t.relabel_frames.size() >= 2);
+      CHECK(t.relabel_frame_steps.front() == 0);
+      CHECK(t.relabel_frame_steps.back() == t.steps.size());
+      for (const auto& f : t.relabel_frames) {
+        CHECK(f.encoding == ImageEncoding::Jpeg);
+        CHECK(f.width == 128);
+        REQUIRE(f.data.size() > 2);
+        CHECK((f.data[0] == 0xFF && f.data[1] == 0xD8));
+      }
+    }
+    // K rollouts of one group share the initial state: the same first observation.
+    CHECK(g.trajectories[0].steps[0].state == g.trajectories[1].steps[0].state);
+    CHECK(g.trajectories[0].steps[0].frame == g.trajectories[2].steps[0].frame);
+  }
+  CHECK(groups[0].group_id != groups[1].group_id);
+}
+
+TEST_CASE("the same seed gives the same groups", "[actor]") {
+  auto a = run_actor(32, "seed.a", {"--demos", "--groups", "2", "--k", "2", "--seed", "9"}, 2);
+  auto b = run_actor(32, "seed.b", {"--demos", "--groups", "2", "--k", "2", "--seed", "9"}, 2);
+  REQUIRE(a.size() == 2);
+  REQUIRE(b.size() == 2);
+  for (size_t i = 0; i < 2; ++i) {
+    a[i].created_ns = b[i].created_ns = 0;
+    a[i].experiment = b[i].experiment = "";
+    CHECK(a[i] == b[i]);
+  }
+}
+
+TEST_CASE("lfh-actor refuses a bad suite with the file and the task", "[actor]") {
+  const std::string path = test::scratch_dir() + "/bad_suite.yaml";
+  std::ofstream(path) << "suite: bad\nlayout: {red cube: [0, 0, 0]}\ntasks:\n  t: {instruction: pick up the red toaster}\n";
+  std::string out, err;
+  const int rc = test::run({test::bin("lfh-actor"), "--domain", "33", "--demos", "--groups", "1", "--suite", path,
+                            "--wait-readers", "0"},
+                           &out, &err, 60s);
+  CHECK(rc == 1);
+  CHECK_THAT(err, Contains("bad_suite.yaml") && Contains("task 't'") && Contains("unknown word 'toaster'"));
+}
