@@ -38,7 +38,9 @@ Env::Env(std::shared_ptr<const sim::Model> model, EnvSpec spec, tasks::Threshold
   pad_left_ = mj_name2id(model_->get(), mjOBJ_GEOM, "pad_left");
   pad_right_ = mj_name2id(model_->get(), mjOBJ_GEOM, "pad_right");
   finger_left_joint_ = model_->joint("finger_left");
+  grip_site_ = mj_name2id(model_->get(), mjOBJ_SITE, "grip");
   if (pad_left_ < 0 || pad_right_ < 0) throw Error("env: the scene has no finger pad geoms");
+  if (grip_site_ < 0) throw Error("env: the scene has no 'grip' site");
 }
 
 Observation Env::reset(const InitialState& init, const tasks::Goal& goal, int max_steps) {
@@ -104,6 +106,8 @@ StepResult Env::step(const float* action, Observation* next) {
   return r;
 }
 
+int Env::object_body(size_t k) const { return object_bodies_.at(k); }
+
 tasks::WorldState Env::world() const {
   const mjModel* m = model_->get();
   const mjData* d = sim_.data();
@@ -131,8 +135,7 @@ Observation Env::observe() {
   o.rgb.resize(static_cast<size_t>(3) * spec_.image_size * spec_.image_size);
   renderer_->render(sim_.data(), camera_, o.rgb.data());
   const mjData* d = sim_.data();
-  const int site = mj_name2id(model_->get(), mjOBJ_SITE, "grip");
-  for (int k = 0; k < 3; ++k) o.proprio[k] = static_cast<float>(d->site_xpos[3 * site + k]);
+  for (int k = 0; k < 3; ++k) o.proprio[k] = static_cast<float>(d->site_xpos[3 * grip_site_ + k]);
   o.proprio[3] = static_cast<float>(2 * d->qpos[model_->get()->jnt_qposadr[finger_left_joint_]]);
   o.world = world();
   return o;

@@ -19,7 +19,7 @@ struct EnvSpec {
   std::string camera = "agentview";
   int image_size = 64;          // policy frames, square
   int max_steps = 40;           // control steps per episode
-  double settle_s = 0.3;        // physics time after a reset before the first observation
+  double settle_s = 0.1;        // physics time after a reset before the first observation
   sim::ControllerConfig controller;
 };
 
@@ -62,6 +62,7 @@ class Env {
   StepResult step(const float* action, Observation* next);
 
   tasks::WorldState world() const;
+  int object_body(size_t k) const;  // body id of objects()[k]
   const tasks::WorldState& initial_world() const { return initial_; }
   void render(int size, uint8_t* rgb);  // any size up to the scene's offscreen buffer
   sim::Sim& sim() { return sim_; }
@@ -81,7 +82,7 @@ class Env {
   int camera_;
   std::vector<std::string> objects_, fixtures_;
   std::vector<int> object_bodies_, object_joints_, fixture_joints_;
-  int pad_left_, pad_right_, finger_left_joint_;
+  int pad_left_, pad_right_, finger_left_joint_, grip_site_;
   tasks::Goal goal_;
   tasks::WorldState initial_;
   int steps_ = 0;

@@ -15,6 +15,7 @@ constexpr double kHover = 0.10;      // above the object before descending, m
 constexpr double kCarry = 0.16;      // carrying height, m
 constexpr double kReached = 0.012;   // a waypoint counts as reached within this, m
 constexpr double kAligned = 0.006;   // horizontal error allowed before going down, m
+constexpr double kPushHeight = 0.022; // grip site height while pushing, m (fingertips ~1.7 cm up)
 constexpr int kGripSteps = 4;        // control steps to close or open the gripper
 
 Vec3 grip(const Observation& o) { return {o.proprio[0], o.proprio[1], o.proprio[2]}; }
@@ -104,8 +105,13 @@ std::array<float, sim::kActionDim> Expert::act(const Observation& o, const sim::
     const Vec3& u = push_dir_;
     switch (phase_) {
       case 0: toward({anchor_[0], anchor_[1], x[2] + kHover}, false); break;
-      case 1: descend({anchor_[0], anchor_[1], 0.018}, false); break;
-      case 2: toward({anchor_[0] + push_travel_ * u[0], anchor_[1] + push_travel_ * u[1], 0.018}, false); break;
+      case 1: descend({anchor_[0], anchor_[1], kPushHeight}, false); break;
+      case 2: toward({anchor_[0] + push_travel_ * u[0], anchor_[1] + push_travel_ * u[1], kPushHeight}, false); break;
+      case 3: {  // back off along the push before rising, so the fingers do not drag the object up
+        const double back = push_travel_ - 0.04;
+        toward({anchor_[0] + back * u[0], anchor_[1] + back * u[1], kPushHeight}, false);
+        break;
+      }
       default: toward({g[0], g[1], kHover}, false);
     }
   }

@@ -27,8 +27,9 @@ Image jpeg_frame(Env& env, int size, int quality) {
 PrivilegedState privileged(Env& env, const tasks::WorldState& w) {
   PrivilegedState p;
   const mjData* d = env.sim().data();
-  for (const auto& name : env.objects()) {
-    const int b = env.sim().model().body(name);
+  for (size_t i = 0; i < env.objects().size(); ++i) {
+    const std::string& name = env.objects()[i];
+    const int b = env.object_body(i);
     for (int k = 0; k < 3; ++k) p.object_pose.push_back(static_cast<float>(d->xpos[3 * b + k]));
     for (int k = 0; k < 4; ++k) p.object_pose.push_back(static_cast<float>(d->xquat[4 * b + k]));
     p.touching.push_back(w.touching.count(name) ? 1 : 0);

@@ -8,5 +8,8 @@ namespace lfh::bench {
 
 // `transport`: TrajectoryGroup throughput and latency between two processes, against ddsperf.
 void add_transport(CLI::App& app);
+// `actor`: env steps/s through the rollout path against bare simulation + render; `experts`:
+// the scripted experts' full sweep over the suites.
+void add_actor(CLI::App& app);
 
 }  // namespace lfh::bench

@@ -8,6 +8,7 @@ int body(int argc, char** argv) {
   CLI::App app{"lfh-bench: measured figures with a baseline from the same run"};
   app.require_subcommand(1);
   lfh::bench::add_transport(app);
+  lfh::bench::add_actor(app);
   CLI11_PARSE(app, argc, argv);
   return 0;
 }

@@ -2,9 +2,10 @@
 # The main job on one machine: installs what is missing, builds, then runs the experiment's
 # processes over DDS on loopback, each with its own log in runs/<experiment>/logs/.
 #
-# Today the foundation is all there is (the actor, learner and relabeler come with their own
-# issues): the job starts the experiment's recorder, shows its heartbeat with lfh-status, stops
-# it cleanly and checks the recording, so a fresh machine proves its whole DDS + MCAP path.
+# What runs today (the learner and the relabeler come with their own issues): the experiment's
+# recorder, then the actor's scripted experts on the training suite, recorded as the SFT
+# demonstrations (runs/<experiment>/demos.mcap) with a captioned video per group; lfh-status
+# shows the heartbeats; everything stops cleanly.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
@@ -19,7 +20,7 @@ mkdir -p "$run_dir/logs"
 bin=build/bin
 
 missing=()
-for b in lfh-actor lfh-relabeler lfh-learner; do
+for b in lfh-relabeler lfh-learner; do
   [ -x "$bin/$b" ] || missing+=("$b")
 done
 
@@ -33,9 +34,11 @@ stop_all() {
 }
 trap 'echo "run_local: interrupted, stopping"; stop_all; exit 130' INT TERM
 
+groups="${LFH_DEMO_GROUPS:-4}"
+k="${LFH_DEMO_K:-2}"
 echo "run_local: experiment '$experiment' on DDS domain $domain, logs in $run_dir/logs"
-"$bin/lfh-record" --experiment "$experiment" --domain "$domain" -o "$run_dir/topics.mcap" \
-  --log-file "$run_dir/logs/record-0.log" 2>/dev/null &
+"$bin/lfh-record" --experiment "$experiment" --domain "$domain" -o "$run_dir/demos.mcap" \
+  --topics TrajectoryGroup --count "$groups" --log-file "$run_dir/logs/record-0.log" 2>/dev/null &
 pids+=($!)
 
 # Wait for the recorder's heartbeat before going on, as the launcher does for every stage.
@@ -44,15 +47,24 @@ if ! "$bin/lfh-status" --experiment "$experiment" --domain "$domain" --wait 3 --
   stop_all
   exit 1
 fi
-sleep 2
-stop_all
+
+echo "run_local: $groups demonstration groups of K=$k from the scripted experts"
+if ! "$bin/lfh-actor" --experiment "$experiment" --domain "$domain" --demos --groups "$groups" --k "$k" \
+     --video-every 1 --video-dir "$run_dir/videos" --log-file "$run_dir/logs/actor-0.log"; then
+  echo "run_local: lfh-actor failed (see $run_dir/logs/actor-0.log)" >&2
+  stop_all
+  exit 1
+fi
+for p in "${pids[@]}"; do wait "$p" || { echo "run_local: lfh-record exited with $?" >&2; exit 1; }; done
+pids=()
 trap - INT TERM
 
-echo "run_local: recording closed: $(stat -c %s "$run_dir/topics.mcap") bytes in $run_dir/topics.mcap"
+echo "run_local: $(stat -c %s "$run_dir/demos.mcap") bytes of demonstrations in $run_dir/demos.mcap"
+echo "run_local: videos in $run_dir/videos: $(ls "$run_dir/videos" | tr '\n' ' ')"
 if [ "${#missing[@]}" -gt 0 ]; then
   cat <<MSG
 run_local: the training processes are not built yet (${missing[*]}): this checkout has the
-foundation only (topics, transport, record/replay, status, transport benchmark). The LfH job
-(SFT, then GRPO and LfH on the held-out suite) runs here once they land.
+foundation and the simulated actor. The LfH job (SFT on these demonstrations, then GRPO and
+LfH on the held-out suite) runs here once they land.
 MSG
 fi

@@ -78,12 +78,12 @@
                       <body name="finger_left" pos="0 0 0.0584">
                         <joint name="finger_left" class="finger" axis="0 1 0"/>
                         <geom class="finger" type="box" size="0.008 0.004 0.025" pos="0 0.004 0.025"/>
-                        <geom name="pad_left" class="pad" type="box" size="0.008 0.002 0.012" pos="0 -0.0005 0.038"/>
+                        <geom name="pad_left" class="pad" type="box" size="0.008 0.002 0.012" pos="0 0.002 0.038"/>
                       </body>
                       <body name="finger_right" pos="0 0 0.0584">
                         <joint name="finger_right" class="finger" axis="0 -1 0"/>
                         <geom class="finger" type="box" size="0.008 0.004 0.025" pos="0 -0.004 0.025"/>
-                        <geom name="pad_right" class="pad" type="box" size="0.008 0.002 0.012" pos="0 0.0005 0.038"/>
+                        <geom name="pad_right" class="pad" type="box" size="0.008 0.002 0.012" pos="0 -0.002 0.038"/>
                       </body>
                     </body>
                   </body>

@@ -1,0 +1,139 @@
+// lfh-bench actor: env steps per second on one core through the actor's rollout path (env pool,
+// controller IK, observation, privileged state, relabeler JPEGs, the scripted policy), against
+// the bare cost of the same simulation in the same run: mj_step x substeps + one render.
+//
+// lfh-bench experts: the full sweep of the scripted experts over every task and initial state
+// of the suites (ctest runs a small seeded sample of it).
+#include <mujoco/mujoco.h>
+
+#include <chrono>
+#include <cstdio>
+
+#include "actor/expert.hpp"
+#include "actor/rollout.hpp"
+#include "bench/bench.hpp"
+#include "common/log.hpp"
+#include "common/process.hpp"
+
+namespace lfh::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct ActorOptions {
+  int groups = 6;
+  int k = 8;
+  int image_size = 64;
+  int relabel_every = 5;
+};
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+int run_actor(const ActorOptions& o) {
+  log::init({"bench", "0", "warn", ""});
+  tune_allocator_for_large_samples();  // as lfh-actor does
+  auto model = std::make_shared<const sim::Model>(std::string(LFH_SIM_ASSETS) + "/tabletop.xml");
+  const auto thresholds = tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml");
+  actor::EnvSpec spec;
+  spec.image_size = o.image_size;
+  actor::EnvPool pool(model, spec, thresholds, o.k);
+  const auto suite = tasks::load_suite(std::string(LFH_TASKS_DIR) + "/suites/train.yaml", pool.env(0).vocabulary());
+  const auto policy = actor::expert_policy(o.k, spec.controller);
+
+  // Baseline: the same number of env steps as bare physics + one policy-frame render each.
+  sim::Sim bare(model);
+  bare.reset_to_key("home");
+  sim::Renderer renderer(*model, o.image_size, o.image_size);
+  std::vector<uint8_t> rgb(3 * o.image_size * o.image_size);
+  const int substeps = pool.env(0).controller().substeps();
+  const int cam = model->camera("agentview");
+  auto bare_steps = [&](long n) {
+    for (long s = 0; s < n; ++s) {
+      for (int k = 0; k < substeps; ++k) mj_step(model->get(), bare.data());
+      renderer.render(bare.data(), cam, rgb.data());
+    }
+  };
+
+  // One warm-up group and bare block (renderers compile their shaders on first use), then
+  // groups and bare blocks of the same step count interleaved, so that a slow spell of this
+  // shared machine lands on both.
+  {
+    TrajectoryGroup warm;
+    pool.rollout(suite.tasks[0], suite.initial_state(suite.tasks[0], 99), policy, {}, warm);
+    bare_steps(20);
+  }
+  long steps = 0;
+  double actor_s = 0, bare_s = 0;
+  for (int g = 0; g < o.groups; ++g) {
+    const auto& task = suite.tasks[g % suite.tasks.size()];
+    TrajectoryGroup group;
+    const auto t0 = Clock::now();
+    actor::RolloutOptions ro;
+    ro.relabel_every = o.relabel_every;
+    pool.rollout(task, suite.initial_state(task, g), policy, ro, group);
+    actor_s += seconds_since(t0);
+    long n = 0;
+    for (const auto& t : group.trajectories) n += static_cast<long>(t.steps.size());
+    steps += n;
+    const auto t1 = Clock::now();
+    bare_steps(n);
+    bare_s += seconds_since(t1);
+  }
+
+  std::printf("lfh-bench actor: %d groups x K=%d, %ld env steps (%d physics steps each), %dx%d frames, 1 core\n",
+              o.groups, o.k, steps, substeps, o.image_size, o.image_size);
+  std::printf("%-34s %10s %12s\n", "", "steps/s", "ms/step");
+  std::printf("%-34s %10.1f %12.3f\n", "actor rollout path", steps / actor_s, 1e3 * actor_s / steps);
+  std::printf("%-34s %10.1f %12.3f\n", "bare: mj_step x substeps + render", steps / bare_s, 1e3 * bare_s / steps);
+  std::printf("overhead over bare = %.1f %% (aim <= 15 %%); policy forward not included (no network yet)\n",
+              100.0 * (actor_s / bare_s - 1.0));
+  return 0;
+}
+
+int run_experts(int states) {
+  log::init({"bench", "0", "warn", ""});
+  auto model = std::make_shared<const sim::Model>(std::string(LFH_SIM_ASSETS) + "/tabletop.xml");
+  const auto thresholds = tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml");
+  int all_ok = 0, all_n = 0;
+  std::printf("%-18s %-18s %10s\n", "suite", "task", "success");
+  for (const char* name : {"train", "heldout_task", "heldout_position"}) {
+    actor::EnvSpec spec;
+    actor::Env env(model, spec, thresholds);
+    const auto suite = tasks::load_suite(std::string(LFH_TASKS_DIR) + "/suites/" + name + ".yaml", env.vocabulary());
+    for (const auto& task : suite.tasks) {
+      const int n = states > 0 ? std::min(states, suite.initial_states) : suite.initial_states;
+      int ok = 0;
+      for (int k = 0; k < n; ++k) {
+        actor::Observation obs = env.reset(suite.initial_state(task, k), task.goal, task.max_steps);
+        actor::Expert expert(task.goal);
+        actor::StepResult r;
+        while (!r.done) r = env.step(expert.act(obs, spec.controller).data(), &obs);
+        ok += r.success;
+      }
+      std::printf("%-18s %-18s %5d/%-4d %5.1f %%\n", name, task.id.c_str(), ok, n, 100.0 * ok / n);
+      std::fflush(stdout);
+      all_ok += ok;
+      all_n += n;
+    }
+  }
+  std::printf("all: %d/%d = %.1f %% (aim >= 90 %% per task)\n", all_ok, all_n, 100.0 * all_ok / all_n);
+  return 0;
+}
+
+}  // namespace
+
+void add_actor(CLI::App& app) {
+  auto o = std::make_shared<ActorOptions>();
+  auto* c = app.add_subcommand("actor", "actor env steps/s against bare mj_step + render");
+  c->add_option("--groups", o->groups);
+  c->add_option("--k", o->k);
+  c->add_option("--image-size", o->image_size);
+  c->add_option("--relabel-every", o->relabel_every, "steps between relabeler frames (as lfh-actor)");
+  c->callback([o] { run_actor(*o); });
+  auto states = std::make_shared<int>(0);
+  auto* e = app.add_subcommand("experts", "scripted experts over every task and initial state of the suites");
+  e->add_option("--states", *states, "initial states per task (0: all the suite has)");
+  e->callback([states] { run_experts(*states); });
+}
+
+}  // namespace lfh::bench
