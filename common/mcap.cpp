@@ -103,6 +103,25 @@ struct Cursor {
   }
 };
 
+std::vector<uint8_t> schema_body(const Schema& s) {
+  Buf b;
+  b.put<uint16_t>(s.id);
+  b.str(s.name);
+  b.str(s.encoding);
+  b.str(s.data);  // uint32 length-prefixed bytes: same layout as a string
+  return b.b;
+}
+
+std::vector<uint8_t> channel_body(const Channel& c) {
+  Buf b;
+  b.put<uint16_t>(c.id);
+  b.put<uint16_t>(c.schema_id);
+  b.str(c.topic);
+  b.str(c.message_encoding);
+  b.str_map(c.metadata);
+  return b.b;
+}
+
 std::array<uint32_t, 256> make_crc_table() {
   std::array<uint32_t, 256> t{};
   for (uint32_t i = 0; i < 256; ++i) {
@@ -162,12 +181,7 @@ void Writer::put_record(uint8_t opcode, const std::vector<uint8_t>& body) {
 uint16_t Writer::add_schema(const std::string& name, const std::string& encoding, const std::string& data) {
   close_chunk();
   Schema s{static_cast<uint16_t>(schemas_.size() + 1), name, encoding, data};
-  Buf b;
-  b.put<uint16_t>(s.id);
-  b.str(s.name);
-  b.str(s.encoding);
-  b.str(s.data);  // uint32 length-prefixed bytes: same layout as a string
-  put_record(kSchema, b.b);
+  put_record(kSchema, schema_body(s));
   schemas_.push_back(s);
   return s.id;
 }
@@ -176,13 +190,7 @@ uint16_t Writer::add_channel(uint16_t schema_id, const std::string& topic, const
                              const std::map<std::string, std::string>& metadata) {
   close_chunk();
   Channel c{static_cast<uint16_t>(channels_.size()), schema_id, topic, message_encoding, metadata};
-  Buf b;
-  b.put<uint16_t>(c.id);
-  b.put<uint16_t>(c.schema_id);
-  b.str(c.topic);
-  b.str(c.message_encoding);
-  b.str_map(c.metadata);
-  put_record(kChannel, b.b);
+  put_record(kChannel, channel_body(c));
   channels_.push_back(c);
   return c.id;
 }
@@ -298,25 +306,10 @@ void Writer::close() {
     if (offset_ > start) groups.push_back({opcode, start, offset_ - start});
   };
   group(kSchema, [&] {
-    for (const auto& s : schemas_) {
-      Buf b;
-      b.put<uint16_t>(s.id);
-      b.str(s.name);
-      b.str(s.encoding);
-      b.str(s.data);
-      put_record(kSchema, b.b);
-    }
+    for (const auto& s : schemas_) put_record(kSchema, schema_body(s));
   });
   group(kChannel, [&] {
-    for (const auto& c : channels_) {
-      Buf b;
-      b.put<uint16_t>(c.id);
-      b.put<uint16_t>(c.schema_id);
-      b.str(c.topic);
-      b.str(c.message_encoding);
-      b.str_map(c.metadata);
-      put_record(kChannel, b.b);
-    }
+    for (const auto& c : channels_) put_record(kChannel, channel_body(c));
   });
   group(kStatistics, [&] {
     Buf b;

@@ -16,9 +16,7 @@ namespace {
 
 std::vector<TrajectoryGroup> run_actor(uint32_t domain, const std::string& exp, const std::vector<std::string>& extra,
                                        size_t expect) {
-  TransportConfig t;
-  t.domain_id = domain;
-  Domain d(t);
+  Domain d(test::on_domain(domain));
   Participant p(d, exp);
   Reader<TrajectoryGroup> r(p);
   std::vector<std::string> argv = {test::bin("lfh-actor"), "--domain", std::to_string(domain), "--experiment", exp};

@@ -8,6 +8,7 @@
 #include "common/dds.hpp"
 #include "common/raw.hpp"
 #include "common/topics.hpp"
+#include "tests/support/process.hpp"
 #include "tests/support/samples.hpp"
 
 using namespace lfh;
@@ -49,9 +50,7 @@ void check_type(Participant& p, const Msg& m) {
 }  // namespace
 
 TEST_CASE("decode matches Cyclone's serialization of every topic type", "[cdr]") {
-  TransportConfig t;
-  t.domain_id = 16;
-  Domain d(t);
+  Domain d(test::on_domain(16));
   Participant p(d, "cdr");
   check_type(p, test::make_group(3, 3, 4, 1000));
   check_type(p, test::make_hindsight(3));
@@ -61,9 +60,7 @@ TEST_CASE("decode matches Cyclone's serialization of every topic type", "[cdr]")
 }
 
 TEST_CASE("garbled bytes are refused or decoded without a crash", "[cdr]") {
-  TransportConfig t;
-  t.domain_id = 16;
-  Domain d(t);
+  Domain d(test::on_domain(16));
   Participant p(d, "cdr.garble");
   auto bytes = serialized(p, test::make_group(4, 2, 2, 100));
   std::mt19937 rng(5);

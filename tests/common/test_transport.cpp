@@ -17,13 +17,6 @@ using namespace std::chrono_literals;
 
 namespace {
 
-// Each test case has its own domain so that ctest -j runs them side by side.
-TransportConfig on_domain(uint32_t id) {
-  TransportConfig t;
-  t.domain_id = id;
-  return t;
-}
-
 template <class Msg>
 std::vector<Msg> collect(Reader<Msg>& r, size_t n, std::chrono::milliseconds timeout) {
   std::vector<Msg> got;
@@ -48,7 +41,7 @@ TEST_CASE("every topic type round-trips through a second process, a 16 MiB group
   const uint32_t domain = 11;
   test::Process peer({test::bin("lfh-test-peer"), "--domain", std::to_string(domain), "echo", "--in", "rt.in",
                       "--out", "rt.out", "--count", "5"});
-  Domain d(on_domain(domain));
+  Domain d(test::on_domain(domain));
   Participant pin(d, "rt.in"), pout(d, "rt.out");
   Writer<TrajectoryGroup> wg(pin);
   Writer<HindsightGroup> wh(pin);
@@ -99,7 +92,7 @@ TEST_CASE("a late-joining PolicyWeights reader gets the newest version and only 
   test::Process peer({test::bin("lfh-test-peer"), "--domain", std::to_string(domain), "weights", "--experiment",
                       "late", "--versions", "5", "--hold-ms", "15000"});
   REQUIRE(wait_for_output(peer, "published 5", 20s));
-  Domain d(on_domain(domain));
+  Domain d(test::on_domain(domain));
   Participant p(d, "late");
   Reader<PolicyWeights> r(p);
   auto got = collect(r, 1, 15s);
@@ -112,7 +105,7 @@ TEST_CASE("a late-joining PolicyWeights reader gets the newest version and only 
 
 TEST_CASE("two experiments on one domain do not see each other's samples", "[transport]") {
   const uint32_t domain = 13;
-  Domain d(on_domain(domain));
+  Domain d(test::on_domain(domain));
   Participant pa(d, "iso.a"), pb(d, "iso.b");
   Reader<TrajectoryGroup> ra(pa), rb(pb);
   test::Process peer_a({test::bin("lfh-test-peer"), "--domain", std::to_string(domain), "groups", "--experiment",
@@ -143,7 +136,7 @@ TEST_CASE("a sample of another schema version is skipped with one clear error", 
   auto previous = spdlog::default_logger();
   spdlog::set_default_logger(std::make_shared<spdlog::logger>("test", sink));
 
-  Domain d(on_domain(domain));
+  Domain d(test::on_domain(domain));
   Participant p(d, "schema");
   Reader<TrajectoryGroup> r(p);
   test::Process peer({test::bin("lfh-test-peer"), "--domain", std::to_string(domain), "groups", "--experiment",
@@ -165,7 +158,7 @@ TEST_CASE("a sample of another schema version is skipped with one clear error", 
 
 TEST_CASE("a write nobody takes times out with an error that says so", "[transport]") {
   const uint32_t domain = 15;
-  Domain d(on_domain(domain));
+  Domain d(test::on_domain(domain));
   Participant p(d, "block");
   Qos rq = qos::stream_reader();
   dds_qset_resource_limits(rq.get(), 1, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);

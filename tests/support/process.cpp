@@ -17,6 +17,12 @@ std::string scratch_dir() {
   return dir;
 }
 
+TransportConfig on_domain(uint32_t id) {
+  TransportConfig t;
+  t.domain_id = id;
+  return t;
+}
+
 int run(const std::vector<std::string>& argv, std::string* out, std::string* err, std::chrono::milliseconds timeout) {
   Process p(argv);
   const int rc = p.wait(timeout);

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "common/config.hpp"
 #include "common/subprocess.hpp"
 
 namespace lfh::test {
@@ -19,6 +20,10 @@ class Process : public Subprocess {
  public:
   explicit Process(std::vector<std::string> argv) : Subprocess(std::move(argv), scratch_dir()) {}
 };
+
+// A transport config on its own domain: each test case has its own, so ctest -j runs them
+// side by side.
+TransportConfig on_domain(uint32_t id);
 
 // Runs to completion and returns the exit code (or -1 on timeout).
 int run(const std::vector<std::string>& argv, std::string* out = nullptr, std::string* err = nullptr,

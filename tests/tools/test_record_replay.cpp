@@ -23,12 +23,6 @@ namespace {
 
 const std::string kStreams = "TrajectoryGroup,HindsightGroup,PolicyWeights";
 
-TransportConfig on_domain(uint32_t id) {
-  TransportConfig t;
-  t.domain_id = id;
-  return t;
-}
-
 std::vector<std::string> record_cmd(uint32_t domain, const std::string& exp, const std::string& out,
                                     const std::string& extra_count) {
   std::vector<std::string> v = {test::bin("lfh-record"), "--domain", std::to_string(domain), "--experiment", exp,
@@ -92,7 +86,7 @@ const Fixture& recorded() {
     fx.path = path_of("a.mcap");
     const uint32_t domain = 21;
     test::Process rec(record_cmd(domain, "rec.a", fx.path, "7"));
-    Domain d(on_domain(domain));
+    Domain d(test::on_domain(domain));
     Participant p(d, "rec.a");
     fx.published = publish_into(p);
     const int rc = rec.wait(30s);
@@ -170,7 +164,7 @@ TEST_CASE("replay at recorded speed keeps the recorded spacing", "[record]") {
     w.write(c, 2'500'000'000, m.publish_time, m.data.data(), m.data.size());
   }
   const uint32_t domain = 23;
-  Domain d(on_domain(domain));
+  Domain d(test::on_domain(domain));
   Participant p(d, "rec.speed");
   Reader<TrajectoryGroup> r(p);
   for (double rate : {1.0, 3.0}) {
@@ -224,7 +218,7 @@ TEST_CASE("a truncated recording replays up to the cut and reports it", "[record
   std::filesystem::resize_file(cut_path, cut);
 
   const uint32_t domain = 24;
-  Domain d(on_domain(domain));
+  Domain d(test::on_domain(domain));
   Participant p(d, "rec.cut");
   Reader<TrajectoryGroup> rg(p);
   Reader<HindsightGroup> rh(p);
@@ -260,7 +254,7 @@ TEST_CASE("lfh-record closes its file properly on SIGINT and SIGTERM", "[record]
     const std::string path = path_of("signal.mcap");
     test::Process rec(record_cmd(domain, "rec.sig", path, ""));
     {
-      Domain d(on_domain(domain));
+      Domain d(test::on_domain(domain));
       Participant p(d, "rec.sig");
       Writer<TrajectoryGroup> w(p);
       REQUIRE(w.wait_for_readers(1, 20s));
