@@ -311,3 +311,19 @@ TEST_CASE("the standard MCAP reader (@mcap/core) reads lfh-record's files", "[re
   }
   for (const auto& s : j["schemas"]) CHECK(s["encoding"] == "omgidl");
 }
+
+TEST_CASE("lfh-status shows the heartbeat of a running process, and nothing for an empty experiment", "[status]") {
+  const uint32_t domain = 27;
+  test::Process rec(record_cmd(domain, "stat", path_of("status.mcap"), ""));
+  std::string out, err;
+  int rc = test::run({test::bin("lfh-status"), "--domain", std::to_string(domain), "--experiment", "stat", "--wait", "3"},
+                     &out, &err, 30s);
+  INFO(out << err);
+  CHECK(rc == 0);
+  CHECK_THAT(out, Contains("record") && Contains("running") && Contains(std::to_string(rec.pid())));
+  rec.signal(SIGINT);
+  CHECK(rec.wait(20s) == 0);
+  rc = test::run({test::bin("lfh-status"), "--domain", std::to_string(domain), "--experiment", "nobody", "--wait", "1"},
+                 &out, &err, 30s);
+  CHECK(rc == 2);  // no heartbeat at all
+}
