@@ -72,7 +72,7 @@ Observation Env::reset(const InitialState& init, const tasks::Goal& goal, int ma
   max_steps_ = max_steps > 0 ? max_steps : spec_.max_steps;
   warned_action_ = false;
   initial_ = world();
-  return observe();
+  return observe(initial_);
 }
 
 StepResult Env::step(const float* action, Observation* next) {
@@ -90,10 +90,11 @@ StepResult Env::step(const float* action, Observation* next) {
     r.done = true;
     r.termination = sim_.instability();
     spdlog::warn("env: episode ended at step {}: {}", steps_, r.termination);
-    if (next) *next = observe();
+    if (next) *next = observe(world());
     return r;
   }
-  const tasks::Judgement j = tasks::judge(goal_, initial_, world(), thresholds_);
+  tasks::WorldState w = world();  // once per step: judged here, then handed to the observation
+  const tasks::Judgement j = tasks::judge(goal_, initial_, w, thresholds_);
   if (j.holds) {
     r.done = r.success = true;
     r.reward = 1.f;
@@ -102,7 +103,7 @@ StepResult Env::step(const float* action, Observation* next) {
     r.done = true;
     r.termination = "timeout";
   }
-  if (next) *next = observe();
+  if (next) *next = observe(std::move(w));
   return r;
 }
 
@@ -130,14 +131,14 @@ tasks::WorldState Env::world() const {
   return w;
 }
 
-Observation Env::observe() {
+Observation Env::observe(tasks::WorldState w) {
   Observation o;
   o.rgb.resize(static_cast<size_t>(3) * spec_.image_size * spec_.image_size);
   renderer_->render(sim_.data(), camera_, o.rgb.data());
   const mjData* d = sim_.data();
   for (int k = 0; k < 3; ++k) o.proprio[k] = static_cast<float>(d->site_xpos[3 * grip_site_ + k]);
   o.proprio[3] = static_cast<float>(2 * d->qpos[model_->get()->jnt_qposadr[finger_left_joint_]]);
-  o.world = world();
+  o.world = std::move(w);
   return o;
 }
 

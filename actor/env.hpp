@@ -70,7 +70,7 @@ class Env {
   int steps() const { return steps_; }
 
  private:
-  Observation observe();
+  Observation observe(tasks::WorldState w);  // w: world() of the current state
 
   std::shared_ptr<const sim::Model> model_;
   EnvSpec spec_;

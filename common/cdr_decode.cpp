@@ -1,6 +1,7 @@
 #include "common/cdr_decode.hpp"
 
 #include <cstring>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -111,11 +112,10 @@ void read(In& in, Trajectory& m) {
   in.seq(m.relabel_frame_steps);
 }
 
-bool body(const uint8_t* data, size_t size, const uint8_t** b, size_t* n) {
-  if (!decodable(data, size)) return false;
-  *b = data + 4;
-  *n = size - 4;
-  return true;
+// The body after the encapsulation header, or nothing for an encoding this decoder does not read.
+std::optional<In> body(const uint8_t* data, size_t size) {
+  if (!decodable(data, size)) return std::nullopt;
+  return In(data + 4, size - 4);
 }
 
 }  // namespace
@@ -131,10 +131,9 @@ bool decodable(const uint8_t* data, size_t size) {
 }
 
 bool decode(const uint8_t* data, size_t size, TrajectoryGroup& m) {
-  const uint8_t* b;
-  size_t n;
-  if (!body(data, size, &b, &n)) return false;
-  In in(b, n);
+  auto opened = body(data, size);
+  if (!opened) return false;
+  In& in = *opened;
   m.schema_version = in.get<uint32_t>();
   m.experiment = in.str();
   m.group_id = in.str();
@@ -153,10 +152,9 @@ bool decode(const uint8_t* data, size_t size, TrajectoryGroup& m) {
 }
 
 bool decode(const uint8_t* data, size_t size, HindsightGroup& m) {
-  const uint8_t* b;
-  size_t n;
-  if (!body(data, size, &b, &n)) return false;
-  In in(b, n);
+  auto opened = body(data, size);
+  if (!opened) return false;
+  In& in = *opened;
   m.schema_version = in.get<uint32_t>();
   m.experiment = in.str();
   m.group_id = in.str();
@@ -178,10 +176,9 @@ bool decode(const uint8_t* data, size_t size, HindsightGroup& m) {
 }
 
 bool decode(const uint8_t* data, size_t size, PolicyWeights& m) {
-  const uint8_t* b;
-  size_t n;
-  if (!body(data, size, &b, &n)) return false;
-  In in(b, n);
+  auto opened = body(data, size);
+  if (!opened) return false;
+  In& in = *opened;
   m.schema_version = in.get<uint32_t>();
   m.experiment = in.str();
   m.version = in.get<uint64_t>();
@@ -195,10 +192,9 @@ bool decode(const uint8_t* data, size_t size, PolicyWeights& m) {
 }
 
 bool decode(const uint8_t* data, size_t size, Status& m) {
-  const uint8_t* b;
-  size_t n;
-  if (!body(data, size, &b, &n)) return false;
-  In in(b, n);
+  auto opened = body(data, size);
+  if (!opened) return false;
+  In& in = *opened;
   m.schema_version = in.get<uint32_t>();
   m.experiment = in.str();
   m.role = in.str();
