@@ -5,6 +5,7 @@
 
 #include "common/config_node.hpp"
 #include "common/error.hpp"
+#include "common/messages.hpp"
 
 namespace lfh::tasks {
 namespace {
@@ -17,16 +18,10 @@ uint64_t mix(uint64_t h, uint64_t v) {  // splitmix64 step
   return h ^ (h >> 31);
 }
 
-uint64_t hash_text(const std::string& s) {
-  uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : s) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
-
 }  // namespace
 
 actor::InitialState Suite::initial_state(const Task& task, int k) const {
-  std::mt19937_64 rng(mix(mix(seed, hash_text(task.id)), static_cast<uint64_t>(k)));
+  std::mt19937_64 rng(mix(mix(seed, fnv1a64(reinterpret_cast<const uint8_t*>(task.id.data()), task.id.size())), static_cast<uint64_t>(k)));
   std::uniform_real_distribution<double> xy(-jitter, jitter), yaw(-yaw_jitter, yaw_jitter);
   actor::InitialState s = layout;
   for (auto& [name, p] : s.objects) {  // map order: deterministic
