@@ -9,7 +9,7 @@ target_link_libraries(lfh_sim PUBLIC lfh_common mujoco::mujoco PkgConfig::OSMESA
 target_compile_definitions(lfh_sim PUBLIC LFH_SIM_ASSETS="${CMAKE_CURRENT_SOURCE_DIR}/sim/assets")
 
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
-target_sources(lfh_sim PRIVATE rollout.cpp video.cpp)
+target_sources(lfh_sim PRIVATE rollout.cpp video.cpp network_policy.cpp)
 target_link_libraries(lfh_sim PUBLIC ${OpenCV_LIBS})
 
 add_executable(lfh-actor main.cpp)
@@ -18,6 +18,8 @@ add_executable(lfh-render-scene render_scene.cpp)
 target_link_libraries(lfh-render-scene PRIVATE lfh_sim ${OpenCV_LIBS})
 
 find_package(Eigen3 REQUIRED NO_MODULE)
-target_sources(lfh_sim PRIVATE sim/controller.cpp tasks/grammar.cpp tasks/predicates.cpp tasks/suite.cpp env.cpp expert.cpp)
-target_link_libraries(lfh_sim PUBLIC Eigen3::Eigen)
-target_compile_definitions(lfh_sim PUBLIC LFH_TASKS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tasks")
+target_sources(lfh_sim PRIVATE sim/controller.cpp env.cpp expert.cpp)
+target_link_libraries(lfh_sim PUBLIC Eigen3::Eigen lfh_tasks lfh_policy)
+
+add_executable(lfh-eval eval_main.cpp)
+target_link_libraries(lfh-eval PRIVATE lfh_sim nlohmann_json::nlohmann_json)

@@ -81,9 +81,12 @@ StepResult Env::step(const float* action, Observation* next) {
   r.check = controller_.check_action(action, a);
   if ((r.check.refused || r.check.clipped) && !warned_action_) {
     warned_action_ = true;  // once per episode
-    spdlog::warn("env: action [{}, {}, {}, {}] {} at step {} (further ones this episode not logged)", action[0],
-                 action[1], action[2], action[3], r.check.refused ? "is not finite: held still" : "clipped to [-1, 1]",
-                 steps_);
+    // A Gaussian policy's samples leave [-1, 1] routinely: clipping is a debug line, a
+    // non-finite action (a broken policy) a warning.
+    spdlog::log(r.check.refused ? spdlog::level::warn : spdlog::level::debug,
+                "env: action [{}, {}, {}, {}] {} at step {} (further ones this episode not logged)", action[0],
+                action[1], action[2], action[3], r.check.refused ? "is not finite: held still" : "clipped to [-1, 1]",
+                steps_);
   }
   ++steps_;
   if (!controller_.apply(sim_, a)) {

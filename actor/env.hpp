@@ -9,8 +9,9 @@
 
 #include "actor/sim/controller.hpp"
 #include "actor/sim/sim.hpp"
-#include "actor/tasks/grammar.hpp"
-#include "actor/tasks/predicates.hpp"
+#include "tasks/grammar.hpp"
+#include "tasks/predicates.hpp"
+#include "tasks/suite.hpp"
 
 namespace lfh::actor {
 
@@ -23,11 +24,7 @@ struct EnvSpec {
   sim::ControllerConfig controller;
 };
 
-// Where things start: the movable objects' (x, y, yaw) and the fixtures' joint positions.
-struct InitialState {
-  std::map<std::string, std::array<double, 3>> objects;  // name -> x, y, yaw (rad)
-  std::map<std::string, double> fixtures;
-};
+using InitialState = tasks::InitialState;
 
 struct Observation {
   std::vector<uint8_t> rgb;        // image_size^2 * 3, top row first

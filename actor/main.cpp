@@ -1,10 +1,14 @@
 // lfh-actor: rolls out groups of K episodes per instruction of a task suite and publishes them
-// as TrajectoryGroups. `--demos` runs the scripted experts (kind DEMO, for SFT recordings).
+// as TrajectoryGroups. The policy comes from the learner's PolicyWeights (the actor waits for
+// the first, then rolls `groups_per_version` groups per version: lag 0), or from a frozen
+// checkpoint (--checkpoint). `--demos` runs the scripted experts (kind DEMO, for SFT
+// recordings); `--eval` rolls the mean action (kind EVAL, never trained on).
 #include <spdlog/spdlog.h>
 
 #include <filesystem>
 #include <random>
 
+#include "actor/network_policy.hpp"
 #include "actor/rollout.hpp"
 #include "actor/video.hpp"
 #include "common/dds.hpp"
@@ -24,6 +28,9 @@ struct ActorOptions {
   int k = 8;
   int groups = 0;  // 0: until interrupted
   bool demos = false;
+  bool eval = false;
+  std::string checkpoint;
+  int groups_per_version = 0;
   uint64_t seed = 1;
   int image_size = 64;
   int video_every = 0;  // groups between videos (0: none)
@@ -31,31 +38,99 @@ struct ActorOptions {
   int wait_readers = 1;
 };
 
-std::string suite_path(const std::string& s) {
-  if (std::filesystem::exists(s)) return s;
-  return std::string(LFH_TASKS_DIR) + "/suites/" + s + ".yaml";
-}
+// Where the policy comes from: newest PolicyWeights (with lag-0 pacing) or a frozen checkpoint.
+class PolicySource {
+ public:
+  PolicySource(Participant& p, Heartbeat& hb, const ActorOptions& o) : hb_(hb), per_version_(o.groups_per_version) {
+    if (!o.checkpoint.empty()) {
+      inference_ = policy::Inference::from_checkpoint(o.checkpoint);
+      spdlog::info("running frozen checkpoint {} (policy version {})", o.checkpoint, inference_->version());
+    } else {
+      reader_ = std::make_unique<Reader<PolicyWeights>>(p);
+    }
+  }
+  // The policy for the next group: waits for the first weights, and with lag 0 for a version
+  // newer than the one that already produced `groups_per_version` groups. False on shutdown.
+  bool ready() {
+    if (!reader_) return true;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto last_log = t0;
+    for (;;) {
+      const bool have_budget = inference_ && used_ < per_version_;
+      for (auto& w : reader_->take(have_budget ? 0ms : 200ms, 4)) accept(w);
+      if (inference_ && used_ < per_version_) return true;
+      if (shutdown::requested()) return false;
+      if (std::chrono::steady_clock::now() - last_log > 5s) {
+        last_log = std::chrono::steady_clock::now();
+        const double waited = std::chrono::duration<double>(last_log - t0).count();
+        if (inference_)
+          spdlog::info("rolled {} group(s) with policy version {}; waiting for the next version ({:.0f} s)", used_,
+                       inference_->version(), waited);
+        else
+          spdlog::info("waiting for the first PolicyWeights (is lfh-learner running on this experiment?) ({:.0f} s)",
+                       waited);
+      }
+    }
+  }
+  void used_once() { ++used_; }
+  policy::Inference& inference() { return *inference_; }
+
+ private:
+  void accept(const PolicyWeights& w) {
+    try {
+      if (!inference_) {
+        inference_ = policy::Inference::from_weights(w);
+        spdlog::info("policy version {} received (architecture {})", w.version, w.architecture_hash);
+      } else if (w.version != inference_->version()) {
+        inference_->apply(w);
+        spdlog::debug("policy version {} applied", w.version);
+      } else {
+        return;
+      }
+      used_ = 0;
+      hb_.set_counter("policy_version", static_cast<double>(w.version));
+    } catch (const Error& e) {
+      spdlog::error("refused PolicyWeights: {}; keeping {}", e.what(),
+                    inference_ ? "version " + std::to_string(inference_->version()) : "no weights");
+      hb_.set_error(e.what());
+    }
+  }
+
+  Heartbeat& hb_;
+  int per_version_;
+  int used_ = 0;
+  std::unique_ptr<Reader<PolicyWeights>> reader_;
+  std::unique_ptr<policy::Inference> inference_;
+};
 
 int body(int argc, char** argv) {
   CLI::App app{"lfh-actor: roll out task groups and publish them as TrajectoryGroups"};
   ProcessOptions po;
   add_process_options(app, po);
   ActorOptions o;
-  app.add_option("--suite", o.suite, "task suite: a name in actor/tasks/suites or a YAML path");
+  app.add_option("--suite", o.suite, "task suite: a name in tasks/suites or a YAML path");
   app.add_option("--k", o.k, "rollouts per group (one initial state, one instruction)")->check(CLI::Range(1, 64));
   app.add_option("--groups", o.groups, "stop after this many groups (0: until SIGINT/SIGTERM)");
   app.add_flag("--demos", o.demos, "run the scripted experts and publish DEMO groups");
-  app.add_option("--seed", o.seed, "seeds task and initial-state choice");
-  app.add_option("--image-size", o.image_size, "policy frame size")->check(CLI::Range(16, 256));
+  app.add_flag("--eval", o.eval, "roll the mean action (no exploration noise) and publish EVAL groups");
+  app.add_option("--checkpoint", o.checkpoint, "run this frozen checkpoint instead of the learner's weights");
+  app.add_option("--groups-per-version", o.groups_per_version,
+                 "groups rolled per policy version before waiting for the next (default: actor.groups_per_version)");
+  app.add_option("--seed", o.seed, "seeds task, initial-state and exploration-noise choice");
+  app.add_option("--image-size", o.image_size, "policy frame size (default: policy.image_size)")->check(CLI::Range(16, 256));
   app.add_option("--video-every", o.video_every, "write an mp4 of trajectory 0 every N groups");
   app.add_option("--video-dir", o.video_dir, "where the videos go (default runs/<experiment>/videos)");
   app.add_option("--wait-readers", o.wait_readers, "TrajectoryGroup readers to wait for before the first group");
   CLI11_PARSE(app, argc, argv);
 
   const Config config = start_process("actor", po);
-  if (!o.demos)
-    throw Error("lfh-actor: policy rollouts need the policy network, which this build does not have yet; "
-                "--demos runs the scripted experts");
+  if (!app.count("--suite")) o.suite = config.actor.suite;
+  if (!app.count("--k")) o.k = config.actor.k;
+  if (!app.count("--seed")) o.seed = config.actor.seed;
+  if (!app.count("--image-size")) o.image_size = config.policy.image_size;
+  if (o.groups_per_version == 0) o.groups_per_version = config.actor.groups_per_version;
+  if (o.demos && (o.eval || !o.checkpoint.empty()))
+    throw Error("lfh-actor: --demos runs the scripted experts; it takes neither --eval nor --checkpoint");
   const std::string actor_id = "actor" + po.id;
 
   auto model = std::make_shared<const sim::Model>(std::string(LFH_SIM_ASSETS) + "/tabletop.xml");
@@ -63,9 +138,10 @@ int body(int argc, char** argv) {
   actor::EnvSpec spec;
   spec.image_size = o.image_size;
   actor::EnvPool pool(model, spec, thresholds, o.k);
-  const tasks::Suite suite = tasks::load_suite(suite_path(o.suite), pool.env(0).vocabulary());
+  tasks::Suite suite = tasks::load_suite(tasks::suite_path(o.suite), pool.env(0).vocabulary());
   tasks::check_layout(suite, actor::Env::footprints());
-  const actor::BatchPolicy policy = actor::expert_policy(o.k, spec.controller);
+  if (config.actor.max_steps > 0)
+    for (auto& t : suite.tasks) t.max_steps = config.actor.max_steps;
   if (o.video_dir.empty()) o.video_dir = "runs/" + config.experiment + "/videos";
   if (o.video_every > 0) std::filesystem::create_directories(o.video_dir);
 
@@ -73,6 +149,11 @@ int body(int argc, char** argv) {
   Participant participant(domain, config.experiment);
   Heartbeat heartbeat(participant, config.experiment, "actor", po.id);
   Writer<TrajectoryGroup> writer(participant);
+  std::unique_ptr<PolicySource> source;
+  if (!o.demos) source = std::make_unique<PolicySource>(participant, heartbeat, o);
+  if (source && !o.checkpoint.empty() && source->inference().image_size() != o.image_size)
+    throw Error("lfh-actor: checkpoint " + o.checkpoint + " takes " + std::to_string(source->inference().image_size()) +
+                " px frames, the actor renders " + std::to_string(o.image_size));
   heartbeat.set_state(ProcessState::Waiting);
   for (int waited = 0; o.wait_readers > 0 && !writer.wait_for_readers(o.wait_readers, 1s);) {
     if (shutdown::requested()) return 0;
@@ -80,28 +161,36 @@ int body(int argc, char** argv) {
       spdlog::info("waiting for {} reader(s) of lfh/TrajectoryGroup in experiment '{}' ({} s)", o.wait_readers,
                    config.experiment, waited);
   }
-  heartbeat.set_state(ProcessState::Running);
+  const char* what = o.demos ? "scripted experts" : o.eval ? "policy, mean action" : "policy, sampled actions";
   spdlog::info("{} groups of K={} from suite '{}' ({} tasks), {}", o.groups ? std::to_string(o.groups) : "unbounded",
-               o.k, suite.name, suite.tasks.size(), o.demos ? "scripted experts" : "policy");
+               o.k, suite.name, suite.tasks.size(), what);
 
   std::mt19937_64 rng(o.seed);
   int successes = 0, episodes = 0;
   for (int g = 0; (o.groups == 0 || g < o.groups) && !shutdown::requested(); ++g) {
     const tasks::Task& task = suite.tasks[rng() % suite.tasks.size()];
     const int init = static_cast<int>(rng() % static_cast<uint64_t>(suite.initial_states));
+    const uint64_t noise_seed = rng();
+    heartbeat.set_state(ProcessState::Waiting);
+    if (source && !source->ready()) break;
+    heartbeat.set_state(ProcessState::Running);
     const auto t0 = std::chrono::steady_clock::now();
     TrajectoryGroup group;
     group.experiment = config.experiment;
     group.group_id = actor_id + "-" + std::to_string(o.seed) + "-" + std::to_string(g);
-    group.kind = o.demos ? GroupKind::Demo : GroupKind::Train;
+    group.kind = o.demos ? GroupKind::Demo : o.eval ? GroupKind::Eval : GroupKind::Train;
     group.actor_id = actor_id;
-    group.policy_version = 0;
+    group.policy_version = source ? source->inference().version() : 0;
     group.task_id = suite.name + "/" + task.id;
     group.instruction = task.instruction;
     group.seed = static_cast<uint64_t>(init);
+    const actor::BatchPolicy policy =
+        source ? actor::network_policy(source->inference(), task.instruction, noise_seed, !o.eval)
+               : actor::expert_policy(o.k, spec.controller);
     pool.rollout(task, suite.initial_state(task, init), policy, {}, group);
     group.created_ns = dds_time();
     writer.write(group);
+    if (source) source->used_once();
 
     int ok = 0, steps = 0;
     for (const auto& t : group.trajectories) {
@@ -113,9 +202,9 @@ int body(int argc, char** argv) {
     heartbeat.set_counter("groups", g + 1);
     heartbeat.set_counter("episodes", episodes);
     heartbeat.set_counter("success_rate", double(successes) / episodes);
-    spdlog::info("group {} {}: {}/{} succeeded, {} steps, {:.1f} s, {:.1f} MB", g, group.task_id, ok, o.k, steps,
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
-                 payload_bytes(group) / 1e6);
+    spdlog::info("group {} {} (policy v{}): {}/{} succeeded, {} steps, {:.1f} s, {:.1f} MB", g, group.task_id,
+                 group.policy_version, ok, o.k, steps,
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), payload_bytes(group) / 1e6);
     if (o.video_every > 0 && g % o.video_every == 0) {
       const std::string path = o.video_dir + "/" + group.group_id + ".mp4";
       const auto& t = group.trajectories[0];

@@ -88,6 +88,7 @@ void EnvPool::rollout(const tasks::Task& task, const InitialState& init, const B
         t.reward = r.reward;
         t.success = r.success;
         t.termination = r.termination;
+        t.final_state = privileged(env, obs[i].world);
         // The final frame, so the relabeler sees how the episode ended.
         t.relabel_frames.push_back(jpeg_frame(env, o.relabel_size, o.jpeg_quality));
         t.relabel_frame_steps.push_back(static_cast<uint32_t>(step + 1));

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "actor/env.hpp"
-#include "actor/tasks/suite.hpp"
+#include "tasks/suite.hpp"
 #include "common/messages.hpp"
 
 namespace lfh::actor {

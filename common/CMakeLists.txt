@@ -8,6 +8,7 @@ add_library(lfh_common SHARED
   dds.cpp
   topics.cpp
   raw.cpp
+  recorded.cpp
   heartbeat.cpp
   shutdown.cpp
   config_node.cpp

@@ -110,6 +110,9 @@ void read(In& in, Trajectory& m) {
   m.relabel_frames.resize(in.count(4 * 3));
   for (auto& f : m.relabel_frames) read(in, f);
   in.seq(m.relabel_frame_steps);
+  in.seq(m.final_state.object_pose);
+  in.seq(m.final_state.fixture_qpos);
+  in.seq(m.final_state.touching);
 }
 
 // The body after the encapsulation header, or nothing for an encoding this decoder does not read.

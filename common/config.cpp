@@ -1,5 +1,7 @@
 #include "common/config.hpp"
 
+#include <cstdint>
+
 #include "common/config_node.hpp"
 
 namespace lfh {
@@ -32,6 +34,105 @@ LoggingConfig parse_logging(config::Node n) {
   return l;
 }
 
+PolicyConfig parse_policy(config::Node n) {
+  PolicyConfig p;
+  p.image_size = static_cast<int>(n.get_int("image_size", p.image_size, 16, 256));
+  p.stem_channels = n.get_int_list("stem_channels", p.stem_channels, 1, 256);
+  p.film_blocks = static_cast<int>(n.get_int("film_blocks", p.film_blocks, 1, 8));
+  p.word_dim = static_cast<int>(n.get_int("word_dim", p.word_dim, 1, 1024));
+  p.lang_dim = static_cast<int>(n.get_int("lang_dim", p.lang_dim, 1, 1024));
+  p.hidden = static_cast<int>(n.get_int("hidden", p.hidden, 1, 4096));
+  p.max_words = static_cast<int>(n.get_int("max_words", p.max_words, 1, 64));
+  p.log_std = n.get_double("log_std", p.log_std, -10, 2);
+  p.log_std_min = n.get_double("log_std_min", p.log_std_min, -10, 2);
+  p.learn_log_std = n.get_bool("learn_log_std", p.learn_log_std);
+  n.finish();
+  if (p.log_std < p.log_std_min)
+    throw config::ConfigError(n.file() + ": 'policy.log_std' (" + std::to_string(p.log_std) +
+                              ") is below 'policy.log_std_min' (" + std::to_string(p.log_std_min) + ")");
+  const int div = 1 << p.stem_channels.size();
+  if (p.image_size % div != 0)
+    throw config::ConfigError(n.file() + ": 'policy.image_size' (" + std::to_string(p.image_size) +
+                              ") must be a multiple of " + std::to_string(div) + " (one halving per stem channel entry)");
+  return p;
+}
+
+SftConfig parse_sft(config::Node n) {
+  SftConfig s;
+  s.epochs = static_cast<int>(n.get_int("epochs", s.epochs, 1, 10000));
+  s.batch = static_cast<int>(n.get_int("batch", s.batch, 1, 1 << 16));
+  s.lr = n.get_double("lr", s.lr, 1e-8, 1);
+  s.val_fraction = n.get_double("val_fraction", s.val_fraction, 0, 0.5);
+  n.finish();
+  return s;
+}
+
+LearnerConfig parse_learner(config::Node n) {
+  LearnerConfig l;
+  l.algorithm = n.get_enum("algorithm", l.algorithm, {"grpo", "lfh"});
+  l.relabel_mode = n.get_enum("relabel_mode", l.relabel_mode, {"lfh", "rephrase-only", "reward-only", "random-reward"});
+  l.groups_per_step = static_cast<int>(n.get_int("groups_per_step", l.groups_per_step, 1, 4096));
+  l.max_version_lag = static_cast<int>(n.get_int("max_version_lag", l.max_version_lag, 0, 1000));
+  l.hindsight_timeout_s = n.get_double("hindsight_timeout_s", l.hindsight_timeout_s, 0.1, 86400);
+  l.epochs = static_cast<int>(n.get_int("epochs", l.epochs, 1, 100));
+  l.micro_batch = static_cast<int>(n.get_int("micro_batch", l.micro_batch, 1, 1 << 20));
+  l.global_batch = static_cast<int>(n.get_int("global_batch", l.global_batch, 1, 1 << 24));
+  l.lr = n.get_double("lr", l.lr, 0, 1);
+  l.adam_beta1 = n.get_double("adam_beta1", l.adam_beta1, 0, 0.999999);
+  l.adam_beta2 = n.get_double("adam_beta2", l.adam_beta2, 0, 0.999999);
+  l.adam_eps = n.get_double("adam_eps", l.adam_eps, 1e-12, 1);
+  l.weight_decay = n.get_double("weight_decay", l.weight_decay, 0, 1);
+  l.grad_clip = n.get_double("grad_clip", l.grad_clip, 0, 1e6);
+  l.clip_low = n.get_double("clip_low", l.clip_low, 0, 1);
+  l.clip_high = n.get_double("clip_high", l.clip_high, 0, 100);
+  l.dual_clip = n.get_double("dual_clip", l.dual_clip, 0, 1000);
+  l.log_ratio_limit = n.get_double("log_ratio_limit", l.log_ratio_limit, 0.1, 80);
+  l.kl_beta = n.get_double("kl_beta", l.kl_beta, 0, 100);
+  l.hindsight_lambda = n.get_double("hindsight_lambda", l.hindsight_lambda, 0, 1000);
+  l.hindsight_cap = n.get_double("hindsight_cap", l.hindsight_cap, -1e9, 1e9);
+  l.auto_cap = n.get_bool("auto_cap", l.auto_cap);
+  l.auto_cap_steps = static_cast<int>(n.get_int("auto_cap_steps", l.auto_cap_steps, 1, 1000));
+  l.auto_cap_quantile = n.get_double("auto_cap_quantile", l.auto_cap_quantile, 0, 1);
+  l.steps = static_cast<int>(n.get_int("steps", l.steps, 0, 1 << 30));
+  l.checkpoint_every = static_cast<int>(n.get_int("checkpoint_every", l.checkpoint_every, 1, 1 << 30));
+  l.seed = static_cast<uint64_t>(n.get_int("seed", static_cast<int64_t>(l.seed), 0, INT64_MAX));
+  l.sft = parse_sft(n.section("sft"));
+  n.finish();
+  if (l.dual_clip != 0 && l.dual_clip <= 1)
+    throw config::ConfigError(n.file() + ": 'learner.dual_clip' must be 0 (off) or > 1, not " + std::to_string(l.dual_clip));
+  return l;
+}
+
+ActorConfig parse_actor(config::Node n) {
+  ActorConfig a;
+  a.suite = n.get_string("suite", a.suite);
+  a.k = static_cast<int>(n.get_int("k", a.k, 1, 64));
+  a.groups_per_version = static_cast<int>(n.get_int("groups_per_version", a.groups_per_version, 1, 1 << 20));
+  a.max_steps = static_cast<int>(n.get_int("max_steps", a.max_steps, 0, 10000));
+  a.seed = static_cast<uint64_t>(n.get_int("seed", static_cast<int64_t>(a.seed), 0, INT64_MAX));
+  n.finish();
+  return a;
+}
+
+RelabelerConfig parse_relabeler(config::Node n) {
+  RelabelerConfig r;
+  r.mode = n.get_enum("mode", r.mode, {"lfh", "rephrase-only", "reward-only", "random-reward"});
+  r.selection = n.get_enum("selection", r.selection, {"threshold", "all", "random"});
+  r.eta = n.get_double("eta", r.eta, 0, 1.000001);
+  r.fraction = n.get_double("fraction", r.fraction, 0, 1);
+  r.backend = n.get_enum("backend", r.backend, {"oracle", "openai"});
+  r.seed = static_cast<uint64_t>(n.get_int("seed", static_cast<int64_t>(r.seed), 0, INT64_MAX));
+  r.concurrency = static_cast<int>(n.get_int("concurrency", r.concurrency, 1, 1024));
+  r.queue = static_cast<int>(n.get_int("queue", r.queue, 1, 1 << 20));
+  config::Node o = n.section("oracle");
+  r.oracle.unsure_band = o.get_double("unsure_band", r.oracle.unsure_band, 0, 1);
+  r.oracle.wrong_rate = o.get_double("wrong_rate", r.oracle.wrong_rate, 0, 1);
+  r.oracle.flip_rate = o.get_double("flip_rate", r.oracle.flip_rate, 0, 1);
+  o.finish();
+  n.finish();
+  return r;
+}
+
 Config parse(config::Node root) {
   Config c;
   c.source = root.file();
@@ -43,6 +144,10 @@ Config parse(config::Node root) {
   }
   c.transport = parse_transport(root.section("transport"));
   c.logging = parse_logging(root.section("logging"));
+  c.policy = parse_policy(root.section("policy"));
+  c.learner = parse_learner(root.section("learner"));
+  c.actor = parse_actor(root.section("actor"));
+  c.relabeler = parse_relabeler(root.section("relabeler"));
   root.finish();
   return c;
 }

@@ -28,10 +28,94 @@ struct LoggingConfig {
   std::string dir;  // "" : stderr only
 };
 
+// The policy network's shape and exploration noise (policy::Architecture without the
+// vocabulary, which comes from the scene).
+struct PolicyConfig {
+  int image_size = 64;
+  std::vector<int64_t> stem_channels = {16, 32, 32};
+  int film_blocks = 2;
+  int word_dim = 32;
+  int lang_dim = 64;
+  int hidden = 128;
+  int max_words = 12;
+  double log_std = -1.2;      // per action component, in the [-1, 1] action units
+  double log_std_min = -3.0;
+  bool learn_log_std = false;
+};
+
+// Behaviour cloning on demonstrations (lfh-learner sft).
+struct SftConfig {
+  int epochs = 30;
+  int batch = 256;
+  double lr = 1e-3;
+  double val_fraction = 0.1;  // of the demonstration groups, held out for the validation loss
+};
+
+// The RL update (lfh-learner train): design brief section 3.
+struct LearnerConfig {
+  std::string algorithm = "lfh";        // grpo | lfh
+  std::string relabel_mode = "lfh";     // lfh | rephrase-only | reward-only | random-reward
+  int groups_per_step = 4;              // B: groups of the current policy version per update
+  int max_version_lag = 0;              // accept groups this many versions old
+  double hindsight_timeout_s = 120;     // wait for the relabeler's answer to each group
+  int epochs = 2;
+  int micro_batch = 256;                // samples per forward/backward
+  int global_batch = 1024;              // samples per optimizer step (gradient accumulation)
+  double lr = 3e-4;
+  double adam_beta1 = 0.9, adam_beta2 = 0.95, adam_eps = 1e-8;
+  double weight_decay = 0.01;
+  double grad_clip = 1.0;
+  double clip_low = 0.2, clip_high = 0.2;
+  double dual_clip = 0;                 // PPO dual-clip constant for negative advantages (0: off)
+  double log_ratio_limit = 20;
+  double kl_beta = 0;                   // k3 KL to the initial (reference) policy
+  double hindsight_lambda = 1.0;
+  double hindsight_cap = 1e9;           // c in lambda * min(L_H, c)
+  bool auto_cap = false;                // c := quantile of the first auto_cap_steps' hindsight losses
+  int auto_cap_steps = 3;
+  double auto_cap_quantile = 0.85;
+  int steps = 0;                        // 0: until interrupted
+  int checkpoint_every = 5;
+  uint64_t seed = 1;
+  SftConfig sft;
+};
+
+struct ActorConfig {
+  std::string suite = "train";
+  int k = 8;
+  int groups_per_version = 4;  // with lag 0: groups rolled per policy version, then wait
+  int max_steps = 0;           // 0: the suite's
+  uint64_t seed = 1;
+};
+
+// The oracle backend (sim): judges from the privileged state; optional noise emulates a VLM.
+struct OracleConfig {
+  double unsure_band = 0.0;   // |margin| below this scores 0.5 ("unsure"), in the predicate's unit
+  double wrong_rate = 0.0;    // probability of describing a predicate the anchor did not achieve
+  double flip_rate = 0.0;     // probability of flipping each 1/0 reward
+};
+
+// lfh-relabeler: which groups it takes and how it answers (design brief sections 3 and 5).
+struct RelabelerConfig {
+  std::string mode = "lfh";          // lfh | rephrase-only | reward-only | random-reward
+  std::string selection = "threshold";  // threshold (mean R < eta) | all | random
+  double eta = 0.8;
+  double fraction = 0.5;             // selection random: probability a group is taken
+  std::string backend = "oracle";    // oracle | openai
+  uint64_t seed = 1;                 // anchors, random selection, noise: hash(seed, group_id)
+  int concurrency = 8;               // backend calls in flight
+  int queue = 64;                    // groups waiting; the oldest is answered BACKEND_FAILED when full
+  OracleConfig oracle;
+};
+
 struct Config {
   std::string experiment = "default";
   TransportConfig transport;
   LoggingConfig logging;
+  PolicyConfig policy;
+  LearnerConfig learner;
+  ActorConfig actor;
+  RelabelerConfig relabeler;
   std::string source;  // the file it came from, or "<defaults>"
 };
 

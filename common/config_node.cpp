@@ -131,6 +131,21 @@ std::vector<std::string> Node::get_string_list(const std::string& key, const std
   return v;
 }
 
+std::vector<int64_t> Node::get_int_list(const std::string& key, const std::vector<int64_t>& def, int64_t min,
+                                        int64_t max) {
+  YAML::Node n = lookup(key);
+  if (!n.IsDefined() || n.IsNull()) return def;
+  const std::string expected = "a non-empty list of integers in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  if (!n.IsSequence() || n.size() == 0) fail(key, n, expected);
+  std::vector<int64_t> v;
+  for (const auto& e : n) {
+    int64_t x;
+    if (!e.IsScalar() || !YAML::convert<int64_t>::decode(e, x) || x < min || x > max) fail(key, e, expected);
+    v.push_back(x);
+  }
+  return v;
+}
+
 std::vector<std::string> Node::keys() {
   std::vector<std::string> k;
   if (!node_.IsMap()) return k;

@@ -55,6 +55,7 @@ struct Trajectory {
   std::string termination;
   std::vector<Image> relabel_frames;
   std::vector<uint32_t> relabel_frame_steps;
+  PrivilegedState final_state;  // sim: after the last action
   bool operator==(const Trajectory&) const = default;
 };
 

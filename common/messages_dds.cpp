@@ -59,6 +59,9 @@ void to_c(const Trajectory& in, lfh_Trajectory& out, Arena& arena) {
   view_structs<dds_sequence_lfh_Image, lfh_Image>(out.relabel_frames, in.relabel_frames, arena,
                                                   [](const Image& s, lfh_Image& c) { to_c(s, c); });
   view(out.relabel_frame_steps, in.relabel_frame_steps);
+  view(out.final_state.object_pose, in.final_state.object_pose);
+  view(out.final_state.fixture_qpos, in.final_state.fixture_qpos);
+  view(out.final_state.touching, in.final_state.touching);
 }
 
 // ---- C -> C++ copies (tolerate NULL strings and empty sequences)
@@ -110,6 +113,9 @@ void from_c(const lfh_Trajectory& in, Trajectory& out) {
   out.termination = str(in.termination);
   out.relabel_frames = copy_structs<Image>(in.relabel_frames, [](const lfh_Image& c, Image& s) { from_c(c, s); });
   out.relabel_frame_steps = copy<uint32_t>(in.relabel_frame_steps);
+  out.final_state.object_pose = copy<float>(in.final_state.object_pose);
+  out.final_state.fixture_qpos = copy<float>(in.final_state.fixture_qpos);
+  out.final_state.touching = copy<uint8_t>(in.final_state.touching);
 }
 
 }  // namespace

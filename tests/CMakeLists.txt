@@ -34,9 +34,17 @@ lfh_add_test(test_transport slow SOURCES common/test_transport.cpp DEPENDS lfh-t
 lfh_add_test(test_record_replay slow SOURCES tools/test_record_replay.cpp
   DEPENDS lfh-record lfh-replay lfh-status)
 
-lfh_add_test(test_weights_codec quick SOURCES policy/test_weights_codec.cpp)
-target_link_libraries(test_weights_codec PRIVATE lfh_policy)
-lfh_use_torch_pch(test_weights_codec)
+# Tests of torch code link lfh_policy and reuse its precompiled torch header.
+function(lfh_add_torch_test name label)
+  lfh_add_test(${name} ${label} ${ARGN})
+  target_link_libraries(${name} PRIVATE lfh_policy)
+  lfh_use_torch_pch(${name})
+endfunction()
+
+lfh_add_torch_test(test_weights_codec quick SOURCES policy/test_weights_codec.cpp)
+lfh_add_torch_test(test_policy quick SOURCES policy/test_policy.cpp)
+lfh_add_torch_test(test_loss quick SOURCES learner/test_loss.cpp)
+lfh_add_torch_test(test_update quick SOURCES learner/test_update.cpp)
 
 lfh_add_test(test_sim quick SOURCES actor/test_sim.cpp)
 target_link_libraries(test_sim PRIVATE lfh_sim)
@@ -45,3 +53,6 @@ target_link_libraries(test_grammar PRIVATE lfh_sim)
 lfh_add_test(test_expert slow SOURCES actor/test_expert.cpp)
 target_link_libraries(test_expert PRIVATE lfh_sim)
 lfh_add_test(test_actor slow SOURCES actor/test_actor.cpp DEPENDS lfh-actor)
+
+lfh_add_test(test_rules quick SOURCES relabeler/test_rules.cpp)
+target_link_libraries(test_rules PRIVATE lfh_relabel)

@@ -6,7 +6,7 @@
 
 #include "actor/env.hpp"
 #include "actor/expert.hpp"
-#include "actor/tasks/suite.hpp"
+#include "tasks/suite.hpp"
 #include "common/config_node.hpp"
 #include "tests/support/process.hpp"
 

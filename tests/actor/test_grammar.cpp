@@ -3,8 +3,8 @@
 
 #include <fstream>
 
-#include "actor/tasks/grammar.hpp"
-#include "actor/tasks/predicates.hpp"
+#include "tasks/grammar.hpp"
+#include "tasks/predicates.hpp"
 #include "common/config_node.hpp"
 #include "tests/support/process.hpp"
 
@@ -34,6 +34,8 @@ TEST_CASE("every template parses and describes back", "[grammar]") {
   for (const auto& g : goals) {
     INFO(describe(g));
     CHECK(parse(describe(g), kScene) == g);
+    CHECK(parse(paraphrase(g), kScene) == g);
+    if (g.pred != Pred::Open && g.pred != Pred::Closed) CHECK(normalize(paraphrase(g)) != normalize(describe(g)));
   }
   CHECK(parse("Lift the red cube.", kScene) == goals[0]);
   CHECK(parse("place the green cube onto the plate", kScene) == goals[1]);

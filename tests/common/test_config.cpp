@@ -115,3 +115,35 @@ TEST_CASE("the configs shipped in launch_scripts/configs load", "[config]") {
   CHECK(cluster.transport.peers.size() == 3);
   CHECK(cluster.transport.domain_id == 7);
 }
+
+TEST_CASE("the policy, learner and actor sections are read and checked", "[config]") {
+  const Config c = parse_config(R"(
+policy:
+  image_size: 32
+  stem_channels: [8, 16]
+  log_std: -1.0
+learner:
+  algorithm: grpo
+  groups_per_step: 2
+  hindsight_cap: 0.5
+  sft: {epochs: 3}
+actor:
+  k: 4
+  suite: heldout_task
+)", "roles.yaml");
+  CHECK(c.policy.image_size == 32);
+  CHECK(c.policy.stem_channels == std::vector<int64_t>{8, 16});
+  CHECK(c.learner.algorithm == "grpo");
+  CHECK(c.learner.groups_per_step == 2);
+  CHECK(c.learner.hindsight_cap == 0.5);
+  CHECK(c.learner.sft.epochs == 3);
+  CHECK(c.learner.epochs == 2);  // default
+  CHECK(c.actor.k == 4);
+  CHECK(c.actor.suite == "heldout_task");
+  CHECK_THROWS_WITH(parse_config("learner:\n  algorithm: ppo\n", "bad.yaml"), Contains("learner.algorithm"));
+  CHECK_THROWS_WITH(parse_config("learner:\n  dual_clip: 0.5\n", "bad.yaml"), Contains("dual_clip"));
+  CHECK_THROWS_WITH(parse_config("policy:\n  image_size: 30\n", "bad.yaml"), Contains("multiple of 8"));
+  CHECK_THROWS_WITH(parse_config("policy:\n  stem_channels: [8, x]\n", "bad.yaml"), Contains("policy.stem_channels"));
+  CHECK_THROWS_WITH(parse_config("policy:\n  log_std: -4\n", "bad.yaml"), Contains("log_std_min"));
+  CHECK_THROWS_WITH(parse_config("learner:\n  sft: {epoch: 3}\n", "bad.yaml"), Contains("learner.sft.epoch"));
+}

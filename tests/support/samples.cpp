@@ -52,6 +52,8 @@ TrajectoryGroup make_group(uint64_t seed, int k, int steps, size_t frame_bytes) 
     t.termination = t.success ? "success" : "timeout";
     t.relabel_frames.push_back({128, 128, 3, ImageEncoding::Jpeg, bytes(rng, 500)});
     t.relabel_frame_steps = {0};
+    t.final_state.object_pose = std::vector<float>(7 * 3, 0.25f);
+    t.final_state.touching = {0, 1, 0};
     g.trajectories.push_back(std::move(t));
   }
   return g;

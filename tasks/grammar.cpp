@@ -1,4 +1,4 @@
-#include "actor/tasks/grammar.hpp"
+#include "tasks/grammar.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -176,6 +176,19 @@ std::string describe(const Goal& g) {
     case Pred::In: return "put the " + g.object + " in the " + g.target;
     case Pred::Near: return "move the " + g.object + " near the " + g.target;
     case Pred::Pushed: return "push the " + g.object + " " + to_string(g.direction);
+    case Pred::Open: return "open the " + g.object;
+    case Pred::Closed: return "close the " + g.object;
+  }
+  return "";
+}
+
+std::string paraphrase(const Goal& g) {
+  switch (g.pred) {
+    case Pred::Lifted: return "lift the " + g.object;
+    case Pred::On: return "place the " + g.object + " onto the " + g.target;
+    case Pred::In: return "place the " + g.object + " into the " + g.target;
+    case Pred::Near: return "move the " + g.object + " next to the " + g.target;
+    case Pred::Pushed: return "push the " + g.object + " towards the " + to_string(g.direction);
     case Pred::Open: return "open the " + g.object;
     case Pred::Closed: return "close the " + g.object;
   }

@@ -1,17 +1,24 @@
-// Task suites: data files (actor/tasks/suites/*.yaml) listing tasks by instruction, a base
+// Task suites: data files (tasks/suites/*.yaml) listing tasks by instruction, a base
 // layout with seeded jitter, and how many initial states each task has. Every instruction is
 // parsed at load, so an unknown word or an object the scene lacks stops the load, naming the
 // file and the task.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
-#include "actor/env.hpp"
-#include "actor/tasks/grammar.hpp"
+#include "tasks/grammar.hpp"
 
 namespace lfh::tasks {
+
+// Where things start: the movable objects' (x, y, yaw) and the fixtures' joint positions.
+struct InitialState {
+  std::map<std::string, std::array<double, 3>> objects;  // name -> x, y, yaw (rad)
+  std::map<std::string, double> fixtures;
+};
 
 struct Task {
   std::string id;
@@ -28,15 +35,18 @@ struct Suite {
   uint64_t seed = 0;
   double jitter = 0.03;     // +- m on x and y, per object
   double yaw_jitter = 0.3;  // +- rad
-  actor::InitialState layout;
+  InitialState layout;
   std::vector<Task> tasks;
 
   // The k-th initial state of a task: the layout with jitter drawn from hash(seed, task id, k),
   // so it is the same whatever else the suite holds.
-  actor::InitialState initial_state(const Task& task, int k) const;
+  InitialState initial_state(const Task& task, int k) const;
 };
 
 Suite load_suite(const std::string& path, const SceneVocabulary& scene);
+
+// A suite argument: an existing YAML path, or the name of one in tasks/suites.
+std::string suite_path(const std::string& name_or_path);
 
 // Refuses a layout whose jittered initial states could put two objects' footprints (radius by
 // object name) into each other: such a start launches objects off the table.

@@ -1,4 +1,4 @@
-#include "actor/tasks/predicates.hpp"
+#include "tasks/predicates.hpp"
 
 #include <algorithm>
 #include <cmath>

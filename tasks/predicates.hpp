@@ -1,7 +1,7 @@
 // Judging a goal on a state: the one rule the env, the oracle relabeler and evaluation share.
 // A predicate is judged on the final state of an episode (with its initial state for the goals
 // that speak of motion: Lifted, Pushed). Every threshold comes from one data file
-// (actor/tasks/predicates.yaml).
+// (tasks/predicates.yaml).
 #pragma once
 
 #include <array>
@@ -9,7 +9,7 @@
 #include <set>
 #include <string>
 
-#include "actor/tasks/grammar.hpp"
+#include "tasks/grammar.hpp"
 
 namespace lfh::tasks {
 

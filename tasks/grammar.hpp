@@ -41,6 +41,9 @@ Goal parse(const std::string& instruction, const SceneVocabulary& scene);
 
 // The canonical instruction for a goal (parse(describe(g)) == g).
 std::string describe(const Goal& g);
+// Another wording of the same goal where the grammar has one (parse(paraphrase(g)) == g); the
+// rephrase-only ablation's g'. Open and Closed have a single wording.
+std::string paraphrase(const Goal& g);
 
 // Lower case, punctuation removed, single spaces: how instructions are compared.
 std::string normalize(const std::string& text);

@@ -1,6 +1,7 @@
-#include "actor/tasks/suite.hpp"
+#include "tasks/suite.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <random>
 
 #include "common/config_node.hpp"
@@ -20,10 +21,10 @@ uint64_t mix(uint64_t h, uint64_t v) {  // splitmix64 step
 
 }  // namespace
 
-actor::InitialState Suite::initial_state(const Task& task, int k) const {
+InitialState Suite::initial_state(const Task& task, int k) const {
   std::mt19937_64 rng(mix(mix(seed, fnv1a64(reinterpret_cast<const uint8_t*>(task.id.data()), task.id.size())), static_cast<uint64_t>(k)));
   std::uniform_real_distribution<double> xy(-jitter, jitter), yaw(-yaw_jitter, yaw_jitter);
-  actor::InitialState s = layout;
+  InitialState s = layout;
   for (auto& [name, p] : s.objects) {  // map order: deterministic
     p[0] += xy(rng);
     p[1] += xy(rng);
@@ -98,6 +99,11 @@ void check_layout(const Suite& suite, const std::map<std::string, double>& footp
                                   std::to_string(d) + " m apart; with jitter " + std::to_string(suite.jitter) +
                                   " they need " + std::to_string(need) + " m");
     }
+}
+
+std::string suite_path(const std::string& s) {
+  if (std::filesystem::exists(s)) return s;
+  return std::string(LFH_TASKS_DIR) + "/suites/" + s + ".yaml";
 }
 
 }  // namespace lfh::tasks

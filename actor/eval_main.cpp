@@ -1,0 +1,123 @@
+// lfh-eval: a frozen checkpoint on a task suite, in-process: N episodes per task from the
+// suite's seeded initial states, mean action (no exploration noise), success per task and
+// overall; with --baseline, the same for the baseline checkpoint and Gain = SR / SR_0 - 1.
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "actor/network_policy.hpp"
+#include "actor/rollout.hpp"
+#include "actor/video.hpp"
+#include "common/error.hpp"
+#include "common/process.hpp"
+#include "common/shutdown.hpp"
+
+namespace {
+
+using namespace lfh;
+
+struct EvalResult {
+  std::map<std::string, std::pair<int, int>> per_task;  // task id -> (successes, episodes)
+  int successes = 0, episodes = 0;
+  double rate() const { return episodes ? double(successes) / episodes : 0.0; }
+};
+
+EvalResult evaluate(const std::string& checkpoint, const tasks::Suite& suite, actor::EnvPool& pool, int episodes,
+                    bool explore, uint64_t seed, const std::string& video_dir) {
+  auto inference = policy::Inference::from_checkpoint(checkpoint);
+  EvalResult r;
+  const auto t0 = std::chrono::steady_clock::now();
+  const int total = episodes * static_cast<int>(suite.tasks.size());
+  for (const auto& task : suite.tasks) {
+    auto& [ok, n] = r.per_task[task.id];
+    for (int e = 0; e < episodes && !shutdown::requested(); ++e) {
+      TrajectoryGroup g;
+      const int init = e % suite.initial_states;
+      pool.rollout(task, suite.initial_state(task, init),
+                   actor::network_policy(*inference, task.instruction, seed + 1000003ull * e, explore), {}, g);
+      const bool success = g.trajectories[0].success;
+      ok += success;
+      ++n;
+      r.successes += success;
+      ++r.episodes;
+      if (!video_dir.empty() && e == 0)
+        actor::write_video(video_dir + "/" + task.id + ".mp4", g.trajectories[0],
+                           {task.instruction, g.trajectories[0].termination});
+    }
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    spdlog::info("{}: {}/{} ({:.0f} %) | {}/{} episodes, {:.0f} s, ETA {:.0f} s", task.id, ok, n, 100.0 * ok / std::max(1, n),
+                 r.episodes, total, el, el / std::max(1, r.episodes) * (total - r.episodes));
+  }
+  return r;
+}
+
+nlohmann::ordered_json to_json(const EvalResult& r) {
+  nlohmann::ordered_json j;
+  j["success_rate"] = r.rate();
+  j["episodes"] = r.episodes;
+  for (const auto& [id, c] : r.per_task) j["tasks"][id] = {{"success_rate", c.second ? double(c.first) / c.second : 0.0},
+                                                            {"successes", c.first}, {"episodes", c.second}};
+  return j;
+}
+
+int body(int argc, char** argv) {
+  CLI::App app{"lfh-eval: success rate of a frozen checkpoint on a task suite"};
+  ProcessOptions po;
+  add_process_options(app, po);
+  std::string checkpoint, baseline, suite_name = "heldout_task", out, video_dir;
+  int episodes = 16;
+  uint64_t seed = 1;
+  bool explore = false;
+  app.add_option("--checkpoint", checkpoint, "checkpoint to evaluate")->required();
+  app.add_option("--baseline", baseline, "initial checkpoint: report Gain = SR / SR_0 - 1 against it");
+  app.add_option("--suite", suite_name, "task suite name or YAML path");
+  app.add_option("--episodes", episodes, "episodes per task")->check(CLI::Range(1, 100000));
+  app.add_option("--seed", seed, "noise seed (with --explore)");
+  app.add_flag("--explore", explore, "sample actions as the actors do instead of the mean action");
+  app.add_option("--out", out, "write the result as JSON here");
+  app.add_option("--video-dir", video_dir, "one captioned mp4 per task");
+  CLI11_PARSE(app, argc, argv);
+  start_process("eval", po);
+  if (!video_dir.empty()) std::filesystem::create_directories(video_dir);
+
+  auto model = std::make_shared<const sim::Model>(std::string(LFH_SIM_ASSETS) + "/tabletop.xml");
+  const auto thresholds = tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml");
+  actor::EnvSpec spec;
+  spec.image_size = policy::Inference::from_checkpoint(checkpoint)->image_size();
+  actor::EnvPool pool(model, spec, thresholds, 1);
+  const tasks::Suite suite = tasks::load_suite(tasks::suite_path(suite_name), pool.env(0).vocabulary());
+  spdlog::info("evaluating {} on '{}': {} tasks x {} episodes, {} action", checkpoint, suite.name, suite.tasks.size(),
+               episodes, explore ? "sampled" : "mean");
+  nlohmann::ordered_json j;
+  j["checkpoint"] = checkpoint;
+  j["suite"] = suite.name;
+  const EvalResult r = evaluate(checkpoint, suite, pool, episodes, explore, seed, video_dir);
+  j["result"] = to_json(r);
+  std::printf("success %.3f (%d/%d) on %s\n", r.rate(), r.successes, r.episodes, suite.name.c_str());
+  if (!baseline.empty()) {
+    const EvalResult b = evaluate(baseline, suite, pool, episodes, explore, seed, "");
+    j["baseline"] = to_json(b);
+    // Gain only where SR_0 is measurable at this number of episodes.
+    if (b.successes > 0) {
+      j["gain"] = r.rate() / b.rate() - 1.0;
+      std::printf("baseline %.3f, gain %+.3f\n", b.rate(), r.rate() / b.rate() - 1.0);
+    } else {
+      j["gain"] = nullptr;
+      std::printf("baseline %.3f (0 successes: gain undefined, compare success rates)\n", b.rate());
+    }
+  }
+  if (!out.empty()) {
+    std::ofstream f(out);
+    f << j.dump(2) << "\n";
+    if (!f) throw Error("lfh-eval: cannot write " + out);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return lfh::run_main("lfh-eval", body, argc, argv); }

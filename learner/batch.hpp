@@ -1,0 +1,48 @@
+// One learner step's data: the groups of the step (ordered by group_id) and the relabeler's
+// answers, turned into tensors. A row is one (trajectory, control step); it holds up to two
+// samples that share its observation: the original one (instruction g, advantage from R) when
+// the group has reward variance, and the hindsight one (g', advantage from R~) when the group
+// was RELABELED with variance in R~.
+#pragma once
+
+#include <torch/types.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "common/messages.hpp"
+#include "policy/network.hpp"
+
+namespace lfh::learner {
+
+struct GroupUse {
+  std::string group_id;
+  bool grpo = false;       // enters the GRPO term
+  bool hindsight = false;  // enters the hindsight term
+  HindsightStatus status = HindsightStatus::NotSelected;  // the relabeler's answer (NotSelected: none)
+  std::string skipped;     // why a RELABELED group gave no hindsight samples, if it did not
+  double mean_reward = 0;
+};
+
+struct StepBatch {
+  int64_t rows = 0;
+  torch::Tensor frames;       // uint8 [N, H, W, 3]
+  torch::Tensor proprio;      // float [N, 4]
+  torch::Tensor actions;      // float [N, A], the raw sampled actions
+  torch::Tensor old_logprob;  // float [N], pi_old(a | o, g) as the actor recorded it
+  torch::Tensor row_group;    // int64 [N], index into `groups`
+  torch::Tensor orig_tokens, orig_adv, orig_mask;  // [N, L] int64, [N] float, [N] bool
+  torch::Tensor hind_tokens, hind_adv, hind_mask;
+  std::vector<GroupUse> groups;  // every group given, in group_id order
+  int64_t orig_samples = 0, hind_samples = 0;
+
+  int groups_kept() const;  // groups that give gradient through either term
+};
+
+// Throws lfh::Error naming the group for a frame that is not raw RGB of the policy's size or a
+// step without an action of the policy's dimension. `hindsight` may be empty (GRPO).
+StepBatch build_batch(std::vector<TrajectoryGroup> groups, const std::map<std::string, HindsightGroup>& hindsight,
+                      const policy::Tokenizer& tokenizer, const policy::Architecture& arch);
+
+}  // namespace lfh::learner

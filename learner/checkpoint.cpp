@@ -1,0 +1,132 @@
+#include "learner/checkpoint.hpp"
+
+#include <nlohmann/json.hpp>
+#include <torch/torch.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "common/error.hpp"
+#include "policy/weights_codec.hpp"
+
+namespace fs = std::filesystem;
+
+namespace lfh::learner {
+namespace {
+
+std::vector<uint8_t> read_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) throw Error("checkpoint: cannot read " + p.string());
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void write_file(const fs::path& p, const void* data, size_t size) {
+  std::ofstream out(p, std::ios::binary);
+  out.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
+  out.close();
+  if (!out) throw Error("checkpoint: cannot write " + p.string());
+}
+
+}  // namespace
+
+std::string save_checkpoint(const std::string& dir, const CheckpointMeta& meta, policy::PolicyNet& net,
+                            torch::optim::Optimizer* optimizer) {
+  char name[32];
+  std::snprintf(name, sizeof name, "step_%06lld", static_cast<long long>(meta.step));
+  const fs::path final_dir = fs::path(dir) / name;
+  const fs::path tmp = fs::path(dir) / (std::string(".") + name + ".tmp");
+  fs::create_directories(dir);
+  fs::remove_all(tmp);
+  fs::create_directories(tmp);
+  nlohmann::ordered_json j;
+  j["kind"] = meta.kind;
+  j["version"] = meta.version;
+  j["step"] = meta.step;
+  j["architecture"] = meta.architecture;
+  j["config_hash"] = meta.config_hash;
+  j["rng_state"] = meta.rng_state;
+  j["rollouts"] = meta.rollouts;
+  j["cap"] = meta.cap;
+  j["cap_fixed"] = meta.cap_fixed;
+  j["early_hindsight_losses"] = meta.early_hindsight_losses;
+  const std::string text = j.dump(2) + "\n";
+  const auto params = policy::encode_parameters(*net);
+  write_file(tmp / "policy.lfhw", params.data(), params.size());
+  if (optimizer) torch::save(*optimizer, (tmp / "optimizer.pt").string());
+  write_file(tmp / "meta.json", text.data(), text.size());  // last: its presence marks a whole checkpoint
+  fs::remove_all(final_dir);
+  fs::rename(tmp, final_dir);
+  return final_dir.string();
+}
+
+std::optional<std::string> newest_checkpoint(const std::string& dir) {
+  if (!fs::is_directory(dir)) return std::nullopt;
+  std::optional<std::string> best;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("step_", 0) != 0 || !fs::exists(e.path() / "meta.json")) continue;
+    if (!best || n > fs::path(*best).filename().string()) best = e.path().string();
+  }
+  return best;
+}
+
+std::string resolve_checkpoint(const std::string& path) {
+  if (fs::exists(fs::path(path) / "meta.json")) return path;
+  if (auto n = newest_checkpoint(path)) return *n;
+  throw Error("checkpoint '" + path + "': neither a checkpoint (no meta.json) nor a directory holding step_* checkpoints");
+}
+
+CheckpointMeta read_checkpoint_meta(const std::string& path) {
+  const auto bytes = read_bytes(fs::path(path) / "meta.json");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(bytes.begin(), bytes.end());
+    CheckpointMeta m;
+    m.kind = j.value("kind", "rl");
+    m.version = j.at("version").get<uint64_t>();
+    m.step = j.at("step").get<int64_t>();
+    m.architecture = j.at("architecture").get<std::string>();
+    m.config_hash = j.at("config_hash").get<std::string>();
+    m.rng_state = j.at("rng_state").get<std::string>();
+    m.rollouts = j.at("rollouts").get<int64_t>();
+    m.cap = j.at("cap").get<double>();
+    m.cap_fixed = j.at("cap_fixed").get<bool>();
+    m.early_hindsight_losses = j.at("early_hindsight_losses").get<std::vector<double>>();
+    return m;
+  } catch (const nlohmann::json::exception& e) {
+    throw Error("checkpoint " + path + ": meta.json: " + e.what());
+  }
+}
+
+CheckpointMeta load_checkpoint(const std::string& path, policy::PolicyNet& net, torch::optim::Optimizer* optimizer,
+                               const std::string& config_hash) {
+  CheckpointMeta m = read_checkpoint_meta(path);
+  const std::string theirs = policy::Architecture::from_json(m.architecture).hash();
+  const std::string mine = net->architecture().hash();
+  if (theirs != mine)
+    throw Error("checkpoint " + path + ": architecture " + theirs + " differs from the configured network's " + mine +
+                " (another network shape or vocabulary)");
+  if (!config_hash.empty() && m.config_hash != config_hash)
+    throw Error("checkpoint " + path + ": written with learner config " + m.config_hash + ", this run has " + config_hash +
+                " (algorithm or update settings changed; start a new experiment or restore the config)");
+  policy::decode_parameters(read_bytes(fs::path(path) / "policy.lfhw"), *net);
+  if (optimizer) {
+    if (!fs::exists(fs::path(path) / "optimizer.pt"))
+      throw Error("checkpoint " + path + ": has no optimizer state (an SFT checkpoint cannot be resumed as RL)");
+    torch::load(*optimizer, (fs::path(path) / "optimizer.pt").string());
+  }
+  return m;
+}
+
+policy::PolicyNet load_policy(const std::string& path, CheckpointMeta* meta) {
+  const std::string p = resolve_checkpoint(path);
+  const CheckpointMeta m = read_checkpoint_meta(p);
+  policy::PolicyNet net(policy::Architecture::from_json(m.architecture));
+  policy::decode_parameters(read_bytes(fs::path(p) / "policy.lfhw"), *net);
+  if (meta) *meta = m;
+  return net;
+}
+
+}  // namespace lfh::learner

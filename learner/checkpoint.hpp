@@ -1,0 +1,51 @@
+// Learner checkpoints: one directory per step under <dir>/step_NNNNNN/ holding meta.json
+// (version, step, architecture, config hash, RNG state, counters), policy.lfhw (the parameter
+// codec's bytes) and optimizer.pt (torch's archive of the optimizer state). Written into a
+// temporary directory and renamed, so a crash never leaves a half checkpoint as the newest.
+#pragma once
+
+#include <torch/optim/optimizer.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "policy/network.hpp"
+
+namespace lfh::learner {
+
+struct CheckpointMeta {
+  uint64_t version = 0;       // policy version of the saved weights
+  int64_t step = 0;           // learner steps done
+  std::string architecture;   // policy::Architecture JSON
+  std::string config_hash;    // of the learner settings that shape the update ("" : SFT)
+  std::string rng_state;      // the learner's std::mt19937_64
+  int64_t rollouts = 0;       // trajectories consumed so far
+  double cap = 0;             // the hindsight cap in force
+  bool cap_fixed = true;      // false while auto_cap is still collecting
+  std::vector<double> early_hindsight_losses;
+  std::string kind = "rl";    // "sft" or "rl"
+};
+
+// Returns the checkpoint's directory.
+std::string save_checkpoint(const std::string& dir, const CheckpointMeta& meta, policy::PolicyNet& net,
+                            torch::optim::Optimizer* optimizer);
+
+// The newest step_* directory under `dir` that has a meta.json, if any.
+std::optional<std::string> newest_checkpoint(const std::string& dir);
+
+// A checkpoint path: a step directory, or a checkpoints directory (its newest step).
+std::string resolve_checkpoint(const std::string& path);
+
+CheckpointMeta read_checkpoint_meta(const std::string& path);
+
+// Loads into `net` (which must have the checkpoint's architecture) and, if given, the
+// optimizer. Throws lfh::Error naming the checkpoint for another architecture, or for another
+// config when `config_hash` is non-empty.
+CheckpointMeta load_checkpoint(const std::string& path, policy::PolicyNet& net, torch::optim::Optimizer* optimizer,
+                               const std::string& config_hash = "");
+
+// A network built from the checkpoint's own architecture, with its weights.
+policy::PolicyNet load_policy(const std::string& path, CheckpointMeta* meta = nullptr);
+
+}  // namespace lfh::learner

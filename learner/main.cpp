@@ -1,0 +1,153 @@
+// lfh-learner: `train` (default) runs GRPO or LfH against actors and a relabeler over DDS;
+// `sft` clones scripted demonstrations into the initial checkpoint; `loss` prints every loss
+// term of a recorded batch under a checkpoint, without updating.
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+#include <torch/torch.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+
+#include "common/error.hpp"
+#include "common/process.hpp"
+#include "common/recorded.hpp"
+#include "common/shutdown.hpp"
+#include "learner/batch.hpp"
+#include "learner/checkpoint.hpp"
+#include "learner/sft.hpp"
+#include "learner/train.hpp"
+#include "learner/update.hpp"
+
+namespace {
+
+using namespace lfh;
+
+std::vector<TrajectoryGroup> load_demos(const std::string& path, const std::string& experiment) {
+  ReadFilter f;
+  f.kind = GroupKind::Demo;
+  f.hindsight = false;
+  Recorded r = read_recording(path, f);
+  if (r.problem) spdlog::warn("{}: {}; using the {} demonstration groups before it", path, *r.problem, r.groups.size());
+  if (r.groups.empty())
+    throw Error(path + ": no DEMO TrajectoryGroups (record `lfh-actor --demos` with lfh-record)");
+  for (const auto& g : r.groups)
+    if (g.scene_objects != r.groups[0].scene_objects || g.fixture_joints != r.groups[0].fixture_joints)
+      throw Error(path + ": group " + g.group_id + " comes from another scene than group " + r.groups[0].group_id);
+  return std::move(r.groups);
+}
+
+int run_sft(const Config& config, const std::string& demos_path, std::string out, uint64_t seed) {
+  const auto demos = load_demos(demos_path, config.experiment);
+  const auto arch = learner::architecture_for(config.policy, demos[0].scene_objects, demos[0].fixture_joints);
+  torch::manual_seed(static_cast<int64_t>(seed));
+  policy::PolicyNet net(arch);
+  spdlog::info("sft: {} demonstration groups from {}; policy of {} parameters ({} words, architecture {})",
+               demos.size(), demos_path, policy::parameter_count(*net), arch.vocabulary.size(), arch.hash());
+  if (out.empty()) out = "runs/" + config.experiment + "/sft";
+  std::filesystem::create_directories(out);
+  std::ofstream curve(out + "/sft_metrics.jsonl");
+  const auto res = learner::run_sft(net, demos, config.learner.sft, seed, [&](const learner::SftProgress& p) {
+    spdlog::info("sft epoch {}/{} | train {:.4f} | val {:.4f} | {:.0f} s", p.epoch, p.epochs, p.train_loss,
+                 p.val_loss, p.seconds);
+    curve << nlohmann::json{{"epoch", p.epoch}, {"train_loss", p.train_loss}, {"val_loss", p.val_loss},
+                            {"seconds", p.seconds}}.dump()
+          << "\n";
+    curve.flush();
+  });
+  learner::CheckpointMeta m;
+  m.kind = "sft";
+  m.architecture = arch.to_json();
+  const std::string where = learner::save_checkpoint(out, m, net, nullptr);
+  spdlog::info("sft: {} train / {} validation samples; checkpoint {}", res.train_samples, res.val_samples, where);
+  return 0;
+}
+
+int run_loss(const Config& config, const std::string& batch_path, const std::string& ckpt, bool json) {
+  learner::CheckpointMeta meta;
+  policy::PolicyNet net = learner::load_policy(ckpt, &meta);
+  ReadFilter f;
+  f.kind = GroupKind::Train;
+  Recorded r = read_recording(batch_path, f);
+  if (r.problem) spdlog::warn("{}: {}; using the messages before it", batch_path, *r.problem);
+  std::map<std::string, HindsightGroup> answers;
+  if (config.learner.algorithm == "lfh")
+    for (auto& h : r.hindsight) answers[h.group_id] = h;
+  const policy::Tokenizer tok(net->architecture());
+  const learner::StepBatch b = learner::build_batch(r.groups, answers, tok, net->architecture());
+  learner::UpdateOptions o;
+  o.clip = {config.learner.clip_low, config.learner.clip_high, config.learner.dual_clip, config.learner.log_ratio_limit};
+  o.lambda = config.learner.hindsight_lambda;
+  o.cap = config.learner.hindsight_cap;
+  o.kl_beta = 0;
+  const learner::LossReport rep = learner::evaluate(net, b, o, nullptr);
+  if (json) {
+    nlohmann::ordered_json j;
+    j["groups"] = b.groups.size();
+    j["loss"] = rep.loss;
+    j["loss_grpo"] = rep.loss_grpo;
+    j["loss_hindsight"] = rep.loss_hindsight;
+    j["loss_hindsight_capped"] = rep.loss_hindsight_capped;
+    j["lambda"] = o.lambda;
+    j["cap"] = o.cap;
+    j["clip"] = {o.clip.eps_low, o.clip.eps_high};
+    j["clip_frac_grpo"] = rep.clip_frac_grpo;
+    j["clip_frac_hindsight"] = rep.clip_frac_hindsight;
+    auto& samples = j["samples"] = nlohmann::json::array();
+    for (const auto& s : rep.samples)
+      samples.push_back({{"group_id", b.groups[b.row_group[s.row].item<int64_t>()].group_id},
+                         {"hindsight", s.hindsight},
+                         {"advantage", s.advantage},
+                         {"new_logprob", s.new_logprob},
+                         {"old_logprob", s.old_logprob},
+                         {"ratio", s.ratio},
+                         {"clipped", s.clipped}});
+    std::cout << j.dump() << "\n";
+  } else {
+    std::printf("groups %zu (grpo %lld samples, hindsight %lld samples)\n", b.groups.size(),
+                static_cast<long long>(b.orig_samples), static_cast<long long>(b.hind_samples));
+    std::printf("loss_grpo              %.8f\nloss_hindsight         %.8f\nloss_hindsight_capped  %.8f  (lambda %g, cap %g)\n"
+                "loss                   %.8f\nclip_frac_grpo         %.6f\nclip_frac_hindsight    %.6f\n",
+                rep.loss_grpo, rep.loss_hindsight, rep.loss_hindsight_capped, o.lambda, o.cap, rep.loss,
+                rep.clip_frac_grpo, rep.clip_frac_hindsight);
+  }
+  return 0;
+}
+
+int body(int argc, char** argv) {
+  CLI::App app{"lfh-learner: GRPO / LfH updates, behaviour cloning, loss inspection"};
+  ProcessOptions po;
+  add_process_options(app, po);
+  learner::TrainOptions to;
+  auto* train = app.add_subcommand("train", "run the update loop over DDS (the default)");
+  train->add_option("--init", to.init, "SFT checkpoint to start from");
+  train->add_option("--checkpoint-dir", to.checkpoint_dir, "where checkpoints go (default runs/<experiment>/checkpoints)");
+  train->add_option("--metrics", to.metrics, "metrics JSONL (default runs/<experiment>/metrics.jsonl)");
+  train->add_flag("--resume", to.resume, "continue from the newest checkpoint and republish its weights");
+  std::string demos, out, batch, ckpt;
+  bool json = false;
+  uint64_t seed = 1;
+  auto* sft = app.add_subcommand("sft", "behaviour cloning on recorded demonstrations");
+  sft->add_option("--demos", demos, "MCAP recording of DEMO TrajectoryGroups")->required();
+  sft->add_option("--out", out, "checkpoint directory (default runs/<experiment>/sft)");
+  sft->add_option("--seed", seed, "initialisation and shuffling seed");
+  auto* loss = app.add_subcommand("loss", "print the loss terms of a recorded batch");
+  loss->add_option("--batch", batch, "MCAP recording of TrajectoryGroups (and HindsightGroups)")->required();
+  loss->add_option("--checkpoint", ckpt, "checkpoint whose policy is pi_theta")->required();
+  loss->add_flag("--json", json, "one JSON object with every sample's terms");
+  app.require_subcommand(0, 1);
+  CLI11_PARSE(app, argc, argv);
+
+  const Config config = start_process("learner", po);
+  torch::set_num_threads(std::max(1, std::atoi(std::getenv("LFH_TORCH_THREADS") ? std::getenv("LFH_TORCH_THREADS") : "2")));
+  to.learner_id = "learner" + po.id;
+  if (*sft) return run_sft(config, demos, out, seed);
+  if (*loss) return run_loss(config, batch, ckpt, json);
+  return learner::train(config, to);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return lfh::run_main("lfh-learner", body, argc, argv); }

@@ -1,0 +1,148 @@
+#include "learner/sft.hpp"
+
+#include <torch/torch.h>
+
+#include <chrono>
+#include <cstring>
+#include <numeric>
+
+#include "common/error.hpp"
+#include "tasks/grammar.hpp"
+
+namespace lfh::learner {
+namespace {
+
+struct Samples {
+  torch::Tensor frames, proprio, actions, tokens;
+  int64_t n = 0;
+};
+
+Samples to_samples(const std::vector<const TrajectoryGroup*>& groups, const policy::Architecture& arch) {
+  const policy::Tokenizer tok(arch);
+  int64_t n = 0;
+  for (const auto* g : groups)
+    for (const auto& t : g->trajectories) n += static_cast<int64_t>(t.steps.size());
+  const int64_t side = arch.image_size;
+  Samples s;
+  s.n = n;
+  s.frames = torch::empty({n, side, side, 3}, torch::kUInt8);
+  s.proprio = torch::empty({n, arch.proprio_dim});
+  s.actions = torch::empty({n, arch.action_dim});
+  s.tokens = torch::empty({n, arch.max_words}, torch::kInt64);
+  uint8_t* f = s.frames.data_ptr<uint8_t>();
+  float* p = s.proprio.data_ptr<float>();
+  float* a = s.actions.data_ptr<float>();
+  int64_t* k = s.tokens.data_ptr<int64_t>();
+  const size_t fb = size_t(side) * side * 3;
+  int64_t row = 0;
+  for (const auto* g : groups) {
+    const auto ids = tok.encode(g->instruction);
+    for (size_t ti = 0; ti < g->trajectories.size(); ++ti)
+      for (size_t si = 0; si < g->trajectories[ti].steps.size(); ++si) {
+        const Step& st = g->trajectories[ti].steps[si];
+        const auto where = [&] {
+          return "demo group " + g->group_id + " trajectory " + std::to_string(ti) + " step " + std::to_string(si);
+        };
+        if (st.frame.encoding != ImageEncoding::RawRgb8 || st.frame.data.size() != fb)
+          throw Error(where() + ": frame is not raw RGB " + std::to_string(side) + "x" + std::to_string(side) +
+                      " (record the demos with --image-size " + std::to_string(side) + ")");
+        if (st.action.size() != size_t(arch.action_dim) || st.proprio.size() != size_t(arch.proprio_dim))
+          throw Error(where() + ": action or proprio of the wrong size");
+        std::memcpy(f + row * fb, st.frame.data.data(), fb);
+        std::copy(st.proprio.begin(), st.proprio.end(), p + row * arch.proprio_dim);
+        for (int c = 0; c < arch.action_dim; ++c) a[row * arch.action_dim + c] = std::clamp(st.action[c], -1.f, 1.f);
+        std::copy(ids.begin(), ids.end(), k + row * arch.max_words);
+        ++row;
+      }
+  }
+  return s;
+}
+
+double mse(policy::PolicyNet& net, const Samples& s, int batch) {
+  torch::NoGradGuard ng;
+  double sum = 0;
+  for (int64_t b = 0; b < s.n; b += batch) {
+    const int64_t e = std::min(s.n, b + batch);
+    const auto mean = net->mean(s.frames.slice(0, b, e), s.tokens.slice(0, b, e), s.proprio.slice(0, b, e));
+    sum += (mean - s.actions.slice(0, b, e)).pow(2).sum(1).sum().item<double>();
+  }
+  return s.n ? sum / static_cast<double>(s.n) : 0;
+}
+
+}  // namespace
+
+policy::Architecture architecture_for(const PolicyConfig& c, const std::vector<std::string>& objects,
+                                      const std::vector<std::string>& fixtures) {
+  policy::Architecture a;
+  a.image_size = c.image_size;
+  a.stem_channels.assign(c.stem_channels.begin(), c.stem_channels.end());
+  a.film_blocks = c.film_blocks;
+  a.word_dim = c.word_dim;
+  a.lang_dim = c.lang_dim;
+  a.hidden = c.hidden;
+  a.max_words = c.max_words;
+  a.log_std = c.log_std;
+  a.log_std_min = c.log_std_min;
+  a.learn_log_std = c.learn_log_std;
+  a.vocabulary = tasks::vocabulary({objects, fixtures});
+  a.validate();
+  return a;
+}
+
+SftResult run_sft(policy::PolicyNet& net, const std::vector<TrajectoryGroup>& demos, const SftConfig& config,
+                  uint64_t seed, const std::function<void(const SftProgress&)>& progress) {
+  if (demos.empty()) throw Error("sft: no demonstration groups");
+  std::vector<const TrajectoryGroup*> train, val;
+  for (const auto& g : demos) {
+    const uint64_t h = fnv1a64(reinterpret_cast<const uint8_t*>(g.group_id.data()), g.group_id.size());
+    (double(h % 10000) / 10000.0 < config.val_fraction ? val : train).push_back(&g);
+  }
+  if (train.empty()) train.swap(val);
+  const Samples tr = to_samples(train, net->architecture());
+  const Samples va = to_samples(val, net->architecture());
+  SftResult res;
+  res.train_samples = tr.n;
+  res.val_samples = va.n;
+
+  std::vector<torch::Tensor> params;
+  for (const auto& p : net->named_parameters())
+    if (p.key() != "log_std") params.push_back(p.value());
+  torch::optim::AdamW opt(params, torch::optim::AdamWOptions(config.lr).betas({0.9, 0.95}).eps(1e-8).weight_decay(0.01));
+  std::mt19937_64 rng(seed);
+  std::vector<int64_t> order(tr.n);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int epoch = 0; epoch < config.epochs; ++epoch) {
+    net->train();
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), rng);
+    double sum = 0;
+    for (int64_t b = 0; b < tr.n; b += config.batch) {
+      const int64_t e = std::min(tr.n, b + config.batch);
+      const auto idx = torch::tensor(std::vector<int64_t>(order.begin() + b, order.begin() + e));
+      const auto mean = net->mean(tr.frames.index_select(0, idx), tr.tokens.index_select(0, idx), tr.proprio.index_select(0, idx));
+      const auto loss = (mean - tr.actions.index_select(0, idx)).pow(2).sum(1).mean();
+      opt.zero_grad();
+      loss.backward();
+      torch::nn::utils::clip_grad_norm_(params, 1.0);
+      opt.step();
+      sum += loss.item<double>() * static_cast<double>(e - b);
+    }
+    SftProgress p;
+    p.epoch = epoch + 1;
+    p.epochs = config.epochs;
+    p.train_loss = sum / static_cast<double>(std::max<int64_t>(1, tr.n));
+    p.val_loss = va.n ? mse(net, va, 512) : p.train_loss;
+    p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    res.epochs.push_back(p);
+    if (progress) progress(p);
+  }
+  return res;
+}
+
+double bc_loss(policy::PolicyNet& net, const std::vector<TrajectoryGroup>& demos) {
+  std::vector<const TrajectoryGroup*> all;
+  for (const auto& g : demos) all.push_back(&g);
+  return mse(net, to_samples(all, net->architecture()), 512);
+}
+
+}  // namespace lfh::learner

@@ -1,0 +1,41 @@
+// Behaviour cloning on scripted demonstrations: the policy's mean regresses the expert's
+// actions (clipped to the action range) given frame, instruction and proprio. The log-std is
+// not trained here: it is a floored part of the architecture, so SFT cannot collapse the
+// exploration that GRPO and hindsight need.
+#pragma once
+
+#include <functional>
+#include <random>
+#include <vector>
+
+#include "common/config.hpp"
+#include "common/messages.hpp"
+#include "policy/network.hpp"
+
+namespace lfh::learner {
+
+// The architecture for a scene: the configured shape plus the grammar's vocabulary of the
+// scene's objects and fixtures.
+policy::Architecture architecture_for(const PolicyConfig& config, const std::vector<std::string>& objects,
+                                      const std::vector<std::string>& fixtures);
+
+struct SftProgress {
+  int epoch = 0, epochs = 0;
+  double train_loss = 0, val_loss = 0;
+  double seconds = 0;
+};
+
+struct SftResult {
+  int64_t train_samples = 0, val_samples = 0;
+  std::vector<SftProgress> epochs;  // one per epoch
+};
+
+// Groups are split into train/validation by hash of group_id (val_fraction), independent of
+// their order in the file. Throws lfh::Error naming the group for a step the policy cannot take.
+SftResult run_sft(policy::PolicyNet& net, const std::vector<TrajectoryGroup>& demos, const SftConfig& config,
+                  uint64_t seed, const std::function<void(const SftProgress&)>& progress = {});
+
+// Mean squared error of the policy mean against the clipped actions over the given groups.
+double bc_loss(policy::PolicyNet& net, const std::vector<TrajectoryGroup>& demos);
+
+}  // namespace lfh::learner

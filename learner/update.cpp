@@ -1,0 +1,223 @@
+#include "learner/update.hpp"
+
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <numeric>
+
+#include "common/error.hpp"
+
+namespace lfh::learner {
+namespace {
+
+// One micro batch's forward: every term and what the stats need.
+struct MicroTerms {
+  torch::Tensor grpo, hindsight, hindsight_capped, kl, total;
+  Surrogate g, h;
+  torch::Tensor orig_rows, hind_rows;  // batch rows of the samples
+  torch::Tensor orig_lp, hind_lp;      // new log-probs (with grad)
+  int64_t n_orig = 0, n_hind = 0;
+};
+
+torch::Tensor zero_like_loss(const torch::Tensor& t) { return t.sum() * 0.0; }
+
+MicroTerms forward_micro(policy::PolicyNet& net, const StepBatch& b, const torch::Tensor& rows,
+                         const UpdateOptions& o, policy::PolicyNet* reference) {
+  MicroTerms m;
+  const auto features = net->stem(b.frames.index_select(0, rows));
+  const auto proprio = b.proprio.index_select(0, rows);
+  const auto actions = b.actions.index_select(0, rows);
+  const auto old_lp = b.old_logprob.index_select(0, rows);
+
+  const auto run = [&](const torch::Tensor& mask, const torch::Tensor& tokens, const torch::Tensor& adv,
+                       torch::Tensor& rows_out, torch::Tensor& lp_out, Surrogate& s) -> int64_t {
+    const auto pos = mask.index_select(0, rows).nonzero().squeeze(1);
+    rows_out = rows.index_select(0, pos);
+    const int64_t n = pos.numel();
+    if (n == 0) {
+      s.loss = zero_like_loss(features);
+      return 0;
+    }
+    const auto lang = net->encode_instruction(tokens.index_select(0, rows_out));
+    const auto mean = net->head(features.index_select(0, pos), lang, proprio.index_select(0, pos));
+    lp_out = net->log_prob(mean, actions.index_select(0, pos));
+    s = clipped_surrogate(lp_out, old_lp.index_select(0, pos), adv.index_select(0, rows_out), o.clip);
+    return n;
+  };
+  m.n_orig = run(b.orig_mask, b.orig_tokens, b.orig_adv, m.orig_rows, m.orig_lp, m.g);
+  m.n_hind = run(b.hind_mask, b.hind_tokens, b.hind_adv, m.hind_rows, m.hind_lp, m.h);
+  m.grpo = m.g.loss;
+  m.hindsight = m.h.loss;
+  m.hindsight_capped = m.n_hind ? capped_hindsight(m.hindsight, o.lambda, o.cap) : m.hindsight;
+  m.kl = zero_like_loss(features);
+  if (o.kl_beta > 0 && m.n_orig > 0) {
+    if (!reference) throw Error("learner update: kl_beta > 0 needs a reference policy");
+    torch::Tensor ref_lp;
+    {
+      torch::NoGradGuard ng;
+      const auto r = m.orig_rows;
+      ref_lp = (*reference)->log_prob((*reference)->mean(b.frames.index_select(0, r), b.orig_tokens.index_select(0, r),
+                                                         b.proprio.index_select(0, r)),
+                                      b.actions.index_select(0, r));
+    }
+    m.kl = k3_kl(m.orig_lp, ref_lp);
+  }
+  m.total = m.grpo + m.hindsight_capped + o.kl_beta * m.kl;
+  return m;
+}
+
+double grad_norm_of(const torch::Tensor& loss, const std::vector<torch::Tensor>& params) {
+  if (!loss.requires_grad()) return 0;
+  const auto grads = torch::autograd::grad({loss}, params, {}, /*retain_graph=*/true, false, /*allow_unused=*/true);
+  double ss = 0;
+  for (const auto& g : grads)
+    if (g.defined()) ss += g.pow(2).sum().item<double>();
+  return std::sqrt(ss);
+}
+
+// Rows cut into consecutive spans of at most `limit` samples (a row counts its samples).
+std::vector<std::pair<size_t, size_t>> spans(const std::vector<int64_t>& order, const std::vector<int>& samples,
+                                             size_t begin, size_t end, int limit) {
+  std::vector<std::pair<size_t, size_t>> out;
+  size_t start = begin;
+  int acc = 0;
+  for (size_t i = begin; i < end; ++i) {
+    const int s = samples[order[i]];
+    if (acc > 0 && acc + s > limit) {
+      out.emplace_back(start, i);
+      start = i;
+      acc = 0;
+    }
+    acc += s;
+  }
+  if (start < end) out.emplace_back(start, end);
+  return out;
+}
+
+}  // namespace
+
+UpdateStats update(policy::PolicyNet& net, torch::optim::Optimizer& optimizer, const StepBatch& b,
+                   const UpdateOptions& o, std::mt19937_64& rng, policy::PolicyNet* reference) {
+  UpdateStats st;
+  if (b.rows == 0) return st;
+  net->train();
+  std::vector<torch::Tensor> params;
+  for (const auto& p : net->parameters())
+    if (p.requires_grad()) params.push_back(p);
+
+  std::vector<int> samples(b.rows);
+  {
+    const auto om = b.orig_mask.to(torch::kInt32), hm = b.hind_mask.to(torch::kInt32);
+    const auto sum = (om + hm).contiguous();
+    std::copy(sum.data_ptr<int>(), sum.data_ptr<int>() + b.rows, samples.begin());
+  }
+  std::vector<int64_t> order(b.rows);
+  double clipped_g = 0, clipped_h = 0, dual = 0, n_g = 0, n_h = 0, cap_binds = 0, hind_micro = 0;
+  std::vector<double> hind_ratios;
+  bool first = true;
+  for (int epoch = 0; epoch < o.epochs; ++epoch) {
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), rng);
+    for (const auto& [gb, ge] : spans(order, samples, 0, order.size(), o.global_batch)) {
+      const auto micros = spans(order, samples, gb, ge, o.micro_batch);
+      optimizer.zero_grad();
+      for (const auto& [mb, me] : micros) {
+        const auto rows = torch::tensor(std::vector<int64_t>(order.begin() + mb, order.begin() + me));
+        MicroTerms m = forward_micro(net, b, rows, o, reference);
+        if (first) {
+          st.grad_norm_grpo = grad_norm_of(m.grpo, params);
+          st.grad_norm_hindsight = grad_norm_of(m.hindsight_capped, params);
+          if (m.n_orig) st.ratio_grpo_max_dev_first = (m.g.ratio - 1.0).abs().max().item<double>();
+          first = false;
+        }
+        (m.total / static_cast<double>(micros.size())).backward();
+        st.loss_grpo += m.grpo.item<double>();
+        st.loss_hindsight += m.hindsight.item<double>();
+        st.loss_hindsight_capped += m.hindsight_capped.item<double>();
+        st.kl += m.kl.item<double>();
+        st.loss += m.total.item<double>();
+        ++st.micro_batches;
+        if (m.n_orig) {
+          clipped_g += m.g.clipped.sum().item<double>();
+          dual += m.g.dual_clipped.sum().item<double>();
+          n_g += static_cast<double>(m.n_orig);
+        }
+        if (m.n_hind) {
+          clipped_h += m.h.clipped.sum().item<double>();
+          dual += m.h.dual_clipped.sum().item<double>();
+          n_h += static_cast<double>(m.n_hind);
+          ++hind_micro;
+          const double lh = m.hindsight.item<double>();
+          st.hindsight_losses.push_back(lh);
+          cap_binds += lh > o.cap;
+          if (epoch == 0) {
+            const auto r = m.h.ratio.contiguous();
+            hind_ratios.insert(hind_ratios.end(), r.data_ptr<float>(), r.data_ptr<float>() + r.numel());
+          }
+        }
+      }
+      const double norm = o.grad_clip > 0 ? torch::nn::utils::clip_grad_norm_(params, o.grad_clip)
+                                          : torch::nn::utils::clip_grad_norm_(params, 1e30);
+      st.grad_norm += norm;
+      optimizer.step();
+      ++st.optimizer_steps;
+    }
+  }
+  const double nm = std::max(1, st.micro_batches);
+  st.loss_grpo /= nm;
+  st.loss_hindsight /= nm;
+  st.loss_hindsight_capped /= nm;
+  st.kl /= nm;
+  st.loss /= nm;
+  st.grad_norm /= std::max(1, st.optimizer_steps);
+  st.clip_frac_grpo = n_g > 0 ? clipped_g / n_g : 0;
+  st.clip_frac_hindsight = n_h > 0 ? clipped_h / n_h : 0;
+  st.dual_clip_frac = (n_g + n_h) > 0 ? dual / (n_g + n_h) : 0;
+  st.cap_bind_frac = hind_micro > 0 ? cap_binds / hind_micro : 0;
+  if (!hind_ratios.empty()) {
+    std::vector<double> r(hind_ratios.begin(), hind_ratios.end());
+    st.ratio_hindsight_q10 = quantile(r, 0.1);
+    st.ratio_hindsight_q50 = quantile(r, 0.5);
+    st.ratio_hindsight_q90 = quantile(r, 0.9);
+  }
+  return st;
+}
+
+LossReport evaluate(policy::PolicyNet& net, const StepBatch& b, const UpdateOptions& o, policy::PolicyNet* reference) {
+  LossReport rep;
+  if (b.rows == 0) return rep;
+  torch::NoGradGuard ng;
+  net->eval();
+  const auto rows = torch::arange(b.rows, torch::kInt64);
+  MicroTerms m = forward_micro(net, b, rows, o, reference);
+  rep.loss_grpo = m.grpo.item<double>();
+  rep.loss_hindsight = m.hindsight.item<double>();
+  rep.loss_hindsight_capped = m.hindsight_capped.item<double>();
+  rep.kl = m.kl.item<double>();
+  rep.loss = m.total.item<double>();
+  const auto add = [&](const torch::Tensor& rws, const torch::Tensor& lp, const Surrogate& s, const torch::Tensor& adv,
+                       bool hind) {
+    for (int64_t k = 0; k < rws.numel(); ++k) {
+      SampleTerm t;
+      t.row = rws[k].item<int64_t>();
+      t.hindsight = hind;
+      t.advantage = adv[t.row].item<double>();
+      t.new_logprob = lp[k].item<double>();
+      t.old_logprob = b.old_logprob[t.row].item<double>();
+      t.ratio = s.ratio[k].item<double>();
+      t.clipped = s.clipped[k].item<bool>();
+      rep.samples.push_back(t);
+    }
+  };
+  if (m.n_orig) {
+    add(m.orig_rows, m.orig_lp, m.g, b.orig_adv, false);
+    rep.clip_frac_grpo = m.g.clipped.to(torch::kFloat64).mean().item<double>();
+  }
+  if (m.n_hind) {
+    add(m.hind_rows, m.hind_lp, m.h, b.hind_adv, true);
+    rep.clip_frac_hindsight = m.h.clipped.to(torch::kFloat64).mean().item<double>();
+  }
+  return rep;
+}
+
+}  // namespace lfh::learner

@@ -1,0 +1,67 @@
+// The RL update of one learner step: epochs over the step's rows, shuffled with the learner's
+// seeded RNG, cut into global batches (one optimizer step each) and micro batches (one
+// forward/backward each, gradients accumulated). Per micro batch:
+//
+//   L_m = L_GRPO,m + lambda * min(L_H,m, c) + beta * KL_m
+//
+// each term a token-mean over that micro batch's samples of its kind; the stem runs once per
+// row, the head once for g and once for g'.
+#pragma once
+
+#include <torch/nn/module.h>
+#include <torch/optim/optimizer.h>
+
+#include <random>
+#include <vector>
+
+#include "learner/batch.hpp"
+#include "learner/loss.hpp"
+#include "policy/network.hpp"
+
+namespace lfh::learner {
+
+struct UpdateOptions {
+  int epochs = 2;
+  int micro_batch = 256;    // samples
+  int global_batch = 1024;  // samples
+  ClipConfig clip;
+  double lambda = 1.0;
+  double cap = 1e9;
+  double kl_beta = 0;
+  double grad_clip = 1.0;   // 0: off
+};
+
+struct UpdateStats {
+  int optimizer_steps = 0;
+  int micro_batches = 0;
+  double loss_grpo = 0, loss_hindsight = 0, loss_hindsight_capped = 0, kl = 0, loss = 0;  // means over micro batches
+  double clip_frac_grpo = 0, clip_frac_hindsight = 0, dual_clip_frac = 0;  // over samples
+  double cap_bind_frac = 0;                 // micro batches where L_H > c
+  double ratio_grpo_max_dev_first = 0;      // max |r - 1| of original samples in the first micro batch
+  double ratio_hindsight_q10 = 0, ratio_hindsight_q50 = 0, ratio_hindsight_q90 = 0;
+  double grad_norm = 0;                     // mean pre-clip norm over optimizer steps
+  double grad_norm_grpo = 0, grad_norm_hindsight = 0;  // of each term alone, first micro batch
+  std::vector<double> hindsight_losses;     // uncapped, per micro batch with hindsight samples
+};
+
+// `reference` may be null (kl_beta must then be 0).
+UpdateStats update(policy::PolicyNet& net, torch::optim::Optimizer& optimizer, const StepBatch& batch,
+                   const UpdateOptions& options, std::mt19937_64& rng, policy::PolicyNet* reference);
+
+// One sample's view for `lfh-learner loss --json`.
+struct SampleTerm {
+  int64_t row = 0;
+  bool hindsight = false;
+  double advantage = 0, new_logprob = 0, old_logprob = 0, ratio = 0;
+  bool clipped = false;
+};
+struct LossReport {
+  double loss_grpo = 0, loss_hindsight = 0, loss_hindsight_capped = 0, kl = 0, loss = 0;
+  double clip_frac_grpo = 0, clip_frac_hindsight = 0;
+  std::vector<SampleTerm> samples;
+};
+// Every loss term of the batch taken as one micro batch, without touching the network.
+LossReport evaluate(policy::PolicyNet& net, const StepBatch& batch, const UpdateOptions& options,
+                    policy::PolicyNet* reference);
+
+}  // namespace lfh::learner

@@ -1,0 +1,100 @@
+// The language-conditioned visuomotor policy: a language-free convolutional stem (its output
+// can be cached per observation), an instruction encoder over the task grammar's words, FiLM
+// blocks through which the instruction modulates the visual features, and a Gaussian action head
+// with a state-independent, floored log-std.
+//
+// The policy is always evaluated at an (observation, instruction) pair given from outside: the
+// hindsight ratio needs pi(a | o, g') for actions that were sampled under g. Actor and learner
+// run this same code.
+#pragma once
+
+#include <torch/nn/module.h>
+#include <torch/nn/modules/container/modulelist.h>
+#include <torch/nn/modules/conv.h>
+#include <torch/nn/modules/embedding.h>
+#include <torch/nn/modules/linear.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace lfh::policy {
+
+// Everything that fixes the network's shape and its inputs' meaning. Its hash is what actor and
+// learner compare: learning rates and other training settings are not part of it.
+struct Architecture {
+  int image_size = 64;                          // square RGB frames
+  std::vector<int> stem_channels = {16, 32, 32};  // 4x4 stride-2 convolutions
+  int film_blocks = 2;                          // 3x3 conv + FiLM + ReLU, residual
+  int word_dim = 32;
+  int lang_dim = 64;
+  int hidden = 128;
+  int max_words = 12;
+  int proprio_dim = 4;                          // grip x, y, z (m); gripper opening (m)
+  int action_dim = 4;                           // dx, dy, dz, gripper in [-1, 1]
+  double log_std = -1.2;                        // exploration noise, per action component
+  double log_std_min = -3.0;                    // floor, also when log_std is learned
+  bool learn_log_std = false;
+  std::vector<std::string> vocabulary;          // sorted words; token 0 pads, 1 is unknown
+
+  std::string to_json() const;
+  static Architecture from_json(const std::string& text);  // throws lfh::Error naming the field
+  std::string hash() const;                     // hex FNV-1a of to_json()
+  int64_t features_dim() const;                 // stem output, flattened
+  void validate() const;                        // throws lfh::Error naming the bad field
+};
+
+// Words to token ids: 0 pads, 1 is a word outside the vocabulary (a hindsight label may use
+// one), 2 + index in the sorted vocabulary otherwise.
+class Tokenizer {
+ public:
+  explicit Tokenizer(const Architecture& arch);
+  // Normalised like the grammar (case, punctuation). Throws lfh::Error when the instruction has
+  // more than max_words words or none.
+  std::vector<int64_t> encode(const std::string& instruction) const;
+  // One [n, max_words] int64 tensor.
+  torch::Tensor encode_batch(const std::vector<std::string>& instructions) const;
+  int unknown_words(const std::string& instruction) const;
+
+ private:
+  std::vector<std::string> words_;
+  int max_words_;
+};
+
+class PolicyNetImpl : public torch::nn::Module {
+ public:
+  explicit PolicyNetImpl(const Architecture& arch);
+
+  // uint8 [B, H, W, 3] (top row first) -> stem features [B, C, h, w]. Language-free.
+  torch::Tensor stem(const torch::Tensor& frames);
+  // int64 [B, max_words] -> [B, lang_dim].
+  torch::Tensor encode_instruction(const torch::Tensor& tokens);
+  // Stem features, instruction encoding and proprio [B, proprio_dim] -> action mean [B, A].
+  torch::Tensor head(const torch::Tensor& features, const torch::Tensor& lang, const torch::Tensor& proprio);
+  torch::Tensor mean(const torch::Tensor& frames, const torch::Tensor& tokens, const torch::Tensor& proprio);
+  // The floored log-std [A].
+  torch::Tensor log_std() const;
+  // Exact log-density of `actions` [B, A] under N(mean, exp(log_std)^2), summed over components.
+  torch::Tensor log_prob(const torch::Tensor& mean, const torch::Tensor& actions) const;
+
+  const Architecture& architecture() const { return arch_; }
+
+ private:
+  Architecture arch_;
+  torch::nn::ModuleList stem_convs_;
+  torch::nn::ModuleList film_convs_;
+  torch::nn::ModuleList film_params_;  // lang -> (gamma, beta) per block
+  torch::nn::Embedding words_{nullptr};
+  torch::Tensor positions_;
+  torch::nn::Linear lang_fc_{nullptr};
+  torch::nn::Linear visual_fc_{nullptr};
+  torch::nn::Linear fuse_fc_{nullptr};
+  torch::nn::Linear mean_fc_{nullptr};
+  torch::Tensor log_std_;
+  torch::Tensor proprio_scale_;
+};
+TORCH_MODULE(PolicyNet);
+
+int64_t parameter_count(const torch::nn::Module& m);
+
+}  // namespace lfh::policy

@@ -1,0 +1,35 @@
+// The oracle backend (sim only): names what the anchor achieved from its privileged state, in
+// the task grammar's words, and scores by judging that goal on each trajectory's final state.
+// "Nothing" when the gripper never touched an object. Optional seeded noise (a rate of wrong
+// descriptions, a rate of flipped rewards, an unsure band near thresholds) stands in for an
+// imperfect VLM.
+#pragma once
+
+#include "common/config.hpp"
+#include "relabeler/backend.hpp"
+#include "tasks/grammar.hpp"
+#include "tasks/predicates.hpp"
+
+namespace lfh::relabeler {
+
+class OracleBackend : public Backend {
+ public:
+  OracleBackend(tasks::Thresholds thresholds, OracleConfig config, uint64_t seed);
+  std::string name() const override { return "oracle"; }
+  Proposal propose(const TrajectoryGroup& group, int anchor) override;
+  Scores score(const TrajectoryGroup& group, const std::string& instruction) override;
+  Proposal rephrase(const TrajectoryGroup& group) override;
+
+ private:
+  tasks::Thresholds thresholds_;
+  OracleConfig config_;
+  uint64_t seed_;
+};
+
+// Every goal the grammar can state about the scene's objects that the trajectory achieved
+// (judged on its final state) and that did not already hold at its start, most salient first:
+// In, On, Lifted, Pushed, Near; among equals the larger margin. Only goals on objects the
+// gripper touched count.
+std::vector<tasks::Goal> achieved_goals(const TrajectoryGroup& group, size_t trajectory, const tasks::Thresholds& t);
+
+}  // namespace lfh::relabeler

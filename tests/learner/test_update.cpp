@@ -1,0 +1,145 @@
+// The update: an all-zero group gives no gradient, its relabeled copy does and raises the
+// hindsight successes' likelihood under g'; checkpoint -> resume reproduces the next update.
+#include <catch2/catch.hpp>
+#include <torch/torch.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include "common/error.hpp"
+#include "learner/batch.hpp"
+#include "learner/checkpoint.hpp"
+#include "learner/update.hpp"
+#include "tests/learner/fixtures.hpp"
+#include "tests/support/process.hpp"
+
+using namespace lfh;
+using namespace lfh::learner;
+
+namespace {
+
+std::vector<torch::Tensor> snapshot(policy::PolicyNet& net) {
+  std::vector<torch::Tensor> v;
+  for (const auto& p : net->parameters()) v.push_back(p.detach().clone());
+  return v;
+}
+
+bool equal_params(policy::PolicyNet& net, const std::vector<torch::Tensor>& s) {
+  const auto p = net->parameters();
+  for (size_t i = 0; i < p.size(); ++i)
+    if (!torch::equal(p[i], s[i])) return false;
+  return true;
+}
+
+torch::optim::AdamW make_optimizer(policy::PolicyNet& net, double lr = 1e-3) {
+  return torch::optim::AdamW(net->parameters(), torch::optim::AdamWOptions(lr).betas({0.9, 0.95}).weight_decay(0.01));
+}
+
+UpdateOptions small_update() {
+  UpdateOptions o;
+  o.epochs = 2;
+  o.micro_batch = 8;
+  o.global_batch = 16;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("an all-zero group gives exactly zero GRPO gradient; relabeled, it raises log pi(a|o,g') of its successes",
+          "[update]") {
+  torch::manual_seed(11);
+  policy::PolicyNet net(test::tiny_architecture());
+  const std::string g = "pick up the red cube", g2 = "push the green cube left";
+  const auto group = test::sampled_group(net, "z", g, {0, 0, 0, 0}, 6, 3);
+  const policy::Tokenizer tok(net->architecture());
+  auto opt = make_optimizer(net);
+  std::mt19937_64 rng(1);
+
+  const StepBatch plain = build_batch({group}, {}, tok, net->architecture());
+  const auto before = snapshot(net);
+  const UpdateStats st = update(net, opt, plain, small_update(), rng, nullptr);
+  CHECK(plain.rows == 0);
+  CHECK(st.optimizer_steps == 0);
+  CHECK(equal_params(net, before));
+
+  const auto lp_success_before = test::logprobs_under(net, group, 0, g2).mean().item<double>();
+  const auto lp_fail_before = test::logprobs_under(net, group, 1, g2).mean().item<double>();
+  const StepBatch hind = build_batch({group}, {{"z", test::relabeled(group, g2, {1, 0, 0, 0})}}, tok, net->architecture());
+  REQUIRE(hind.hind_samples == 24);
+  const UpdateStats st2 = update(net, opt, hind, small_update(), rng, nullptr);
+  CHECK(st2.optimizer_steps == 4);  // 24 samples per epoch in global batches of 16: 2 per epoch
+  CHECK(st2.grad_norm > 0);
+  CHECK(st2.grad_norm_grpo == 0);
+  CHECK(st2.grad_norm_hindsight > 0);
+  CHECK_FALSE(equal_params(net, before));
+  CHECK(test::logprobs_under(net, group, 0, g2).mean().item<double>() > lp_success_before);
+  CHECK(test::logprobs_under(net, group, 1, g2).mean().item<double>() < lp_fail_before);
+}
+
+TEST_CASE("lambda scales and the cap stops the hindsight gradient", "[update]") {
+  torch::manual_seed(12);
+  policy::PolicyNet net(test::tiny_architecture());
+  const auto group = test::sampled_group(net, "c", "pick up the red cube", {0, 0, 0, 0}, 4, 5);
+  const policy::Tokenizer tok(net->architecture());
+  const StepBatch hind =
+      build_batch({group}, {{"c", test::relabeled(group, "push the green cube left", {1, 0, 0, 0})}}, tok, net->architecture());
+  auto opt = make_optimizer(net);
+  std::mt19937_64 rng(1);
+  UpdateOptions o = small_update();
+  o.epochs = 1;
+  o.lambda = 0.5;
+  o.cap = -1e9;  // every micro batch's L_H is above it
+  const auto before = snapshot(net);
+  const UpdateStats st = update(net, opt, hind, o, rng, nullptr);
+  CHECK(st.cap_bind_frac == 1.0);
+  CHECK(st.grad_norm == 0);
+  CHECK(st.loss_hindsight_capped == Catch::Detail::Approx(0.5 * -1e9));
+  (void)before;
+}
+
+TEST_CASE("checkpoint then resume gives the same next update as an uninterrupted run", "[update][checkpoint]") {
+  const auto dir = test::scratch_dir() + "/checkpoints";
+  torch::manual_seed(21);
+  policy::PolicyNet net(test::tiny_architecture());
+  const auto g1 = test::sampled_group(net, "a", "pick up the red cube", {1, 0, 0, 1}, 5, 1);
+  const auto g2 = test::sampled_group(net, "b", "pick up the blue cube", {0, 1, 0, 0}, 5, 2);
+  const policy::Tokenizer tok(net->architecture());
+  const auto b1 = build_batch({g1}, {}, tok, net->architecture());
+  const auto b2 = build_batch({g2}, {{"b", test::relabeled(g2, "push the red cube left", {1, 1, 0, 0})}}, tok,
+                              net->architecture());
+  auto opt = make_optimizer(net);
+  std::mt19937_64 rng(99);
+  update(net, opt, b1, small_update(), rng, nullptr);
+
+  CheckpointMeta m;
+  m.version = 1;
+  m.step = 1;
+  m.architecture = net->architecture().to_json();
+  m.config_hash = "cfg";
+  std::ostringstream rs;
+  rs << rng;
+  m.rng_state = rs.str();
+  const std::string path = save_checkpoint(dir, m, net, &opt);
+  CHECK(newest_checkpoint(dir) == path);
+
+  update(net, opt, b2, small_update(), rng, nullptr);  // the uninterrupted run's step 2
+  const auto expected = snapshot(net);
+
+  torch::manual_seed(777);  // a fresh process would initialise differently
+  policy::PolicyNet resumed(test::tiny_architecture());
+  auto opt2 = make_optimizer(resumed);
+  const CheckpointMeta back = load_checkpoint(path, resumed, &opt2, "cfg");
+  CHECK(back.version == 1);
+  std::mt19937_64 rng2;
+  std::istringstream(back.rng_state) >> rng2;
+  update(resumed, opt2, b2, small_update(), rng2, nullptr);
+  CHECK(equal_params(resumed, expected));
+
+  // Another config or another architecture is refused by name.
+  policy::PolicyNet other(test::tiny_architecture());
+  CHECK_THROWS_WITH(load_checkpoint(path, other, nullptr, "other"), Catch::Contains("learner config cfg"));
+  auto arch = test::tiny_architecture();
+  arch.hidden = 32;
+  policy::PolicyNet bigger(arch);
+  CHECK_THROWS_WITH(load_checkpoint(path, bigger, nullptr), Catch::Contains("architecture"));
+}
