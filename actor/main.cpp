@@ -84,9 +84,15 @@ class PolicySource {
       } else if (w.version != inference_->version()) {
         inference_->apply(w);
         spdlog::debug("policy version {} applied", w.version);
+      } else if (w.created_ns != last_created_ns_) {
+        // A restarted learner republishes its checkpoint's version: the groups rolled for the
+        // first publication died with the old learner, so this version gets its groups again.
+        inference_->apply(w);
+        spdlog::info("policy version {} republished (learner restart): rolling its groups again", w.version);
       } else {
         return;
       }
+      last_created_ns_ = w.created_ns;
       used_ = 0;
       hb_.set_counter("policy_version", static_cast<double>(w.version));
     } catch (const Error& e) {
@@ -99,6 +105,7 @@ class PolicySource {
   Heartbeat& hb_;
   int per_version_;
   int used_ = 0;
+  int64_t last_created_ns_ = 0;
   std::unique_ptr<Reader<PolicyWeights>> reader_;
   std::unique_ptr<policy::Inference> inference_;
 };

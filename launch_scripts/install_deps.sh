@@ -20,7 +20,7 @@ PACKAGES=(
   libcurl4-openssl-dev
   libcpp-httplib-dev
   libzstd-dev zstd
-  gnuplot-nox ffmpeg
+  gnuplot-nox ffmpeg jq
   iproute2 procps
 )
 

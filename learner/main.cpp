@@ -126,6 +126,12 @@ int body(int argc, char** argv) {
   train->add_option("--checkpoint-dir", to.checkpoint_dir, "where checkpoints go (default runs/<experiment>/checkpoints)");
   train->add_option("--metrics", to.metrics, "metrics JSONL (default runs/<experiment>/metrics.jsonl)");
   train->add_flag("--resume", to.resume, "continue from the newest checkpoint and republish its weights");
+  std::string algorithm, relabel_mode;
+  int steps = -1;
+  train->add_option("--algorithm", algorithm, "override learner.algorithm")->check(CLI::IsMember({"grpo", "lfh"}));
+  train->add_option("--relabel-mode", relabel_mode, "override learner.relabel_mode")
+      ->check(CLI::IsMember({"lfh", "rephrase-only", "reward-only", "random-reward"}));
+  train->add_option("--steps", steps, "override learner.steps")->check(CLI::NonNegativeNumber);
   std::string demos, out, batch, ckpt;
   bool json = false;
   uint64_t seed = 1;
@@ -140,7 +146,10 @@ int body(int argc, char** argv) {
   app.require_subcommand(0, 1);
   CLI11_PARSE(app, argc, argv);
 
-  const Config config = start_process("learner", po);
+  Config config = start_process("learner", po);
+  if (!algorithm.empty()) config.learner.algorithm = algorithm;
+  if (!relabel_mode.empty()) config.learner.relabel_mode = relabel_mode;
+  if (steps >= 0) config.learner.steps = steps;
   torch::set_num_threads(std::max(1, std::atoi(std::getenv("LFH_TORCH_THREADS") ? std::getenv("LFH_TORCH_THREADS") : "2")));
   to.learner_id = "learner" + po.id;
   if (*sft) return run_sft(config, demos, out, seed);

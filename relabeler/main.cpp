@@ -93,9 +93,18 @@ int body(int argc, char** argv) {
   std::string recording, out;
   ev->add_option("--recording", recording, "MCAP recording of sim TrajectoryGroups")->required();
   ev->add_option("--out", out, "also write the report as JSON here");
+  std::string mode, selection;
+  double eta = -1;
+  app.add_option("--mode", mode, "override relabeler.mode")
+      ->check(CLI::IsMember({"lfh", "rephrase-only", "reward-only", "random-reward"}));
+  app.add_option("--selection", selection, "override relabeler.selection")->check(CLI::IsMember({"threshold", "all", "random"}));
+  app.add_option("--eta", eta, "override relabeler.eta")->check(CLI::Range(0.0, 1.01));
   app.require_subcommand(0, 1);
   CLI11_PARSE(app, argc, argv);
-  const Config config = start_process("relabeler", po);
+  Config config = start_process("relabeler", po);
+  if (!mode.empty()) config.relabeler.mode = mode;
+  if (!selection.empty()) config.relabeler.selection = selection;
+  if (eta >= 0) config.relabeler.eta = eta;
   if (*ev) {
     auto backend = make_backend(config);
     relabeler::OracleBackend truth(tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml"),

@@ -52,7 +52,10 @@ lfh_add_test(test_grammar quick SOURCES actor/test_grammar.cpp)
 target_link_libraries(test_grammar PRIVATE lfh_sim)
 lfh_add_test(test_expert slow SOURCES actor/test_expert.cpp)
 target_link_libraries(test_expert PRIVATE lfh_sim)
-lfh_add_test(test_actor slow SOURCES actor/test_actor.cpp DEPENDS lfh-actor)
+lfh_add_torch_test(test_actor slow SOURCES actor/test_actor.cpp DEPENDS lfh-actor)
 
 lfh_add_test(test_rules quick SOURCES relabeler/test_rules.cpp)
 target_link_libraries(test_rules PRIVATE lfh_relabel)
+
+lfh_add_torch_test(test_e2e slow SOURCES system/test_e2e.cpp DEPENDS lfh-actor lfh-learner lfh-relabeler)
+target_link_libraries(test_e2e PRIVATE nlohmann_json::nlohmann_json)

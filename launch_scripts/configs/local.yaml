@@ -1,5 +1,6 @@
-# An experiment on one machine: every process binds to loopback and finds the others through
+# The main job on one machine: every process binds to loopback and finds the others through
 # explicit unicast peers, so nothing needs multicast and nothing leaks onto a LAN.
+# run_local.sh runs each method in its own partition <experiment>.<method>.
 experiment: local
 
 transport:
@@ -15,4 +16,47 @@ transport:
 
 logging:
   level: info
-  dir: runs/local/logs
+  dir: ""                     # run_local.sh gives each process its own --log-file
+
+policy:                       # 64x64 frames, ~0.34 M parameters (docs/PERFORMANCE.md)
+  image_size: 64
+  stem_channels: [16, 32, 32]
+  film_blocks: 2
+  hidden: 128
+  log_std: -1.2               # exploration noise std 0.30 in action units (max step 3 cm)
+  log_std_min: -3.0
+
+learner:
+  algorithm: lfh              # run_local.sh overrides per method
+  groups_per_step: 4          # B groups of K rollouts per update
+  max_version_lag: 0
+  epochs: 2
+  micro_batch: 256
+  global_batch: 1024
+  lr: 3.0e-4
+  clip_low: 0.2
+  clip_high: 0.2
+  hindsight_lambda: 1.0
+  hindsight_cap: 1.0e9
+  steps: 30
+  checkpoint_every: 3
+  seed: 1
+  sft:
+    epochs: 60
+    batch: 256
+    lr: 1.0e-3
+
+actor:
+  suite: heldout_task
+  k: 8
+  groups_per_version: 4       # = learner.groups_per_step with one actor
+  max_steps: 40
+  seed: 1
+
+relabeler:
+  mode: lfh
+  selection: threshold
+  eta: 0.8
+  backend: oracle
+  concurrency: 4
+  queue: 64

@@ -2,10 +2,18 @@
 // groups again from the same seed.
 #include <catch2/catch.hpp>
 
+#include <torch/torch.h>
+
+#include <cmath>
 #include <fstream>
 
 #include "common/dds.hpp"
 #include "common/topics.hpp"
+#include "learner/batch.hpp"
+#include "learner/checkpoint.hpp"
+#include "learner/sft.hpp"
+#include "learner/update.hpp"
+#include "policy/weights.hpp"
 #include "tests/support/process.hpp"
 
 using namespace lfh;
@@ -13,6 +21,8 @@ using namespace std::chrono_literals;
 using Catch::Contains;
 
 namespace {
+
+const std::vector<std::string> kSceneObjects = {"red cube", "green cube", "blue cube", "bowl", "plate", "mug"};
 
 std::vector<TrajectoryGroup> run_actor(uint32_t domain, const std::string& exp, const std::vector<std::string>& extra,
                                        size_t expect) {
@@ -46,7 +56,7 @@ TEST_CASE("lfh-actor --demos publishes complete DEMO groups", "[actor]") {
     CHECK(g.actor_id == "actor0");
     CHECK(g.task_id.rfind("train/", 0) == 0);
     CHECK_FALSE(g.instruction.empty());
-    CHECK(g.scene_objects == std::vector<std::string>{"red cube", "green cube", "blue cube", "bowl", "plate", "mug"});
+    CHECK(g.scene_objects == kSceneObjects);
     CHECK(g.fixture_joints == std::vector<std::string>{"drawer"});
     REQUIRE(g.trajectories.size() == 3);
     for (const auto& t : g.trajectories) {
@@ -104,4 +114,89 @@ TEST_CASE("lfh-actor refuses a bad suite with the file and the task", "[actor]")
                            &out, &err, 60s);
   CHECK(rc == 1);
   CHECK_THAT(err, Contains("bad_suite.yaml") && Contains("task 't'") && Contains("unknown word 'toaster'"));
+}
+
+namespace {
+
+// A fresh policy for the tabletop scene saved as a checkpoint (version `version`).
+std::string policy_checkpoint(const std::string& name, uint64_t version, lfh::policy::PolicyNet* out = nullptr) {
+  torch::manual_seed(5);
+  lfh::policy::PolicyNet net(learner::architecture_for(PolicyConfig{}, kSceneObjects, {"drawer"}));
+  learner::CheckpointMeta m;
+  m.kind = "sft";
+  m.version = version;
+  m.architecture = net->architecture().to_json();
+  const std::string dir = learner::save_checkpoint(test::scratch_dir() + "/" + name, m, net, nullptr);
+  if (out) *out = net;
+  return dir;
+}
+
+}  // namespace
+
+TEST_CASE("lfh-actor runs a checkpoint: TRAIN groups whose log-probs the learner reproduces", "[actor][policy]") {
+  lfh::policy::PolicyNet net(nullptr);
+  const std::string ckpt = policy_checkpoint("ckpt", 7, &net);
+  const std::vector<std::string> args = {"--checkpoint", ckpt, "--groups", "2", "--k", "3", "--seed", "4"};
+  const auto groups = run_actor(34, "pol", args, 2);
+  REQUIRE(groups.size() == 2);
+  for (const auto& g : groups) {
+    CHECK(g.kind == GroupKind::Train);
+    CHECK(g.policy_version == 7);
+    REQUIRE(g.trajectories.size() == 3);
+    // Exploration: the K rollouts of one initial state take different actions.
+    CHECK(g.trajectories[0].steps[0].action != g.trajectories[1].steps[0].action);
+    for (const auto& t : g.trajectories)
+      for (const auto& s : t.steps) CHECK(std::isfinite(s.logprob));
+  }
+  // At theta = theta_old every original ratio is 1: the learner sees what the actor's policy saw.
+  auto copy = groups;
+  for (auto& g : copy)
+    for (size_t i = 0; i < g.trajectories.size(); ++i) g.trajectories[i].reward = i == 0 ? 1.f : 0.f;
+  const lfh::policy::Tokenizer tok(net->architecture());
+  const auto batch = learner::build_batch(copy, {}, tok, net->architecture());
+  REQUIRE(batch.orig_samples > 0);
+  const auto rep = learner::evaluate(net, batch, learner::UpdateOptions{}, nullptr);
+  double worst = 0;
+  for (const auto& s : rep.samples) worst = std::max(worst, std::abs(s.ratio - 1.0));
+  CHECK(worst < 1e-5);
+
+  // Same seed, same weights: the same rollouts.
+  auto again = run_actor(34, "pol.b", args, 2);
+  REQUIRE(again.size() == 2);
+  for (size_t i = 0; i < 2; ++i) {
+    again[i].created_ns = groups[i].created_ns;
+    again[i].experiment = groups[i].experiment;
+    CHECK(again[i] == groups[i]);
+  }
+}
+
+TEST_CASE("lfh-actor waits for weights, refuses a corrupt sample, and rolls one group per version", "[actor][policy]") {
+  lfh::policy::PolicyNet net(nullptr);
+  policy_checkpoint("unused", 0, &net);
+  const uint32_t domain = 35;
+  Domain d(test::on_domain(domain));
+  Participant p(d, "wait");
+  Reader<TrajectoryGroup> groups(p);
+  Writer<PolicyWeights> weights(p);
+  test::Process actor({test::bin("lfh-actor"), "--domain", std::to_string(domain), "--experiment", "wait", "--groups",
+                       "2", "--k", "2", "--groups-per-version", "1", "--seed", "3"});
+  REQUIRE(weights.wait_for_readers(1, 30s));
+  auto bad = lfh::policy::make_weights(net, 1, "wait", "test");
+  bad.checksum ^= 1;
+  weights.write(bad);
+  CHECK(groups.take(4s).empty());  // nothing rolled with refused weights
+  weights.write(lfh::policy::make_weights(net, 2, "wait", "test"));
+  std::vector<TrajectoryGroup> got;
+  for (auto t = std::chrono::steady_clock::now(); got.empty() && std::chrono::steady_clock::now() - t < 60s;)
+    for (auto& g : groups.take(200ms)) got.push_back(std::move(g));
+  REQUIRE(got.size() == 1);
+  CHECK(got[0].policy_version == 2);
+  CHECK(groups.take(3s).empty());  // lag 0: waits for the next version
+  weights.write(lfh::policy::make_weights(net, 3, "wait", "test"));
+  for (auto t = std::chrono::steady_clock::now(); got.size() < 2 && std::chrono::steady_clock::now() - t < 60s;)
+    for (auto& g : groups.take(200ms)) got.push_back(std::move(g));
+  REQUIRE(got.size() == 2);
+  CHECK(got[1].policy_version == 3);
+  CHECK(actor.wait(30s) == 0);
+  CHECK_THAT(actor.err(), Contains("refused PolicyWeights") && Contains("checksum mismatch"));
 }
