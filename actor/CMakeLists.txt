@@ -8,9 +8,14 @@ target_include_directories(lfh_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lfh_sim PUBLIC lfh_common mujoco::mujoco PkgConfig::OSMESA)
 target_compile_definitions(lfh_sim PUBLIC LFH_SIM_ASSETS="${CMAKE_CURRENT_SOURCE_DIR}/sim/assets")
 
+# Captioned mp4s, also for the relabeler (which links neither MuJoCo nor torch).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
-target_sources(lfh_sim PRIVATE rollout.cpp video.cpp network_policy.cpp)
-target_link_libraries(lfh_sim PUBLIC ${OpenCV_LIBS})
+add_library(lfh_video SHARED video.cpp)
+target_include_directories(lfh_video PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lfh_video PUBLIC lfh_common ${OpenCV_LIBS})
+
+target_sources(lfh_sim PRIVATE rollout.cpp network_policy.cpp)
+target_link_libraries(lfh_sim PUBLIC lfh_video ${OpenCV_LIBS})
 
 add_executable(lfh-actor main.cpp)
 target_link_libraries(lfh-actor PRIVATE lfh_sim)

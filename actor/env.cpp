@@ -40,6 +40,7 @@ Env::Env(std::shared_ptr<const sim::Model> model, EnvSpec spec, tasks::Threshold
   finger_left_joint_ = model_->joint("finger_left");
   grip_site_ = mj_name2id(model_->get(), mjOBJ_SITE, "grip");
   if (pad_left_ < 0 || pad_right_ < 0) throw Error("env: the scene has no finger pad geoms");
+  for (const char* b : {"hand", "finger_left", "finger_right"}) gripper_bodies_.push_back(model_->body(b));
   if (grip_site_ < 0) throw Error("env: the scene has no 'grip' site");
 }
 
@@ -123,9 +124,11 @@ tasks::WorldState Env::world() const {
   for (size_t k = 0; k < fixtures_.size(); ++k) w.fixtures[fixtures_[k]] = d->qpos[m->jnt_qposadr[fixture_joints_[k]]];
   for (int c = 0; c < d->ncon; ++c) {
     const mjContact& con = d->contact[c];
+    // Any part of the gripper counts (pads, fingers, hand): a push with closed fingers is
+    // contact as much as a grasp is.
     int other = -1;
-    if (con.geom1 == pad_left_ || con.geom1 == pad_right_) other = con.geom2;
-    else if (con.geom2 == pad_left_ || con.geom2 == pad_right_) other = con.geom1;
+    if (is_gripper(m->geom_bodyid[con.geom1])) other = con.geom2;
+    else if (is_gripper(m->geom_bodyid[con.geom2])) other = con.geom1;
     if (other < 0) continue;
     const int body = m->geom_bodyid[other];
     for (size_t k = 0; k < objects_.size(); ++k)

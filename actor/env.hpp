@@ -3,6 +3,7 @@
 // separate from any one env.
 #pragma once
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
@@ -80,6 +81,10 @@ class Env {
   std::vector<std::string> objects_, fixtures_;
   std::vector<int> object_bodies_, object_joints_, fixture_joints_;
   int pad_left_, pad_right_, finger_left_joint_, grip_site_;
+  std::vector<int> gripper_bodies_;  // hand and fingers: contact with any of them is "touching"
+  bool is_gripper(int body) const {
+    return std::find(gripper_bodies_.begin(), gripper_bodies_.end(), body) != gripper_bodies_.end();
+  }
   tasks::Goal goal_;
   tasks::WorldState initial_;
   int steps_ = 0;

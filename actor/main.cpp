@@ -28,6 +28,7 @@ struct ActorOptions {
   int k = 8;
   int groups = 0;  // 0: until interrupted
   bool demos = false;
+  double demo_noise = 0;
   bool eval = false;
   std::string checkpoint;
   int groups_per_version = 0;
@@ -119,6 +120,9 @@ int body(int argc, char** argv) {
   app.add_option("--k", o.k, "rollouts per group (one initial state, one instruction)")->check(CLI::Range(1, 64));
   app.add_option("--groups", o.groups, "stop after this many groups (0: until SIGINT/SIGTERM)");
   app.add_flag("--demos", o.demos, "run the scripted experts and publish DEMO groups");
+  app.add_option("--demo-noise", o.demo_noise,
+                 "with --demos: std of the noise added to the executed expert motion (the expert's action is recorded)")
+      ->check(CLI::Range(0.0, 1.0));
   app.add_flag("--eval", o.eval, "roll the mean action (no exploration noise) and publish EVAL groups");
   app.add_option("--checkpoint", o.checkpoint, "run this frozen checkpoint instead of the learner's weights");
   app.add_option("--groups-per-version", o.groups_per_version,
@@ -193,7 +197,7 @@ int body(int argc, char** argv) {
     group.seed = static_cast<uint64_t>(init);
     const actor::BatchPolicy policy =
         source ? actor::network_policy(source->inference(), task.instruction, noise_seed, !o.eval)
-               : actor::expert_policy(o.k, spec.controller);
+               : actor::expert_policy(o.k, spec.controller, o.demo_noise, noise_seed);
     pool.rollout(task, suite.initial_state(task, init), policy, {}, group);
     group.created_ns = dds_time();
     writer.write(group);

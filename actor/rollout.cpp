@@ -1,5 +1,8 @@
 #include "actor/rollout.hpp"
 
+#include <algorithm>
+#include <random>
+
 #include <mujoco/mujoco.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -66,7 +69,11 @@ void EnvPool::rollout(const tasks::Task& task, const InitialState& init, const B
       }
     std::vector<std::array<float, sim::kActionDim>> actions(ids.size());
     std::vector<float> logprobs(ids.size(), 0.f);
-    policy(PolicyInput{ids, batch, task.goal, step}, actions, logprobs);
+    std::vector<std::array<float, sim::kActionDim>> executed;
+    policy(PolicyInput{ids, batch, task.goal, step, &executed}, actions, logprobs);
+    if (!executed.empty() && executed.size() != ids.size())
+      throw Error("rollout: the policy filled " + std::to_string(executed.size()) + " executed actions for " +
+                  std::to_string(ids.size()) + " envs");
     for (size_t b = 0; b < ids.size(); ++b) {
       const int i = ids[b];
       Env& env = *envs_[i];
@@ -82,7 +89,7 @@ void EnvPool::rollout(const tasks::Task& task, const InitialState& init, const B
       s.logprob = logprobs[b];
       s.state = privileged(env, obs[i].world);
       t.steps.push_back(std::move(s));
-      const StepResult r = env.step(actions[b].data(), &obs[i]);
+      const StepResult r = env.step(executed.empty() ? actions[b].data() : executed[b].data(), &obs[i]);
       if (r.done) {
         running[i] = false;
         t.reward = r.reward;
@@ -98,14 +105,22 @@ void EnvPool::rollout(const tasks::Task& task, const InitialState& init, const B
   }
 }
 
-BatchPolicy expert_policy(int k, const sim::ControllerConfig& controller) {
+BatchPolicy expert_policy(int k, const sim::ControllerConfig& controller, double noise, uint64_t seed) {
   auto experts = std::make_shared<std::vector<Expert>>();
-  return [experts, k, controller](const PolicyInput& in, std::vector<std::array<float, sim::kActionDim>>& actions,
-                                  std::vector<float>& logprobs) {
+  auto rng = std::make_shared<std::mt19937_64>(seed);
+  return [experts, k, controller, noise, rng](const PolicyInput& in,
+                                              std::vector<std::array<float, sim::kActionDim>>& actions,
+                                              std::vector<float>& logprobs) {
     if (in.step == 0) experts->assign(k, Expert(in.goal));
     for (size_t b = 0; b < in.obs.size(); ++b) {
       actions[b] = (*experts)[in.env_ids[b]].act(*in.obs[b], controller);
       logprobs[b] = 0.f;  // a scripted expert has no distribution
+    }
+    if (noise > 0 && in.executed) {
+      std::normal_distribution<float> normal(0.f, static_cast<float>(noise));
+      *in.executed = actions;
+      for (auto& a : *in.executed)
+        for (int c = 0; c < 3; ++c) a[c] = std::clamp(a[c] + normal(*rng), -1.f, 1.f);
     }
   };
 }

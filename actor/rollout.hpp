@@ -19,6 +19,10 @@ struct PolicyInput {
   const std::vector<const Observation*>& obs;
   const tasks::Goal& goal;
   int step;
+  // A policy may fill this (one action per obs) to execute something other than the action it
+  // records: the scripted experts' noise injection records the expert's action (the label)
+  // while the env executes a perturbed one, so the demonstrations show how to recover.
+  std::vector<std::array<float, sim::kActionDim>>* executed = nullptr;
 };
 // Fills actions[b] (kActionDim floats) and the log-prob of each action under the distribution
 // it was sampled from.
@@ -45,7 +49,9 @@ class EnvPool {
   std::vector<std::unique_ptr<Env>> envs_;
 };
 
-// The scripted expert of the goal as a BatchPolicy (one expert per env; log-prob 0).
-BatchPolicy expert_policy(int k, const sim::ControllerConfig& controller);
+// The scripted expert of the goal as a BatchPolicy (one expert per env; log-prob 0). With
+// noise > 0 the env executes the expert's motion plus Gaussian noise of that std (gripper
+// unperturbed) while the expert's own action is recorded (DART-style demonstrations).
+BatchPolicy expert_policy(int k, const sim::ControllerConfig& controller, double noise = 0, uint64_t seed = 0);
 
 }  // namespace lfh::actor

@@ -11,5 +11,7 @@ void add_transport(CLI::App& app);
 // `actor`: env steps/s through the rollout path against bare simulation + render; `experts`:
 // the scripted experts' full sweep over the suites.
 void add_actor(CLI::App& app);
+// `learner`: samples/s of a full update against a plain libtorch loop on the same model and data.
+void add_learner(CLI::App& app);
 
 }  // namespace lfh::bench

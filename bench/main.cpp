@@ -9,6 +9,7 @@ int body(int argc, char** argv) {
   app.require_subcommand(1);
   lfh::bench::add_transport(app);
   lfh::bench::add_actor(app);
+  lfh::bench::add_learner(app);
   CLI11_PARSE(app, argc, argv);
   return 0;
 }

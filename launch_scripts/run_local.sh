@@ -37,7 +37,11 @@ export OMP_NUM_THREADS=1 LP_NUM_THREADS=1
 
 pids=()
 names=()
+learner_pid=""
 stop_all() {
+  # The learner first: it checkpoints and publishes its last weights while the others still run.
+  if [ -n "$learner_pid" ]; then kill -INT "$learner_pid" 2>/dev/null || true; wait "$learner_pid" 2>/dev/null || true; fi
+  learner_pid=""
   for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done
   for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
   pids=()
@@ -115,22 +119,35 @@ for method in $methods; do
   algo=lfh
   [ "$method" = grpo ] && algo=grpo
   if [ "$algo" = lfh ]; then
-    start relabeler "$run_dir/logs/$method-relabeler.log" "$bin/lfh-relabeler" "${common[@]}" --experiment "$part"
+    start relabeler "$run_dir/logs/$method-relabeler.log" "$bin/lfh-relabeler" "${common[@]}" --experiment "$part" \
+      --video-every 10 --video-dir "$mdir/hindsight_videos"
   fi
   start actor "$run_dir/logs/$method-actor.log" "$bin/lfh-actor" "${common[@]}" --experiment "$part" \
     --video-every 10 --video-dir "$mdir/videos"
+  llog="$run_dir/logs/$method-learner.log"
+  : > "$llog"
   LFH_TORCH_THREADS=2 "$bin/lfh-learner" "${common[@]}" --experiment "$part" train --algorithm "$algo" \
     --init "$sft" --checkpoint-dir "$mdir/checkpoints" --metrics "$mdir/metrics.jsonl" "${resume[@]}" \
-    --log-file "$run_dir/logs/$method-learner.log" 2>&1 | grep --line-buffered " step " | sed -u 's/^.*\] /run_local:   /' &
+    --log-file "$llog" 2>>"$llog.stderr" &
   learner_pid=$!
+  tail -n 0 -F "$llog" 2>/dev/null | grep --line-buffered -E " step [0-9]+/| auto cap| resumed " | sed -u 's/^.*\] /run_local:   /' &
+  progress_pid=$!
   while kill -0 "$learner_pid" 2>/dev/null; do
     check_alive
     sleep 2
   done
-  wait "$learner_pid" || true
+  rc=0
+  wait "$learner_pid" || rc=$?
+  learner_pid=""
+  kill "$progress_pid" 2>/dev/null || true
+  if [ "$rc" -ne 0 ]; then
+    echo "run_local: lfh-learner ($method) exited with code $rc:" >&2
+    tail -n 5 "$llog.stderr" >&2
+    stop_all
+    exit 1
+  fi
   stop_all
 done
-trap - INT TERM
 
 # ---------------------------------------------------------------- 4. frozen evaluations
 for method in $methods; do

@@ -118,6 +118,7 @@ int run_loss(const Config& config, const std::string& batch_path, const std::str
 
 int body(int argc, char** argv) {
   CLI::App app{"lfh-learner: GRPO / LfH updates, behaviour cloning, loss inspection"};
+  app.fallthrough();  // before the subcommands: process options (--log-file ...) also after one
   ProcessOptions po;
   add_process_options(app, po);
   learner::TrainOptions to;

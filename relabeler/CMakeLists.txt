@@ -5,4 +5,4 @@ target_include_directories(lfh_relabel PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lfh_relabel PUBLIC lfh_common lfh_tasks nlohmann_json::nlohmann_json Threads::Threads)
 
 add_executable(lfh-relabeler main.cpp)
-target_link_libraries(lfh-relabeler PRIVATE lfh_relabel)
+target_link_libraries(lfh-relabeler PRIVATE lfh_relabel lfh_video)

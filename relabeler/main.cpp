@@ -4,11 +4,15 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <chrono>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
 
+#include "actor/video.hpp"
 #include "common/dds.hpp"
 #include "common/error.hpp"
 #include "common/heartbeat.hpp"
@@ -51,7 +55,20 @@ void log_stats(const relabeler::ServiceStats& s, Heartbeat& hb) {
                s.latency_p50, s.latency_p90, s.latency_p99, s.queries);
 }
 
-int serve(const Config& config, const std::string& id) {
+// The anchor's rollout captioned with g and g' (and both rewards), like the paper's figure.
+void write_hindsight_video(const std::string& dir, const HindsightGroup& h, const TrajectoryGroup& g) {
+  if (h.anchor_index < 0 || h.anchor_index >= static_cast<int>(g.trajectories.size())) return;
+  const auto& t = g.trajectories[h.anchor_index];
+  char r[64];
+  std::snprintf(r, sizeof r, "R = %.0f, hindsight R = %.1f", t.reward, h.rewards.at(h.anchor_index));
+  try {
+    actor::write_video(dir + "/" + g.group_id + ".mp4", t, {"g:  " + g.instruction, "g': " + h.instruction, r});
+  } catch (const std::exception& e) {
+    spdlog::warn("hindsight video for {}: {}", g.group_id, e.what());
+  }
+}
+
+int serve(const Config& config, const std::string& id, int video_every, const std::string& video_dir) {
   auto backend = make_backend(config);
   const relabeler::Rules rules = relabeler::rules_from(config.relabeler);
   Domain domain(config.transport);
@@ -59,8 +76,15 @@ int serve(const Config& config, const std::string& id) {
   Heartbeat heartbeat(participant, config.experiment, "relabeler", id);
   Reader<TrajectoryGroup> groups(participant);
   Writer<HindsightGroup> answers(participant);
+  std::atomic<int> relabeled{0};
+  if (video_every > 0) std::filesystem::create_directories(video_dir);
   relabeler::Service service(*backend, rules, config.relabeler.concurrency, config.relabeler.queue, "relabeler" + id,
-                             [&](const HindsightGroup& h) { answers.write(h); });
+                             [&](const HindsightGroup& h, const TrajectoryGroup& g) {
+                               answers.write(h);
+                               if (video_every > 0 && h.status == HindsightStatus::Relabeled &&
+                                   relabeled++ % video_every == 0)
+                                 write_hindsight_video(video_dir, h, g);
+                             });
   spdlog::info("relabeling TRAIN groups of experiment '{}': mode {}, selection {} (eta {}), backend {}, concurrency {}",
                config.experiment, config.relabeler.mode, config.relabeler.selection, config.relabeler.eta,
                backend->name(), config.relabeler.concurrency);
@@ -86,6 +110,7 @@ int serve(const Config& config, const std::string& id) {
 
 int body(int argc, char** argv) {
   CLI::App app{"lfh-relabeler: hindsight relabeling of low-reward rollout groups"};
+  app.fallthrough();  // before the subcommands: process options (--log-file ...) also after one
   ProcessOptions po;
   add_process_options(app, po);
   app.add_subcommand("serve", "relabel the experiment's TRAIN groups over DDS (the default)");
@@ -93,7 +118,10 @@ int body(int argc, char** argv) {
   std::string recording, out;
   ev->add_option("--recording", recording, "MCAP recording of sim TrajectoryGroups")->required();
   ev->add_option("--out", out, "also write the report as JSON here");
-  std::string mode, selection;
+  std::string mode, selection, video_dir;
+  int video_every = 0;
+  app.add_option("--video-every", video_every, "write the anchor's rollout, captioned with g and g', every N relabeled groups");
+  app.add_option("--video-dir", video_dir, "where the hindsight videos go (default runs/<experiment>/hindsight_videos)");
   double eta = -1;
   app.add_option("--mode", mode, "override relabeler.mode")
       ->check(CLI::IsMember({"lfh", "rephrase-only", "reward-only", "random-reward"}));
@@ -122,7 +150,8 @@ int body(int argc, char** argv) {
     }
     return 0;
   }
-  return serve(config, po.id);
+  if (video_dir.empty()) video_dir = "runs/" + config.experiment + "/hindsight_videos";
+  return serve(config, po.id, video_every, video_dir);
 }
 
 }  // namespace

@@ -47,7 +47,7 @@ void Service::submit(TrajectoryGroup g) {
                  dropped->group_id);
     answer(failed_answer(*dropped, rules_, backend_.name(), id_,
                          "dropped from the full relabel queue (" + std::to_string(queue_limit_) + " waiting)"),
-           0.0);
+           *dropped, 0.0);
   }
 }
 
@@ -74,7 +74,7 @@ void Service::work() {
     }
     if (h.status == HindsightStatus::BackendFailed && !h.error.empty())
       spdlog::warn("group {}: BACKEND_FAILED: {}", g.group_id, h.error);
-    answer(std::move(h), std::chrono::duration<double>(std::chrono::steady_clock::now() - queued).count());
+    answer(std::move(h), g, std::chrono::duration<double>(std::chrono::steady_clock::now() - queued).count());
     {
       std::lock_guard lk(mu_);
       --in_flight_;
@@ -83,11 +83,11 @@ void Service::work() {
   }
 }
 
-void Service::answer(HindsightGroup h, double latency_s) {
+void Service::answer(HindsightGroup h, const TrajectoryGroup& g, double latency_s) {
   h.latency_s = latency_s;
   h.created_ns = dds_time();
   try {
-    publish_(h);
+    publish_(h, g);
   } catch (const std::exception& e) {
     spdlog::error("publishing the answer for group {} failed: {}", h.group_id, e.what());
   }
@@ -114,7 +114,8 @@ void Service::stop() {
   cv_.notify_all();
   for (auto& w : workers_) w.join();  // in-flight groups finish and are answered
   workers_.clear();
-  for (auto& [g, t] : left) answer(failed_answer(g, rules_, backend_.name(), id_, "the relabeler stopped before relabeling it"), 0.0);
+  for (auto& [g, t] : left)
+    answer(failed_answer(g, rules_, backend_.name(), id_, "the relabeler stopped before relabeling it"), g, 0.0);
 }
 
 ServiceStats Service::stats() const {

@@ -27,7 +27,8 @@ struct ServiceStats {
 
 class Service {
  public:
-  using Publish = std::function<void(const HindsightGroup&)>;
+  // Called from worker threads with the answer and the group it answers.
+  using Publish = std::function<void(const HindsightGroup&, const TrajectoryGroup&)>;
   Service(Backend& backend, Rules rules, int concurrency, int queue_limit, std::string relabeler_id, Publish publish);
   ~Service();  // stop()
   Service(const Service&) = delete;
@@ -42,7 +43,7 @@ class Service {
 
  private:
   void work();
-  void answer(HindsightGroup h, double latency_s);
+  void answer(HindsightGroup h, const TrajectoryGroup& g, double latency_s);
 
   Backend& backend_;
   Rules rules_;

@@ -16,7 +16,7 @@ namespace lfh::tasks {
 using Vec3 = std::array<double, 3>;
 
 // What the predicates look at: object positions (body origins, world frame), fixture joint
-// positions, and which objects a finger pad touches.
+// positions, and which objects the gripper (hand, fingers, pads) touches.
 struct WorldState {
   std::map<std::string, Vec3> objects;
   std::map<std::string, double> fixtures;

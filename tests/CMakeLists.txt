@@ -57,5 +57,8 @@ lfh_add_torch_test(test_actor slow SOURCES actor/test_actor.cpp DEPENDS lfh-acto
 lfh_add_test(test_rules quick SOURCES relabeler/test_rules.cpp)
 target_link_libraries(test_rules PRIVATE lfh_relabel)
 
-lfh_add_torch_test(test_e2e slow SOURCES system/test_e2e.cpp DEPENDS lfh-actor lfh-learner lfh-relabeler)
+lfh_add_torch_test(test_e2e slow SOURCES system/test_e2e.cpp DEPENDS lfh-actor lfh-learner lfh-relabeler lfh-record)
 target_link_libraries(test_e2e PRIVATE nlohmann_json::nlohmann_json)
+
+lfh_add_torch_test(test_sft slow SOURCES learner/test_sft.cpp)
+target_link_libraries(test_sft PRIVATE lfh_sim)

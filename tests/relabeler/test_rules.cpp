@@ -220,7 +220,7 @@ TEST_CASE("the service answers every group once, also on queue overflow and shut
   std::mutex mu;
   std::map<std::string, std::vector<HindsightStatus>> answers;
   {
-    Service s(b, Rules{}, 2, 3, "r", [&](const HindsightGroup& h) {
+    Service s(b, Rules{}, 2, 3, "r", [&](const HindsightGroup& h, const TrajectoryGroup&) {
       std::lock_guard lk(mu);
       answers[h.group_id].push_back(h.status);
     });

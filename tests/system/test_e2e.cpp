@@ -6,9 +6,13 @@
 #include <nlohmann/json.hpp>
 #include <torch/torch.h>
 
+#include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <fstream>
+#include <set>
 
+#include "common/recorded.hpp"
 #include "learner/checkpoint.hpp"
 #include "learner/sft.hpp"
 #include "tests/support/process.hpp"
@@ -24,6 +28,7 @@ transport: {domain_id: 51}
 policy: {image_size: 32, stem_channels: [8, 16], hidden: 32, lang_dim: 16, word_dim: 16}
 learner:
   algorithm: lfh
+  relabel_mode: random-reward   # hindsight rewards with variance even from an untrained policy
   groups_per_step: 2
   steps: 3
   checkpoint_every: 2
@@ -31,7 +36,7 @@ learner:
   global_batch: 128
   hindsight_timeout_s: 60
 actor: {suite: heldout_task, k: 4, groups_per_version: 2, max_steps: 8}
-relabeler: {selection: all}
+relabeler: {selection: all, mode: random-reward}
 )";
 
 std::vector<nlohmann::json> read_metrics(const std::string& path) {
@@ -40,6 +45,65 @@ std::vector<nlohmann::json> read_metrics(const std::string& path) {
   for (std::string line; std::getline(in, line);)
     if (!line.empty()) out.push_back(nlohmann::json::parse(line));
   return out;
+}
+
+double surrogate(double r, double a) { return -std::min(r * a, std::clamp(r, 0.8, 1.2) * a); }
+
+std::vector<float> advantages(const std::vector<float>& r) {
+  double m = 0, ss = 0;
+  for (float x : r) m += x / r.size();
+  for (float x : r) ss += (x - m) * (x - m);
+  const double sd = std::sqrt(ss / (r.size() - 1));
+  std::vector<float> a;
+  for (float x : r) a.push_back(static_cast<float>((x - m) / (sd + 1e-6)));
+  return a;
+}
+
+// `lfh-learner loss --json` on the recorded groups and answers, recomputed here from its
+// per-sample terms and from the recording's own rewards: an independent check of the math.
+void check_loss_report(const std::string& cfg, const std::string& rec, const std::string& ckpt) {
+  std::string out, err;
+  const int rc = test::run({test::bin("lfh-learner"), "--config", cfg, "loss", "--batch", rec, "--checkpoint", ckpt, "--json",
+                            "--log-level", "warn"},
+                           &out, &err, 120s);
+  INFO(err);
+  REQUIRE(rc == 0);
+  const auto j = nlohmann::json::parse(out);
+  const Recorded r = read_recording(rec);
+  REQUIRE(r.groups.size() >= 6);
+  std::map<std::string, std::vector<float>> adv, hadv;
+  for (const auto& g : r.groups) {
+    std::vector<float> rewards;
+    for (const auto& t : g.trajectories) rewards.push_back(t.reward);
+    adv[g.group_id] = advantages(rewards);
+  }
+  for (const auto& h : r.hindsight)
+    if (h.status == HindsightStatus::Relabeled) hadv[h.group_id] = advantages(h.rewards);
+  double sum_g = 0, sum_h = 0;
+  int n_g = 0, n_h = 0;
+  std::set<double> seen_adv;
+  for (const auto& s : j["samples"]) {
+    const double ratio = std::exp(std::clamp(s["new_logprob"].get<double>() - s["old_logprob"].get<double>(), -20.0, 20.0));
+    CHECK(s["ratio"].get<double>() == Catch::Detail::Approx(ratio).epsilon(1e-4));
+    const std::string id = s["group_id"];
+    const auto& table = s["hindsight"].get<bool>() ? hadv : adv;
+    REQUIRE(table.count(id));
+    bool found = false;  // the sample's advantage is one of its group's
+    for (float a : table.at(id)) found |= std::abs(a - s["advantage"].get<double>()) < 1e-4;
+    CHECK(found);
+    const double l = surrogate(ratio, s["advantage"].get<double>());
+    if (s["hindsight"].get<bool>()) {
+      sum_h += l;
+      ++n_h;
+    } else {
+      sum_g += l;
+      ++n_g;
+    }
+  }
+  CHECK(n_g + n_h == static_cast<int>(j["samples"].size()));
+  if (n_g) CHECK(j["loss_grpo"].get<double>() == Catch::Detail::Approx(sum_g / n_g).epsilon(1e-4).margin(1e-6));
+  if (n_h) CHECK(j["loss_hindsight"].get<double>() == Catch::Detail::Approx(sum_h / n_h).epsilon(1e-4).margin(1e-6));
+  CHECK(n_g + n_h > 0);
 }
 
 }  // namespace
@@ -58,6 +122,8 @@ TEST_CASE("learner, relabeler and actor train over DDS and stop cleanly", "[e2e]
   const std::string init = learner::save_checkpoint(dir + "/sft", m, net, nullptr);
   const std::string metrics = dir + "/metrics.jsonl", ckpts = dir + "/checkpoints";
 
+  const std::string rec = dir + "/batch.mcap";
+  test::Process recorder({test::bin("lfh-record"), "--config", cfg, "-o", rec, "--topics", "TrajectoryGroup,HindsightGroup"});
   test::Process relabeler({test::bin("lfh-relabeler"), "--config", cfg});
   test::Process actor({test::bin("lfh-actor"), "--config", cfg, "--video-every", "0"});
   {
@@ -83,6 +149,9 @@ TEST_CASE("learner, relabeler and actor train over DDS and stop cleanly", "[e2e]
     CHECK(answers == 2);  // one answer per group: selection all takes them all
   }
   CHECK(learner::newest_checkpoint(ckpts).value_or("").find("step_000003") != std::string::npos);
+  recorder.signal(SIGINT);
+  REQUIRE(recorder.wait(30s) == 0);
+  check_loss_report(cfg, rec, init);
 
   // Resume: continues at step 4 from the newest checkpoint, republishes its weights at once.
   std::ofstream(cfg, std::ios::app) << "";
@@ -107,5 +176,5 @@ TEST_CASE("learner, relabeler and actor train over DDS and stop cleanly", "[e2e]
   relabeler.signal(SIGINT);
   CHECK(actor.wait(30s) == 0);
   CHECK(relabeler.wait(30s) == 0);
-  CHECK_THAT(relabeler.err(), Contains("RELABELED") || Contains("NOTHING"));
+  CHECK_THAT(relabeler.err(), Contains("RELABELED"));
 }
