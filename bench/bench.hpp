@@ -13,5 +13,7 @@ void add_transport(CLI::App& app);
 void add_actor(CLI::App& app);
 // `learner`: samples/s of a full update against a plain libtorch loop on the same model and data.
 void add_learner(CLI::App& app);
+// `relabeler`: relabeling queries/s through the service and lfh-vlm-stub against the bound C/L.
+void add_relabeler(CLI::App& app);
 
 }  // namespace lfh::bench

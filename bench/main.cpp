@@ -10,6 +10,7 @@ int body(int argc, char** argv) {
   lfh::bench::add_transport(app);
   lfh::bench::add_actor(app);
   lfh::bench::add_learner(app);
+  lfh::bench::add_relabeler(app);
   CLI11_PARSE(app, argc, argv);
   return 0;
 }

@@ -129,7 +129,28 @@ RelabelerConfig parse_relabeler(config::Node n) {
   r.oracle.wrong_rate = o.get_double("wrong_rate", r.oracle.wrong_rate, 0, 1);
   r.oracle.flip_rate = o.get_double("flip_rate", r.oracle.flip_rate, 0, 1);
   o.finish();
+  config::Node v = n.section("openai");
+  auto& a = r.openai;
+  a.base_url = v.get_string("base_url", a.base_url);
+  a.model = v.get_string("model", a.model);
+  a.api_key_env = v.get_string("api_key_env", a.api_key_env);
+  a.temperature = v.get_double("temperature", a.temperature, 0, 2);
+  a.max_tokens = static_cast<int>(v.get_int("max_tokens", a.max_tokens, 1, 1 << 20));
+  a.timeout_s = v.get_double("timeout_s", a.timeout_s, 0.01, 3600);
+  a.retries = static_cast<int>(v.get_int("retries", a.retries, 0, 100));
+  a.backoff_s = v.get_double("backoff_s", a.backoff_s, 0, 600);
+  a.max_frames = static_cast<int>(v.get_int("max_frames", a.max_frames, 2, 256));
+  a.propose_prompt = v.get_string("propose_prompt", a.propose_prompt);
+  a.score_prompt = v.get_string("score_prompt", a.score_prompt);
+  a.check_words = v.get_bool("check_words", a.check_words);
+  a.max_words = static_cast<int>(v.get_int("max_words", a.max_words, 1, 200));
+  a.cassette = v.get_enum("cassette", a.cassette, {"off", "record", "replay"});
+  a.cassette_path = v.get_string("cassette_path", a.cassette_path);
+  v.finish();
   n.finish();
+  if (a.cassette != "off" && a.cassette_path.empty())
+    throw config::ConfigError(n.file() + ": 'relabeler.openai.cassette' is " + a.cassette +
+                              " but 'relabeler.openai.cassette_path' is empty");
   return r;
 }
 

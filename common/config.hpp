@@ -95,6 +95,25 @@ struct OracleConfig {
   double flip_rate = 0.0;     // probability of flipping each 1/0 reward
 };
 
+// The OpenAI-compatible VLM backend (vLLM, SGLang, llama.cpp's server).
+struct OpenAiConfig {
+  std::string base_url = "http://127.0.0.1:8000/v1";
+  std::string model = "qwen3-vl";
+  std::string api_key_env = "LFH_VLM_API_KEY";  // the key is read from this variable, never logged
+  double temperature = 0.8;
+  int max_tokens = 1024;
+  double timeout_s = 120;
+  int retries = 3;                  // on 429, 5xx and connection errors
+  double backoff_s = 1.0;           // doubled after each retry
+  int max_frames = 8;               // relabeler frames per proposal request (first and last kept)
+  std::string propose_prompt;       // "" : relabeler/prompts/propose.txt
+  std::string score_prompt;         // "" : relabeler/prompts/score.txt
+  bool check_words = true;          // refuse a g' with a word outside the scene's grammar vocabulary
+  int max_words = 20;
+  std::string cassette = "off";     // off | record | replay
+  std::string cassette_path;        // JSONL of request key -> response body
+};
+
 // lfh-relabeler: which groups it takes and how it answers (design brief sections 3 and 5).
 struct RelabelerConfig {
   std::string mode = "lfh";          // lfh | rephrase-only | reward-only | random-reward
@@ -106,6 +125,7 @@ struct RelabelerConfig {
   int concurrency = 8;               // backend calls in flight
   int queue = 64;                    // groups waiting; the oldest is answered BACKEND_FAILED when full
   OracleConfig oracle;
+  OpenAiConfig openai;
 };
 
 struct Config {

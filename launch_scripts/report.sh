@@ -80,8 +80,12 @@ kept() { awk '{s += $4; n++} END {if (n) printf "%.2f", s / n; else print "nan"}
     tg=$(first_reach grpo "$s")
     tl=$(first_reach lfh "$s")
     echo
-    echo "GRPO's final success $s: GRPO first reaches it at step ${tg:-never}, LfH at step ${tl:-never}."
-    if [ -n "${tg:-}" ] && [ -n "${tl:-}" ]; then
+    if awk -v s="$s" 'BEGIN {exit !(s <= 0)}'; then
+      echo "GRPO's final success is 0: the sample-efficiency ratio is undefined for this run."
+    else
+      echo "GRPO's final success $s: GRPO first reaches it at step ${tg:-never}, LfH at step ${tl:-never}."
+    fi
+    if [ -n "${tg:-}" ] && [ -n "${tl:-}" ] && awk -v s="$s" 'BEGIN {exit !(s > 0)}'; then
       echo "Sample-efficiency ratio t_G / t_L = $(awk -v a="$tg" -v b="$tl" 'BEGIN {printf "%.2f", a / b}') (one seed)."
     fi
   fi

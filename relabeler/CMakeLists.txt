@@ -1,8 +1,11 @@
-# lfh-relabeler: the LfH rules (rules.*), the backends (oracle.*; the OpenAI-compatible client
-# comes with its part of the issue), the queued service and the evaluate report. No torch.
-add_library(lfh_relabel SHARED rules.cpp oracle.cpp service.cpp evaluate.cpp)
+# lfh-relabeler: the LfH rules (rules.*), the backends (oracle.*, openai.* + vlm_answer.*), the
+# queued service and the evaluate report. No torch, no MuJoCo.
+find_package(CURL REQUIRED)
+add_library(lfh_relabel SHARED rules.cpp oracle.cpp service.cpp evaluate.cpp vlm_answer.cpp openai.cpp)
 target_include_directories(lfh_relabel PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(lfh_relabel PUBLIC lfh_common lfh_tasks nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(lfh_relabel PUBLIC lfh_common lfh_tasks nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE CURL::libcurl)
+target_compile_definitions(lfh_relabel PRIVATE LFH_PROMPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/prompts")
 
 add_executable(lfh-relabeler main.cpp)
 target_link_libraries(lfh-relabeler PRIVATE lfh_relabel lfh_video)

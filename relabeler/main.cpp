@@ -21,6 +21,7 @@
 #include "common/shutdown.hpp"
 #include "common/topics.hpp"
 #include "relabeler/evaluate.hpp"
+#include "relabeler/openai.hpp"
 #include "relabeler/oracle.hpp"
 #include "relabeler/rules.hpp"
 #include "relabeler/service.hpp"
@@ -34,7 +35,8 @@ std::unique_ptr<relabeler::Backend> make_backend(const Config& c) {
   if (c.relabeler.backend == "oracle")
     return std::make_unique<relabeler::OracleBackend>(
         tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml"), c.relabeler.oracle, c.relabeler.seed);
-  throw Error("relabeler: backend '" + c.relabeler.backend + "' is not built in this version (available: oracle)");
+  if (c.relabeler.backend == "openai") return std::make_unique<relabeler::OpenAiBackend>(c.relabeler.openai);
+  throw Error("relabeler: unknown backend '" + c.relabeler.backend + "'");
 }
 
 void log_stats(const relabeler::ServiceStats& s, Heartbeat& hb) {

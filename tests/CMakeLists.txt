@@ -62,3 +62,6 @@ target_link_libraries(test_e2e PRIVATE nlohmann_json::nlohmann_json)
 
 lfh_add_torch_test(test_sft slow SOURCES learner/test_sft.cpp)
 target_link_libraries(test_sft PRIVATE lfh_sim)
+
+lfh_add_test(test_openai slow SOURCES relabeler/test_openai.cpp DEPENDS lfh-vlm-stub)
+target_link_libraries(test_openai PRIVATE lfh_relabel nlohmann_json::nlohmann_json)

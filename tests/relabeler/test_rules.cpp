@@ -7,6 +7,7 @@
 #include <set>
 #include <thread>
 
+#include "relabeler/evaluate.hpp"
 #include "relabeler/oracle.hpp"
 #include "relabeler/rules.hpp"
 #include "relabeler/service.hpp"
@@ -241,4 +242,31 @@ TEST_CASE("the service answers every group once, also on queue overflow and shut
   }
   CHECK(relabeled >= 1);
   CHECK(relabeled <= 4);
+}
+
+TEST_CASE("evaluate: the noiseless oracle agrees with the truth, a noisy one does not", "[relabeler][evaluate]") {
+  std::vector<TrajectoryGroup> groups;
+  for (int i = 0; i < 40; ++i)
+    groups.push_back(group("e" + std::to_string(i), "push the green cube left",
+                           {i % 4 == 0 ? "idle" : "lift_red", "push_green", "touch_red", "lift_red"}, {0, 1, 0, 0}));
+  OracleBackend truth(thresholds(), {}, 3);
+  OracleBackend same(thresholds(), {}, 3);
+  const EvalReport clean = evaluate(groups, same, truth, 3);
+  CHECK(clean.groups == 40);
+  CHECK(clean.nothing_fp == 0);
+  CHECK(clean.nothing_fn == 0);
+  CHECK(clean.valid_instructions == clean.instructions);
+  CHECK(clean.true_instructions == clean.valid_instructions);
+  CHECK(clean.confusion[0][1] == 0);  // never "no" where the truth is yes
+  CHECK(clean.confusion[2][0] == 0);
+  OracleConfig noisy;
+  noisy.wrong_rate = 0.5;
+  noisy.flip_rate = 0.3;
+  OracleBackend bad(thresholds(), noisy, 3);
+  const EvalReport r = evaluate(groups, bad, truth, 3);
+  CHECK(r.true_instructions < r.valid_instructions);
+  CHECK(r.confusion[0][1] + r.confusion[2][0] > 0);
+  const auto j = to_json(r);
+  CHECK(j["reward_agreement"].get<double>() < 1.0);
+  CHECK_THAT(to_text(clean), Catch::Contains("agreement 1.000"));
 }

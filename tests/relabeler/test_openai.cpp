@@ -1,0 +1,203 @@
+// The `openai` backend against lfh-vlm-stub (a real HTTP server): the request it sends, every
+// answer format, every fault, and the cassette. A broken answer is BACKEND_FAILED with the raw
+// text, never a reward.
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <csignal>
+#include <fstream>
+#include <thread>
+
+#include "relabeler/openai.hpp"
+#include "relabeler/rules.hpp"
+#include "relabeler/vlm_answer.hpp"
+#include "tests/support/process.hpp"
+
+using namespace lfh;
+using namespace lfh::relabeler;
+using namespace std::chrono_literals;
+using Catch::Contains;
+
+namespace {
+
+const char* kScript = R"({"rules": [
+  {"contains": "told: \"pick up the red cube\"", "content": "<think>the red cube did not move; the green one slid</think><final>push the green cube left</final>"},
+  {"contains": "told: \"pick up the green cube\"", "reasoning_content": "no contact at all", "content": "<final>Nothing</final>"},
+  {"contains": "told: \"pick up the blue cube\"", "content": "<final>pick up the red cube</final> or <final>push the mug</final>"},
+  {"contains": "told: \"push the red cube left\"", "content": "<final>pick up the toaster</final>"},
+  {"contains": "told: \"push the red cube forward\"", "status": 500, "content": "overloaded", "times": 1},
+  {"contains": "told: \"push the red cube forward\"", "reasoning": "second try", "content": "<final>pick up the red cube</final>"},
+  {"contains": "told: \"move the red cube near the plate\"", "raw": "{not json"},
+  {"contains": "told: \"put the red cube on the plate\"", "delay_ms": 3000, "content": "<final>pick up the red cube</final>"},
+  {"contains": "told: \"put the red cube in the bowl\"", "content": "I think it pushed the cube."},
+  {"contains": "VFJBSjBY", "content": "<answer>yes</answer>"},
+  {"contains": "VFJBSjFY", "content": "<think>hard to see</think><answer>unsure</answer>"},
+  {"contains": "VFJBSjJY", "content": "<answer>no</answer>"}
+]})";
+
+Image jpeg(const std::string& bytes) {
+  Image i;
+  i.width = i.height = 128;
+  i.channels = 3;
+  i.encoding = ImageEncoding::Jpeg;
+  i.data.assign(bytes.begin(), bytes.end());
+  return i;
+}
+
+TrajectoryGroup group(const std::string& instruction) {
+  TrajectoryGroup g;
+  g.group_id = "vlm-" + instruction;
+  g.instruction = instruction;
+  g.scene_objects = {"red cube", "green cube", "blue cube", "bowl", "plate", "mug"};
+  for (int i = 0; i < 3; ++i) {
+    Trajectory t;
+    // The last frame's bytes "TRAJ<i>X" base64-encode to VFJBSj<i>Y: the stub answers per trajectory.
+    t.relabel_frames = {jpeg("first"), jpeg("middle1"), jpeg("middle2"), jpeg("TRAJ" + std::to_string(i) + "X")};
+    t.reward = 0;
+    t.steps.resize(1);
+    g.trajectories.push_back(t);
+  }
+  return g;
+}
+
+struct Stub {
+  std::string dir = test::scratch_dir();
+  std::string log = dir + "/requests.jsonl";
+  std::unique_ptr<test::Process> proc;
+  std::string url;
+  Stub() {
+    std::ofstream(dir + "/script.json") << kScript;
+    proc = std::make_unique<test::Process>(std::vector<std::string>{test::bin("lfh-vlm-stub"), "--script",
+                                                                    dir + "/script.json", "--log", log});
+    for (int i = 0; i < 100 && url.empty(); ++i) {
+      const std::string out = proc->out();
+      if (const auto p = out.find("http://"); p != std::string::npos) url = out.substr(p, out.find('\n', p) - p);
+      std::this_thread::sleep_for(50ms);
+    }
+    REQUIRE_FALSE(url.empty());
+  }
+  ~Stub() {
+    proc->signal(SIGINT);
+    proc->wait(10s);
+  }
+};
+
+OpenAiConfig config(const std::string& url) {
+  OpenAiConfig c;
+  c.base_url = url;
+  c.model = "test-vlm";
+  c.timeout_s = 1.0;
+  c.retries = 2;
+  c.backoff_s = 0.05;
+  c.max_frames = 3;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("answer parsing: reasoning fields, </think>, tags", "[openai]") {
+  auto r = parse_chat_response(R"({"choices":[{"message":{"content":"<think>a</think> <final>x</final>"}}]})");
+  CHECK(r.reasoning == "a");
+  CHECK(r.content == " <final>x</final>");
+  r = parse_chat_response(R"({"choices":[{"message":{"content":"b</think><final>y</final>","reasoning":"r"}}]})");
+  CHECK(r.reasoning == "r");
+  CHECK_THROWS_WITH(parse_chat_response("{}"), Contains("no choices"));
+  std::string err;
+  CHECK_FALSE(extract_tag("<final>a</final><final>b</final>", "final", &err));
+  CHECK_THAT(err, Contains("2 <final> tags"));
+  CHECK_FALSE(parse_verdict({"<answer>maybe</answer>", ""}, &err));
+  CHECK_THAT(err, Contains("'maybe' is not yes, no or unsure"));
+  const auto p = parse_proposal({"<final>one two three four five six seven</final>", ""}, {}, 5);
+  CHECK(p.kind == Proposal::Kind::Failed);
+  CHECK_THAT(p.error, Contains("7 words"));
+  CHECK(parse_proposal({"<final> </final>", ""}, {}, 20).kind == Proposal::Kind::Failed);
+  CHECK(base64(reinterpret_cast<const uint8_t*>("TRAJ0X"), 6) == "VFJBSjBY");
+}
+
+TEST_CASE("the openai backend against lfh-vlm-stub: request shape and answer formats", "[openai]") {
+  Stub stub;
+  OpenAiBackend b(config(stub.url));
+  const auto g = group("pick up the red cube");
+  const Proposal p = b.propose(g, 1);
+  REQUIRE(p.kind == Proposal::Kind::Instruction);
+  CHECK(p.instruction == "push the green cube left");
+  CHECK(p.reasoning == "the red cube did not move; the green one slid");
+
+  // The request: model, temperature, one text part with g and the object list, max_frames images.
+  std::ifstream in(stub.log);
+  std::string line;
+  REQUIRE(std::getline(in, line));
+  const auto j = nlohmann::json::parse(line);
+  CHECK(j["model"] == "test-vlm");
+  CHECK(j["temperature"].get<double>() == Catch::Detail::Approx(0.8));
+  const auto& content = j["messages"][0]["content"];
+  REQUIRE(content.size() == 4);  // text + 3 of the 4 frames (first and last kept)
+  CHECK_THAT(content[0]["text"].get<std::string>(),
+             Contains("pick up the red cube") && Contains("red cube, green cube, blue cube, bowl, plate, mug"));
+  CHECK(content[1]["image_url"]["url"].get<std::string>().rfind("data:image/jpeg;base64,", 0) == 0);
+  CHECK_THAT(content[3]["image_url"]["url"].get<std::string>(), Contains("VFJBSjFY"));  // anchor 1's last frame
+
+  const Proposal nothing = b.propose(group("pick up the green cube"), 0);
+  CHECK(nothing.kind == Proposal::Kind::Nothing);
+  CHECK(nothing.reasoning == "no contact at all");
+
+  const Scores s = b.score(g, "push the green cube left");
+  REQUIRE_FALSE(s.failed);
+  CHECK(s.rewards == std::vector<float>{1, 0.5f, 0});
+  CHECK(s.queries == 3);
+
+  const Proposal retried = b.propose(group("push the red cube forward"), 0);  // a 500 first, then the answer
+  CHECK(retried.kind == Proposal::Kind::Instruction);
+  CHECK(retried.reasoning == "second try");
+}
+
+TEST_CASE("every fault is a named BACKEND_FAILED, and the service rules keep going", "[openai]") {
+  Stub stub;
+  OpenAiBackend b(config(stub.url));
+  const std::vector<std::pair<std::string, std::string>> faults = {
+      {"pick up the blue cube", "2 <final> tags"},
+      {"push the red cube left", "word 'toaster' is not in the scene's vocabulary"},
+      {"move the red cube near the plate", "not JSON"},
+      {"put the red cube on the plate", "Timeout"},
+      {"put the red cube in the bowl", "no <final>"},
+  };
+  Rules rules;
+  for (const auto& [g, why] : faults) {
+    INFO(g);
+    const HindsightGroup h = relabel(group(g), b, rules, "r");
+    CHECK(h.status == HindsightStatus::BackendFailed);
+    CHECK_THAT(h.error, Contains(why));
+    CHECK(h.rewards.empty());
+  }
+  OpenAiConfig down = config("http://127.0.0.1:9");  // nothing listens there
+  down.retries = 1;
+  OpenAiBackend nobody(down);
+  const Proposal p = nobody.propose(group("pick up the red cube"), 0);
+  CHECK(p.kind == Proposal::Kind::Failed);
+  CHECK_THAT(p.error, Contains("after 1 retries"));
+}
+
+TEST_CASE("a cassette records the answers and replays them without the server", "[openai]") {
+  const std::string cassette = test::scratch_dir() + "/cassette.jsonl";
+  Proposal live;
+  Scores live_scores;
+  {
+    Stub stub;
+    OpenAiConfig c = config(stub.url);
+    c.cassette = "record";
+    c.cassette_path = cassette;
+    OpenAiBackend b(c);
+    live = b.propose(group("pick up the red cube"), 2);
+    live_scores = b.score(group("pick up the red cube"), live.instruction);
+  }
+  OpenAiConfig c = config("http://127.0.0.1:9");
+  c.cassette = "replay";
+  c.cassette_path = cassette;
+  OpenAiBackend replay(c);
+  const Proposal again = replay.propose(group("pick up the red cube"), 2);
+  CHECK(again.instruction == live.instruction);
+  CHECK(replay.score(group("pick up the red cube"), live.instruction).rewards == live_scores.rewards);
+  const Proposal missing = replay.propose(group("pick up the green cube"), 0);
+  CHECK(missing.kind == Proposal::Kind::Failed);
+  CHECK_THAT(missing.error, Contains("not in the cassette"));
+}
