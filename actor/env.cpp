@@ -68,6 +68,7 @@ Observation Env::reset(const InitialState& init, const tasks::Goal& goal, int ma
   if (!sim_.step(static_cast<int>(spec_.settle_s / m->opt.timestep)))
     throw Error("env: the initial state is unstable: " + sim_.instability());
   controller_.reset(sim_);
+  touched_.clear();
   goal_ = goal;
   steps_ = 0;
   max_steps_ = max_steps > 0 ? max_steps : spec_.max_steps;
@@ -90,7 +91,10 @@ StepResult Env::step(const float* action, Observation* next) {
                 steps_);
   }
   ++steps_;
-  if (!controller_.apply(sim_, a)) {
+  // Contact is sampled after every chunk of physics steps, not only at the observation: a push
+  // touches the cube during the control period and may have let go by its end.
+  touched_.clear();
+  if (!controller_.apply(sim_, a, [this] { add_contacts(touched_); })) {
     r.done = true;
     r.termination = sim_.instability();
     spdlog::warn("env: episode ended at step {}: {}", steps_, r.termination);
@@ -113,15 +117,9 @@ StepResult Env::step(const float* action, Observation* next) {
 
 int Env::object_body(size_t k) const { return object_bodies_.at(k); }
 
-tasks::WorldState Env::world() const {
+void Env::add_contacts(std::set<std::string>& out) const {
   const mjModel* m = model_->get();
   const mjData* d = sim_.data();
-  tasks::WorldState w;
-  for (size_t k = 0; k < objects_.size(); ++k) {
-    const double* p = d->xpos + 3 * object_bodies_[k];
-    w.objects[objects_[k]] = {p[0], p[1], p[2]};
-  }
-  for (size_t k = 0; k < fixtures_.size(); ++k) w.fixtures[fixtures_[k]] = d->qpos[m->jnt_qposadr[fixture_joints_[k]]];
   for (int c = 0; c < d->ncon; ++c) {
     const mjContact& con = d->contact[c];
     // Any part of the gripper counts (pads, fingers, hand): a push with closed fingers is
@@ -132,8 +130,21 @@ tasks::WorldState Env::world() const {
     if (other < 0) continue;
     const int body = m->geom_bodyid[other];
     for (size_t k = 0; k < objects_.size(); ++k)
-      if (object_bodies_[k] == body) w.touching.insert(objects_[k]);
+      if (object_bodies_[k] == body) out.insert(objects_[k]);
   }
+}
+
+tasks::WorldState Env::world() const {
+  const mjModel* m = model_->get();
+  const mjData* d = sim_.data();
+  tasks::WorldState w;
+  for (size_t k = 0; k < objects_.size(); ++k) {
+    const double* p = d->xpos + 3 * object_bodies_[k];
+    w.objects[objects_[k]] = {p[0], p[1], p[2]};
+  }
+  for (size_t k = 0; k < fixtures_.size(); ++k) w.fixtures[fixtures_[k]] = d->qpos[m->jnt_qposadr[fixture_joints_[k]]];
+  add_contacts(w.touching);
+  w.touching.insert(touched_.begin(), touched_.end());
   return w;
 }
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -82,6 +83,8 @@ class Env {
   std::vector<int> object_bodies_, object_joints_, fixture_joints_;
   int pad_left_, pad_right_, finger_left_joint_, grip_site_;
   std::vector<int> gripper_bodies_;  // hand and fingers: contact with any of them is "touching"
+  std::set<std::string> touched_;    // objects touched during the last control period
+  void add_contacts(std::set<std::string>& out) const;
   bool is_gripper(int body) const {
     return std::find(gripper_bodies_.begin(), gripper_bodies_.end(), body) != gripper_bodies_.end();
   }

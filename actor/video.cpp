@@ -1,7 +1,15 @@
 #include "actor/video.hpp"
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
 
 #include "common/error.hpp"
 
@@ -27,6 +35,27 @@ void write_video(const std::string& path, const Trajectory& t, const std::vector
     }
     out.write(bgr);
   }
+}
+
+std::vector<uint8_t> encode_mp4(const std::vector<Image>& frames, int fps, const std::string& scratch_dir) {
+  if (frames.empty()) throw Error("video: no frames to encode");
+  static std::atomic<uint64_t> counter{0};
+  const std::string path = scratch_dir + "/lfh-frames-" + std::to_string(getpid()) + "-" + std::to_string(counter++) + ".mp4";
+  {
+    cv::VideoWriter out;
+    for (size_t i = 0; i < frames.size(); ++i) {
+      const cv::Mat bgr = cv::imdecode(frames[i].data, cv::IMREAD_COLOR);
+      if (bgr.empty()) throw Error("video: frame " + std::to_string(i) + " does not decode as an image");
+      if (!out.isOpened() && !out.open(path, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps, bgr.size()))
+        throw Error("video: cannot open '" + path + "' for writing (OpenCV FFmpeg backend)");
+      out.write(bgr);
+    }
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::vector<uint8_t> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  std::remove(path.c_str());
+  if (bytes.empty()) throw Error("video: OpenCV wrote an empty mp4 to " + path);
+  return bytes;
 }
 
 }  // namespace lfh::actor

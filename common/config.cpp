@@ -140,6 +140,8 @@ RelabelerConfig parse_relabeler(config::Node n) {
   a.retries = static_cast<int>(v.get_int("retries", a.retries, 0, 100));
   a.backoff_s = v.get_double("backoff_s", a.backoff_s, 0, 600);
   a.max_frames = static_cast<int>(v.get_int("max_frames", a.max_frames, 2, 256));
+  a.media = v.get_enum("media", a.media, {"images", "video"});
+  a.video_fps = static_cast<int>(v.get_int("video_fps", a.video_fps, 1, 60));
   a.propose_prompt = v.get_string("propose_prompt", a.propose_prompt);
   a.score_prompt = v.get_string("score_prompt", a.score_prompt);
   a.check_words = v.get_bool("check_words", a.check_words);

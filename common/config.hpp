@@ -106,6 +106,8 @@ struct OpenAiConfig {
   int retries = 3;                  // on 429, 5xx and connection errors
   double backoff_s = 1.0;           // doubled after each retry
   int max_frames = 8;               // relabeler frames per proposal request (first and last kept)
+  std::string media = "images";     // images: base64 JPEG image parts; video: one mp4 video part
+  int video_fps = 2;
   std::string propose_prompt;       // "" : relabeler/prompts/propose.txt
   std::string score_prompt;         // "" : relabeler/prompts/score.txt
   bool check_words = true;          // refuse a g' with a word outside the scene's grammar vocabulary

@@ -1,5 +1,7 @@
 #include "common/messages.hpp"
 
+#include <cstdio>
+
 namespace lfh {
 
 const char* to_string(GroupKind k) {
@@ -64,6 +66,13 @@ size_t payload_bytes(const TrajectoryGroup& g) {
     for (const auto& f : t.relabel_frames) n += f.data.size();
   }
   return n;
+}
+
+std::string fnv1a64_hex(const std::string& text) {
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx",
+                static_cast<unsigned long long>(fnv1a64(reinterpret_cast<const uint8_t*>(text.data()), text.size())));
+  return buf;
 }
 
 }  // namespace lfh

@@ -133,6 +133,8 @@ struct Status {
 
 // FNV-1a 64 over bytes: the PolicyWeights checksum.
 uint64_t fnv1a64(const uint8_t* data, size_t size);
+// 16 lower-case hex digits of FNV-1a 64 over a text (architecture, config and request keys).
+std::string fnv1a64_hex(const std::string& text);
 
 // Approximate serialized size in bytes (for logs and benchmarks).
 size_t payload_bytes(const TrajectoryGroup& g);

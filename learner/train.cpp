@@ -167,11 +167,7 @@ std::string config_hash(const LearnerConfig& c) {
   j["kl_beta"] = c.kl_beta;
   j["hindsight"] = {c.hindsight_lambda, c.hindsight_cap, double(c.auto_cap), double(c.auto_cap_steps), c.auto_cap_quantile};
   j["seed"] = c.seed;
-  const std::string s = j.dump();
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx",
-                static_cast<unsigned long long>(fnv1a64(reinterpret_cast<const uint8_t*>(s.data()), s.size())));
-  return buf;
+  return fnv1a64_hex(j.dump());
 }
 
 int train(const Config& config, const TrainOptions& opt) {

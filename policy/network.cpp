@@ -79,13 +79,7 @@ Architecture Architecture::from_json(const std::string& text) {
   return a;
 }
 
-std::string Architecture::hash() const {
-  const std::string s = to_json();
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx",
-                static_cast<unsigned long long>(fnv1a64(reinterpret_cast<const uint8_t*>(s.data()), s.size())));
-  return buf;
-}
+std::string Architecture::hash() const { return fnv1a64_hex(to_json()); }
 
 int64_t Architecture::features_dim() const {
   int64_t side = image_size;

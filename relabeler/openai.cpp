@@ -7,10 +7,13 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <thread>
 
+#include "actor/video.hpp"
 #include "common/error.hpp"
+#include "relabeler/rules.hpp"
 #include "relabeler/vlm_answer.hpp"
 #include "tasks/grammar.hpp"
 
@@ -37,12 +40,7 @@ std::string object_list(const TrajectoryGroup& g) {
   return s;
 }
 
-std::string key_of(const std::string& body) {
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx",
-                static_cast<unsigned long long>(fnv1a64(reinterpret_cast<const uint8_t*>(body.data()), body.size())));
-  return buf;
-}
+std::string key_of(const std::string& body) { return fnv1a64_hex(body); }
 
 size_t collect(char* p, size_t size, size_t n, void* out) {
   static_cast<std::string*>(out)->append(p, size * n);
@@ -170,6 +168,19 @@ bool OpenAiBackend::chat(const std::string& body, std::string* response, std::st
   }
 }
 
+std::string OpenAiBackend::video_request_body(const std::string& prompt, const std::vector<Image>& frames) const {
+  const auto mp4 = actor::encode_mp4(frames, config_.video_fps, std::filesystem::temp_directory_path().string());
+  nlohmann::ordered_json content = nlohmann::json::array();
+  content.push_back({{"type", "text"}, {"text", prompt}});
+  content.push_back({{"type", "video_url"}, {"video_url", {{"url", "data:video/mp4;base64," + base64(mp4.data(), mp4.size())}}}});
+  nlohmann::ordered_json j;
+  j["model"] = config_.model;
+  j["messages"] = nlohmann::json::array({{{"role", "user"}, {"content", content}}});
+  j["temperature"] = config_.temperature;
+  j["max_tokens"] = config_.max_tokens;
+  return j.dump();
+}
+
 Proposal OpenAiBackend::propose(const TrajectoryGroup& g, int anchor) {
   const auto& frames = g.trajectories.at(anchor).relabel_frames;
   std::vector<const Image*> pick;
@@ -177,8 +188,15 @@ Proposal OpenAiBackend::propose(const TrajectoryGroup& g, int anchor) {
   for (size_t i = 0; i < m; ++i) pick.push_back(&frames[m == 1 ? 0 : i * (n - 1) / (m - 1)]);
   const std::string prompt = fill(propose_template_, {{"instruction", g.instruction}, {"objects", object_list(g)}});
   Proposal p;
-  std::string body, err;
-  if (!chat(request_body(prompt, pick), &body, &err)) {
+  std::string body, err, request;
+  try {
+    request = config_.media == "video" ? video_request_body(prompt, frames) : request_body(prompt, pick);
+  } catch (const Error& e) {
+    p.kind = Proposal::Kind::Failed;
+    p.error = e.what();
+    return p;
+  }
+  if (!chat(request, &body, &err)) {
     p.kind = Proposal::Kind::Failed;
     p.error = err;
     return p;
@@ -228,17 +246,6 @@ Scores OpenAiBackend::score(const TrajectoryGroup& g, const std::string& instruc
   return s;
 }
 
-Proposal OpenAiBackend::rephrase(const TrajectoryGroup& g) {
-  // Only the grammar rephrases (the VLM is not asked): the ablation keeps g's meaning exactly.
-  Proposal p;
-  try {
-    p.instruction = tasks::paraphrase(tasks::parse(g.instruction, {g.scene_objects, g.fixture_joints}));
-    p.kind = Proposal::Kind::Instruction;
-  } catch (const Error& e) {
-    p.kind = Proposal::Kind::Failed;
-    p.error = e.what();
-  }
-  return p;
-}
+Proposal OpenAiBackend::rephrase(const TrajectoryGroup& g) { return grammar_rephrase(g); }
 
 }  // namespace lfh::relabeler

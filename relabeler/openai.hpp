@@ -1,6 +1,7 @@
 // The `openai` backend: any OpenAI-compatible chat-completions server serving a VLM (vLLM,
 // SGLang, llama.cpp's server). Frames go as base64 JPEG image parts; prompts are template
-// files ({instruction}, {objects}, {hindsight}); requests have a timeout and are retried with
+// files ({instruction}, {objects}, {hindsight}) (or, with media: video, the anchor's frames as
+// one mp4 part; scoring always sends the first and the last frame); requests have a timeout and are retried with
 // back-off on 429, 5xx and connection errors. A cassette records every request's key and its
 // response, or replays them without a server, so a relabeling run can be reproduced.
 #pragma once
@@ -31,6 +32,8 @@ class OpenAiBackend : public Backend {
 
   // The request body for a prompt and JPEG frames (exposed for tests).
   std::string request_body(const std::string& prompt, const std::vector<const Image*>& frames) const;
+  // The same with every frame in one mp4 video part (media: video).
+  std::string video_request_body(const std::string& prompt, const std::vector<Image>& frames) const;
 
  private:
   // The content of the answer, or an error text (after the retries).

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "common/error.hpp"
+#include "relabeler/rules.hpp"
 #include "tasks/privileged.hpp"
 
 namespace lfh::relabeler {
@@ -153,17 +154,6 @@ Scores OracleBackend::score(const TrajectoryGroup& g, const std::string& instruc
   return s;
 }
 
-Proposal OracleBackend::rephrase(const TrajectoryGroup& g) {
-  Proposal p;
-  try {
-    p.instruction = tasks::paraphrase(tasks::parse(g.instruction, {g.scene_objects, g.fixture_joints}));
-    p.kind = Proposal::Kind::Instruction;
-    p.reasoning = "the grammar's other wording of the same goal";
-  } catch (const Error& e) {
-    p.kind = Proposal::Kind::Failed;
-    p.error = e.what();
-  }
-  return p;
-}
+Proposal OracleBackend::rephrase(const TrajectoryGroup& g) { return grammar_rephrase(g); }
 
 }  // namespace lfh::relabeler

@@ -2,6 +2,7 @@
 
 #include <random>
 
+#include "common/error.hpp"
 #include "tasks/grammar.hpp"
 
 namespace lfh::relabeler {
@@ -26,6 +27,19 @@ std::vector<float> env_rewards(const TrajectoryGroup& g) {
 }
 
 }  // namespace
+
+Proposal grammar_rephrase(const TrajectoryGroup& g) {
+  Proposal p;
+  try {
+    p.instruction = tasks::paraphrase(tasks::parse(g.instruction, {g.scene_objects, g.fixture_joints}));
+    p.kind = Proposal::Kind::Instruction;
+    p.reasoning = "the grammar's other wording of the same goal";
+  } catch (const Error& e) {
+    p.kind = Proposal::Kind::Failed;
+    p.error = e.what();
+  }
+  return p;
+}
 
 RelabelMode parse_mode(const std::string& s) {
   if (s == "rephrase-only") return RelabelMode::RephraseOnly;

@@ -29,6 +29,10 @@ bool selected(const TrajectoryGroup& g, const Rules& r);
 // Uniform among the trajectories with reward 0; -1 when there is none.
 int choose_anchor(const TrajectoryGroup& g, uint64_t seed);
 
+// The grammar's other wording of the group's instruction (the rephrase-only ablation's g' for
+// every backend: the meaning stays exactly that of g).
+Proposal grammar_rephrase(const TrajectoryGroup& g);
+
 // The complete answer for one TRAIN group (every field but created_ns and latency_s).
 HindsightGroup relabel(const TrajectoryGroup& g, Backend& backend, const Rules& r, const std::string& relabeler_id);
 

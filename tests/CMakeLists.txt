@@ -64,4 +64,7 @@ lfh_add_torch_test(test_sft slow SOURCES learner/test_sft.cpp)
 target_link_libraries(test_sft PRIVATE lfh_sim)
 
 lfh_add_test(test_openai slow SOURCES relabeler/test_openai.cpp DEPENDS lfh-vlm-stub)
-target_link_libraries(test_openai PRIVATE lfh_relabel nlohmann_json::nlohmann_json)
+target_link_libraries(test_openai PRIVATE lfh_relabel lfh_video nlohmann_json::nlohmann_json)
+
+lfh_add_test(test_fixture slow SOURCES relabeler/test_fixture.cpp DEPENDS lfh-relabeler)
+target_link_libraries(test_fixture PRIVATE lfh_relabel)

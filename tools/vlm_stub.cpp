@@ -69,7 +69,8 @@ std::string request_text(const std::string& body) {
       else
         for (const auto& part : c) {
           if (part.contains("text")) out += part["text"].get<std::string>() + "\n";
-          if (part.contains("image_url")) out += part["image_url"].value("url", "") + "\n";
+          for (const char* media : {"image_url", "video_url"})
+            if (part.contains(media)) out += part[media].value("url", "") + "\n";
         }
     }
     return out;

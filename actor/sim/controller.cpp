@@ -52,7 +52,7 @@ ActionCheck Controller::check_action(const float* a, float* out) const {
   return c;
 }
 
-bool Controller::apply(Sim& sim, const float* a) {
+bool Controller::apply(Sim& sim, const float* a, const std::function<void()>& between) {
   // The goal is relative to where the gripper is, not to the last goal: a target that ran
   // ahead of a lagging arm would wind up (as in robosuite's delta OSC).
   const double* site = sim.data()->site_xpos + 3 * site_;
@@ -63,6 +63,7 @@ bool Controller::apply(Sim& sim, const float* a) {
   for (int done = 0; done < substeps_; done += config_.ik_every) {
     update_ik(sim);
     if (!sim.step(std::min(config_.ik_every, substeps_ - done))) return false;
+    if (between) between();
   }
   return true;
 }

@@ -4,6 +4,8 @@
 // joint limits.
 #pragma once
 
+#include <functional>
+
 #include <array>
 #include <string>
 
@@ -36,7 +38,9 @@ class Controller {
   // Clips or refuses an action by rule; `out` receives what will be applied.
   ActionCheck check_action(const float* action, float* out) const;
   // Applies a checked action for one control period; false when the simulation went unstable.
-  bool apply(Sim& sim, const float* action);
+  // `between` (optional) runs after each chunk of physics steps (every ik_every steps), e.g. to
+  // see contacts that come and go within the control period.
+  bool apply(Sim& sim, const float* action, const std::function<void()>& between = {});
 
   int substeps() const { return substeps_; }
   const std::array<double, 3>& target() const { return target_; }

@@ -8,6 +8,8 @@
 #include <fstream>
 #include <thread>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "relabeler/openai.hpp"
 #include "relabeler/rules.hpp"
 #include "relabeler/vlm_answer.hpp"
@@ -30,6 +32,7 @@ const char* kScript = R"({"rules": [
   {"contains": "told: \"move the red cube near the plate\"", "raw": "{not json"},
   {"contains": "told: \"put the red cube on the plate\"", "delay_ms": 3000, "content": "<final>pick up the red cube</final>"},
   {"contains": "told: \"put the red cube in the bowl\"", "content": "I think it pushed the cube."},
+  {"contains": "data:video/mp4;base64,", "content": "<final>pick up the red cube</final>"},
   {"contains": "VFJBSjBY", "content": "<answer>yes</answer>"},
   {"contains": "VFJBSjFY", "content": "<think>hard to see</think><answer>unsure</answer>"},
   {"contains": "VFJBSjJY", "content": "<answer>no</answer>"}
@@ -61,8 +64,9 @@ TrajectoryGroup group(const std::string& instruction) {
 }
 
 struct Stub {
+  static inline int instances = 0;  // one scratch dir per test process: a log file per stub
   std::string dir = test::scratch_dir();
-  std::string log = dir + "/requests.jsonl";
+  std::string log = dir + "/requests" + std::to_string(instances++) + ".jsonl";
   std::unique_ptr<test::Process> proc;
   std::string url;
   Stub() {
@@ -200,4 +204,43 @@ TEST_CASE("a cassette records the answers and replays them without the server", 
   const Proposal missing = replay.propose(group("pick up the green cube"), 0);
   CHECK(missing.kind == Proposal::Kind::Failed);
   CHECK_THAT(missing.error, Contains("not in the cassette"));
+}
+
+TEST_CASE("media: video sends the anchor's frames as one mp4 part", "[openai]") {
+  Stub stub;
+  OpenAiConfig c = config(stub.url);
+  c.media = "video";
+  OpenAiBackend b(c);
+  auto g = group("move the red cube near the blue cube");  // no "told:" rule: the video rule answers
+  for (auto& t : g.trajectories) {
+    t.relabel_frames.clear();
+    for (int f = 0; f < 6; ++f) {
+      cv::Mat img(128, 128, CV_8UC3, cv::Scalar(20 * f, 100, 200));
+      std::vector<uint8_t> jpg;
+      cv::imencode(".jpg", img, jpg);
+      Image i = jpeg("");
+      i.data = jpg;
+      t.relabel_frames.push_back(i);
+    }
+  }
+  const Proposal p = b.propose(g, 0);
+  INFO(p.error);
+  REQUIRE(p.kind == Proposal::Kind::Instruction);
+  CHECK(p.instruction == "pick up the red cube");
+  std::ifstream in(stub.log);
+  std::string line;
+  REQUIRE(std::getline(in, line));
+  const auto j = nlohmann::json::parse(line);
+  const auto& content = j["messages"][0]["content"];
+  REQUIRE(content.size() == 2);
+  CHECK(content[1]["type"] == "video_url");
+  const std::string url = content[1]["video_url"]["url"];
+  CHECK(url.rfind("data:video/mp4;base64,", 0) == 0);
+  CHECK(url.size() > 1000);
+
+  auto broken = g;
+  broken.trajectories[0].relabel_frames[2].data = {1, 2, 3};
+  const Proposal f = b.propose(broken, 0);
+  CHECK(f.kind == Proposal::Kind::Failed);
+  CHECK_THAT(f.error, Contains("frame 2 does not decode"));
 }
