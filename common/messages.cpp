@@ -1,5 +1,7 @@
 #include "common/messages.hpp"
 
+#include "common/error.hpp"
+
 #include <cstdio>
 
 namespace lfh {
@@ -32,6 +34,12 @@ const char* to_string(RelabelMode m) {
     case RelabelMode::RandomReward: return "random-reward";
   }
   return "?";
+}
+
+RelabelMode relabel_mode_from_string(const std::string& s) {
+  for (auto m : {RelabelMode::Lfh, RelabelMode::RephraseOnly, RelabelMode::RewardOnly, RelabelMode::RandomReward})
+    if (s == to_string(m)) return m;
+  throw Error("unknown relabel mode '" + s + "' (lfh, rephrase-only, reward-only, random-reward)");
 }
 
 const char* to_string(ProcessState s) {

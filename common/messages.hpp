@@ -22,6 +22,9 @@ const char* to_string(GroupKind k);
 const char* to_string(HindsightStatus s);
 const char* to_string(RelabelMode m);
 const char* to_string(ProcessState s);
+// The inverse of to_string(RelabelMode) ("lfh", "rephrase-only", ...); throws lfh::Error naming
+// the text otherwise.
+RelabelMode relabel_mode_from_string(const std::string& s);
 
 struct Image {
   uint16_t width = 0;

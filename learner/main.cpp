@@ -25,7 +25,7 @@ namespace {
 
 using namespace lfh;
 
-std::vector<TrajectoryGroup> load_demos(const std::string& path, const std::string& experiment) {
+std::vector<TrajectoryGroup> load_demos(const std::string& path) {
   ReadFilter f;
   f.kind = GroupKind::Demo;
   f.hindsight = false;
@@ -40,7 +40,7 @@ std::vector<TrajectoryGroup> load_demos(const std::string& path, const std::stri
 }
 
 int run_sft(const Config& config, const std::string& demos_path, std::string out, uint64_t seed) {
-  const auto demos = load_demos(demos_path, config.experiment);
+  const auto demos = load_demos(demos_path);
   const auto arch = learner::architecture_for(config.policy, demos[0].scene_objects, demos[0].fixture_joints);
   torch::manual_seed(static_cast<int64_t>(seed));
   policy::PolicyNet net(arch);
@@ -77,11 +77,8 @@ int run_loss(const Config& config, const std::string& batch_path, const std::str
     for (auto& h : r.hindsight) answers[h.group_id] = h;
   const policy::Tokenizer tok(net->architecture());
   const learner::StepBatch b = learner::build_batch(r.groups, answers, tok, net->architecture());
-  learner::UpdateOptions o;
-  o.clip = {config.learner.clip_low, config.learner.clip_high, config.learner.dual_clip, config.learner.log_ratio_limit};
-  o.lambda = config.learner.hindsight_lambda;
-  o.cap = config.learner.hindsight_cap;
-  o.kl_beta = 0;
+  learner::UpdateOptions o = learner::update_options(config.learner, config.learner.hindsight_cap);
+  o.kl_beta = 0;  // no reference policy here: the KL term is not part of this report
   const learner::LossReport rep = learner::evaluate(net, b, o, nullptr);
   if (json) {
     nlohmann::ordered_json j;

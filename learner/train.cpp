@@ -30,33 +30,10 @@ using namespace std::chrono_literals;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-RelabelMode mode_of(const std::string& s) {
-  if (s == "rephrase-only") return RelabelMode::RephraseOnly;
-  if (s == "reward-only") return RelabelMode::RewardOnly;
-  if (s == "random-reward") return RelabelMode::RandomReward;
-  return RelabelMode::Lfh;
-}
-
-UpdateOptions update_options(const LearnerConfig& c, double cap) {
-  UpdateOptions o;
-  o.epochs = c.epochs;
-  o.micro_batch = c.micro_batch;
-  o.global_batch = c.global_batch;
-  o.clip.eps_low = c.clip_low;
-  o.clip.eps_high = c.clip_high;
-  o.clip.dual_clip = c.dual_clip;
-  o.clip.log_ratio_limit = c.log_ratio_limit;
-  o.lambda = c.hindsight_lambda;
-  o.cap = cap;
-  o.kl_beta = c.kl_beta;
-  o.grad_clip = c.grad_clip;
-  return o;
-}
-
 // The groups and answers that arrive, and the rules for which of them a step may use.
 class Inbox {
  public:
-  Inbox(Participant& p, const LearnerConfig& c) : groups_(p), hindsight_(p), config_(c), mode_(mode_of(c.relabel_mode)) {}
+  Inbox(Participant& p, const LearnerConfig& c) : groups_(p), hindsight_(p), config_(c), mode_(relabel_mode_from_string(c.relabel_mode)) {}
 
   // Pulls what arrived within `timeout`.
   void poll(uint64_t version, std::chrono::milliseconds timeout) {

@@ -96,6 +96,22 @@ std::vector<std::pair<size_t, size_t>> spans(const std::vector<int64_t>& order, 
 
 }  // namespace
 
+UpdateOptions update_options(const LearnerConfig& c, double cap) {
+  UpdateOptions o;
+  o.epochs = c.epochs;
+  o.micro_batch = c.micro_batch;
+  o.global_batch = c.global_batch;
+  o.clip.eps_low = c.clip_low;
+  o.clip.eps_high = c.clip_high;
+  o.clip.dual_clip = c.dual_clip;
+  o.clip.log_ratio_limit = c.log_ratio_limit;
+  o.lambda = c.hindsight_lambda;
+  o.cap = cap;
+  o.kl_beta = c.kl_beta;
+  o.grad_clip = c.grad_clip;
+  return o;
+}
+
 UpdateStats update(policy::PolicyNet& net, torch::optim::Optimizer& optimizer, const StepBatch& b,
                    const UpdateOptions& o, std::mt19937_64& rng, policy::PolicyNet* reference) {
   UpdateStats st;

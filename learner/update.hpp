@@ -14,6 +14,7 @@
 #include <random>
 #include <vector>
 
+#include "common/config.hpp"
 #include "learner/batch.hpp"
 #include "learner/loss.hpp"
 #include "policy/network.hpp"
@@ -43,6 +44,10 @@ struct UpdateStats {
   double grad_norm_grpo = 0, grad_norm_hindsight = 0;  // of each term alone, first micro batch
   std::vector<double> hindsight_losses;     // uncapped, per micro batch with hindsight samples
 };
+
+// The update's options from the learner config, with hindsight cap `cap` (the configured one,
+// or the auto cap in force).
+UpdateOptions update_options(const LearnerConfig& config, double cap);
 
 // `reference` may be null (kl_beta must then be 0).
 UpdateStats update(policy::PolicyNet& net, torch::optim::Optimizer& optimizer, const StepBatch& batch,

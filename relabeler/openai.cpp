@@ -91,18 +91,22 @@ OpenAiBackend::OpenAiBackend(OpenAiConfig c) : config_(std::move(c)) {
   }
 }
 
-std::string OpenAiBackend::request_body(const std::string& prompt, const std::vector<const Image*>& frames) const {
+std::string OpenAiBackend::chat_body(const std::string& prompt, const std::vector<std::pair<const char*, std::string>>& media) const {
   nlohmann::ordered_json content = nlohmann::json::array();
   content.push_back({{"type", "text"}, {"text", prompt}});
-  for (const Image* f : frames)
-    content.push_back({{"type", "image_url"},
-                       {"image_url", {{"url", "data:image/jpeg;base64," + base64(f->data.data(), f->data.size())}}}});
+  for (const auto& [type, url] : media) content.push_back({{"type", type}, {type, {{"url", url}}}});
   nlohmann::ordered_json j;
   j["model"] = config_.model;
   j["messages"] = nlohmann::json::array({{{"role", "user"}, {"content", content}}});
   j["temperature"] = config_.temperature;
   j["max_tokens"] = config_.max_tokens;
   return j.dump();
+}
+
+std::string OpenAiBackend::request_body(const std::string& prompt, const std::vector<const Image*>& frames) const {
+  std::vector<std::pair<const char*, std::string>> media;
+  for (const Image* f : frames) media.emplace_back("image_url", "data:image/jpeg;base64," + base64(f->data.data(), f->data.size()));
+  return chat_body(prompt, media);
 }
 
 HttpResult OpenAiBackend::post(const std::string& body) const {
@@ -170,15 +174,7 @@ bool OpenAiBackend::chat(const std::string& body, std::string* response, std::st
 
 std::string OpenAiBackend::video_request_body(const std::string& prompt, const std::vector<Image>& frames) const {
   const auto mp4 = actor::encode_mp4(frames, config_.video_fps, std::filesystem::temp_directory_path().string());
-  nlohmann::ordered_json content = nlohmann::json::array();
-  content.push_back({{"type", "text"}, {"text", prompt}});
-  content.push_back({{"type", "video_url"}, {"video_url", {{"url", "data:video/mp4;base64," + base64(mp4.data(), mp4.size())}}}});
-  nlohmann::ordered_json j;
-  j["model"] = config_.model;
-  j["messages"] = nlohmann::json::array({{{"role", "user"}, {"content", content}}});
-  j["temperature"] = config_.temperature;
-  j["max_tokens"] = config_.max_tokens;
-  return j.dump();
+  return chat_body(prompt, {{"video_url", "data:video/mp4;base64," + base64(mp4.data(), mp4.size())}});
 }
 
 Proposal OpenAiBackend::propose(const TrajectoryGroup& g, int anchor) {

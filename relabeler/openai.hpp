@@ -36,6 +36,8 @@ class OpenAiBackend : public Backend {
   std::string video_request_body(const std::string& prompt, const std::vector<Image>& frames) const;
 
  private:
+  // A one-message chat request: the prompt, then one part per (type, data URL).
+  std::string chat_body(const std::string& prompt, const std::vector<std::pair<const char*, std::string>>& media) const;
   // The content of the answer, or an error text (after the retries).
   bool chat(const std::string& body, std::string* response, std::string* error);
   HttpResult post(const std::string& body) const;

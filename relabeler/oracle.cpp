@@ -69,11 +69,6 @@ std::vector<Goal> candidate_goals(const TrajectoryGroup& g, const std::set<std::
   return out;
 }
 
-uint64_t mix(uint64_t seed, const std::string& s, uint64_t salt) {
-  std::string k = std::to_string(seed) + "/" + s + "/" + std::to_string(salt);
-  return fnv1a64(reinterpret_cast<const uint8_t*>(k.data()), k.size());
-}
-
 }  // namespace
 
 std::vector<Goal> achieved_goals(const TrajectoryGroup& g, size_t i, const tasks::Thresholds& t) {
@@ -110,7 +105,7 @@ Proposal OracleBackend::propose(const TrajectoryGroup& g, int anchor) {
   std::string touched_list;
   for (const auto& c : contact) touched_list += (touched_list.empty() ? "" : ", ") + c;
   const auto goals = achieved_goals(g, static_cast<size_t>(anchor), thresholds_);
-  std::mt19937_64 rng(mix(seed_, g.group_id, 1));
+  std::mt19937_64 rng(group_seed(seed_, g.group_id, "1"));  // "1": description noise
   if (config_.wrong_rate > 0 && std::uniform_real_distribution<double>(0, 1)(rng) < config_.wrong_rate) {
     const auto all = candidate_goals(g, contact, thresholds_);
     const Goal wrong = all[rng() % all.size()];
@@ -141,7 +136,7 @@ Scores OracleBackend::score(const TrajectoryGroup& g, const std::string& instruc
     s.error = std::string("the oracle cannot judge '") + instruction + "': " + e.what();
     return s;
   }
-  std::mt19937_64 rng(mix(seed_, g.group_id, 2));
+  std::mt19937_64 rng(group_seed(seed_, g.group_id, "2"));  // "2": reward noise
   std::uniform_real_distribution<double> u(0, 1);
   for (size_t i = 0; i < g.trajectories.size(); ++i) {
     const auto j = tasks::judge(goal, initial_world(g, i), final_world(g, i), thresholds_);

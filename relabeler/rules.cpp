@@ -41,16 +41,9 @@ Proposal grammar_rephrase(const TrajectoryGroup& g) {
   return p;
 }
 
-RelabelMode parse_mode(const std::string& s) {
-  if (s == "rephrase-only") return RelabelMode::RephraseOnly;
-  if (s == "reward-only") return RelabelMode::RewardOnly;
-  if (s == "random-reward") return RelabelMode::RandomReward;
-  return RelabelMode::Lfh;
-}
-
 Rules rules_from(const RelabelerConfig& c) {
   Rules r;
-  r.mode = parse_mode(c.mode);
+  r.mode = relabel_mode_from_string(c.mode);
   r.selection = c.selection;
   r.eta = c.eta;
   r.fraction = c.fraction;

@@ -20,7 +20,6 @@ struct Rules {
   uint64_t seed = 1;
 };
 Rules rules_from(const RelabelerConfig& c);
-RelabelMode parse_mode(const std::string& s);
 
 // A per-group RNG seed: hash(seed, group_id, purpose).
 uint64_t group_seed(uint64_t seed, const std::string& group_id, const char* purpose);

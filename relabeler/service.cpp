@@ -12,10 +12,10 @@
 namespace lfh::relabeler {
 namespace {
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<size_t>(std::min<double>(v.size() - 1, std::floor(q * static_cast<double>(v.size()))))];
+// q-quantile of values sorted ascending (nearest rank below).
+double percentile(const std::vector<double>& sorted, double q) {
+  if (sorted.empty()) return 0;
+  return sorted[static_cast<size_t>(std::min<double>(sorted.size() - 1, std::floor(q * static_cast<double>(sorted.size()))))];
 }
 
 }  // namespace
@@ -123,9 +123,11 @@ ServiceStats Service::stats() const {
   ServiceStats s = stats_;
   s.queue_depth = queue_.size();
   s.in_flight = in_flight_;
-  s.latency_p50 = percentile(latencies_, 0.5);
-  s.latency_p90 = percentile(latencies_, 0.9);
-  s.latency_p99 = percentile(latencies_, 0.99);
+  std::vector<double> sorted = latencies_;
+  std::sort(sorted.begin(), sorted.end());
+  s.latency_p50 = percentile(sorted, 0.5);
+  s.latency_p90 = percentile(sorted, 0.9);
+  s.latency_p99 = percentile(sorted, 0.99);
   return s;
 }
 

@@ -50,3 +50,10 @@ TEST_CASE("the weights checksum is FNV-1a 64", "[messages]") {
   CHECK(fnv1a64(a, 1) == 0xaf63dc4c8601ec8cull);
   CHECK(fnv1a64(nullptr, 0) == 0xcbf29ce484222325ull);
 }
+
+TEST_CASE("relabel modes read back from their names; an unknown one is refused by name", "[messages]") {
+  for (auto m : {RelabelMode::Lfh, RelabelMode::RephraseOnly, RelabelMode::RewardOnly, RelabelMode::RandomReward})
+    CHECK(relabel_mode_from_string(to_string(m)) == m);
+  CHECK_THROWS_WITH(relabel_mode_from_string("hindsight"), Catch::Contains("unknown relabel mode 'hindsight'"));
+  CHECK(fnv1a64_hex("a") == "af63dc4c8601ec8c");
+}
