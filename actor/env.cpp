@@ -3,6 +3,7 @@
 #include <mujoco/mujoco.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/error.hpp"
@@ -65,6 +66,19 @@ Observation Env::reset(const InitialState& init, const tasks::Goal& goal, int ma
     d->qpos[m->jnt_qposadr[fixture_joints_[it - fixtures_.begin()]]] = pos;
   }
   mj_forward(m, d);
+  if (init.gripper) {
+    const auto& p = *init.gripper;
+    const std::string where = "env: the gripper cannot start at [" + std::to_string(p[0]) + ", " +
+                              std::to_string(p[1]) + ", " + std::to_string(p[2]) + "]: ";
+    const auto& lo = spec_.controller.workspace_min;
+    const auto& hi = spec_.controller.workspace_max;
+    for (int k = 0; k < 3; ++k)
+      if (p[k] < lo[k] || p[k] > hi[k]) throw Error(where + "outside the controller's workspace");
+    // Placed before the settle, so the settle also lets the fingers and any contact come to rest.
+    const double miss = controller_.place(sim_, p, !init.gripper_closed);
+    if (miss > 0.01)  // the damped IK leaves mm near the table; a start pose needs no better
+      throw Error(where + "the arm gets within " + std::to_string(miss) + " m of it");
+  }
   if (!sim_.step(static_cast<int>(spec_.settle_s / m->opt.timestep)))
     throw Error("env: the initial state is unstable: " + sim_.instability());
   controller_.reset(sim_);

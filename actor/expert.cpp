@@ -62,10 +62,21 @@ std::array<float, sim::kActionDim> Expert::act(const Observation& o, const sim::
     advance = ++wait_ >= kGripSteps;
   };
 
+  // Going over to a hover point from low down (a suite's gripper start beside an object): rise
+  // in place first, so the fingers do not drag what they start next to.
+  auto hover_at = [&](const Vec3& w, bool gripper_open) {
+    if (g[2] < w[2] - 0.03) {
+      toward({g[0], g[1], w[2]}, gripper_open);
+      advance = false;
+    } else {
+      toward(w, gripper_open);
+    }
+  };
+
   const bool pick_family = goal_.pred == Pred::Lifted || goal_.pred == Pred::On || goal_.pred == Pred::In;
   if (pick_family) {
     switch (phase_) {
-      case 0: toward({x[0], x[1], x[2] + kHover}, true); break;
+      case 0: hover_at({x[0], x[1], x[2] + kHover}, true); break;
       case 1: descend({x[0], x[1], x[2]}, true); break;
       case 2: hold(false); break;
       case 3: toward({g[0], g[1], kCarry}, false); break;
@@ -104,7 +115,7 @@ std::array<float, sim::kActionDim> Expert::act(const Observation& o, const sim::
     }
     const Vec3& u = push_dir_;
     switch (phase_) {
-      case 0: toward({anchor_[0], anchor_[1], x[2] + kHover}, false); break;
+      case 0: hover_at({anchor_[0], anchor_[1], x[2] + kHover}, false); break;
       case 1: descend({anchor_[0], anchor_[1], kPushHeight}, false); break;
       case 2: toward({anchor_[0] + push_travel_ * u[0], anchor_[1] + push_travel_ * u[1], kPushHeight}, false); break;
       case 3: {  // back off along the push before rising, so the fingers do not drag the object up

@@ -32,6 +32,7 @@ struct ActorOptions {
   bool eval = false;
   std::string checkpoint;
   int groups_per_version = 0;
+  int eval_every = 0;  // with --eval and the learner's weights: evaluate every M-th version only
   uint64_t seed = 1;
   int image_size = 64;
   int video_every = 0;  // groups between videos (0: none)
@@ -42,7 +43,8 @@ struct ActorOptions {
 // Where the policy comes from: newest PolicyWeights (with lag-0 pacing) or a frozen checkpoint.
 class PolicySource {
  public:
-  PolicySource(Participant& p, Heartbeat& hb, const ActorOptions& o) : hb_(hb), per_version_(o.groups_per_version) {
+  PolicySource(Participant& p, Heartbeat& hb, const ActorOptions& o)
+      : hb_(hb), per_version_(o.groups_per_version), eval_every_(o.eval_every) {
     if (!o.checkpoint.empty()) {
       inference_ = policy::Inference::from_checkpoint(o.checkpoint);
       spdlog::info("running frozen checkpoint {} (policy version {})", o.checkpoint, inference_->version());
@@ -58,6 +60,8 @@ class PolicySource {
     auto last_log = t0;
     for (;;) {
       const bool have_budget = inference_ && used_ < per_version_;
+      // An evaluation finishes its version before it looks at newer weights.
+      if (have_budget && eval_every_ > 0) return true;
       for (auto& w : reader_->take(have_budget ? 0ms : 200ms, 4)) accept(w);
       if (inference_ && used_ < per_version_) return true;
       if (shutdown::requested()) return false;
@@ -74,6 +78,7 @@ class PolicySource {
     }
   }
   void used_once() { ++used_; }
+  int used() const { return used_; }
   policy::Inference& inference() { return *inference_; }
 
  private:
@@ -94,7 +99,8 @@ class PolicySource {
         return;
       }
       last_created_ns_ = w.created_ns;
-      used_ = 0;
+      // Versions an evaluating actor does not evaluate get no budget: it waits for the next.
+      used_ = eval_every_ > 0 && w.version % static_cast<uint64_t>(eval_every_) != 0 ? per_version_ : 0;
       hb_.set_counter("policy_version", static_cast<double>(w.version));
     } catch (const Error& e) {
       spdlog::error("refused PolicyWeights: {}; keeping {}", e.what(),
@@ -105,6 +111,7 @@ class PolicySource {
 
   Heartbeat& hb_;
   int per_version_;
+  int eval_every_;
   int used_ = 0;
   int64_t last_created_ns_ = 0;
   std::unique_ptr<Reader<PolicyWeights>> reader_;
@@ -125,6 +132,10 @@ int body(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0));
   app.add_flag("--eval", o.eval, "roll the mean action (no exploration noise) and publish EVAL groups");
   app.add_option("--checkpoint", o.checkpoint, "run this frozen checkpoint instead of the learner's weights");
+  app.add_option("--eval-every", o.eval_every,
+                 "with --eval: evaluate every M-th policy version, the same episodes each time (task i mod tasks, "
+                 "initial state i / tasks), groups-per-version groups of it")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--groups-per-version", o.groups_per_version,
                  "groups rolled per policy version before waiting for the next (default: actor.groups_per_version)");
   app.add_option("--seed", o.seed, "seeds task, initial-state and exploration-noise choice");
@@ -142,6 +153,8 @@ int body(int argc, char** argv) {
   if (o.groups_per_version == 0) o.groups_per_version = config.actor.groups_per_version;
   if (o.demos && (o.eval || !o.checkpoint.empty()))
     throw Error("lfh-actor: --demos runs the scripted experts; it takes neither --eval nor --checkpoint");
+  if (o.eval_every > 0 && (!o.eval || !o.checkpoint.empty()))
+    throw Error("lfh-actor: --eval-every evaluates the learner's versions: it needs --eval and no --checkpoint");
   const std::string actor_id = "actor" + po.id;
 
   auto model = std::make_shared<const sim::Model>(std::string(LFH_SIM_ASSETS) + "/tabletop.xml");
@@ -179,12 +192,18 @@ int body(int argc, char** argv) {
   std::mt19937_64 rng(o.seed);
   int successes = 0, episodes = 0;
   for (int g = 0; (o.groups == 0 || g < o.groups) && !shutdown::requested(); ++g) {
-    const tasks::Task& task = suite.tasks[rng() % suite.tasks.size()];
-    const int init = static_cast<int>(rng() % static_cast<uint64_t>(suite.initial_states));
+    const tasks::Task* task = &suite.tasks[rng() % suite.tasks.size()];
+    int init = static_cast<int>(rng() % static_cast<uint64_t>(suite.initial_states));
     const uint64_t noise_seed = rng();
     heartbeat.set_state(ProcessState::Waiting);
     if (source && !source->ready()) break;
     heartbeat.set_state(ProcessState::Running);
+    if (o.eval_every > 0) {  // every evaluated version sees the same episodes
+      const int i = source->used();
+      const int n = static_cast<int>(suite.tasks.size());
+      task = &suite.tasks[i % n];
+      init = (i / n) % suite.initial_states;
+    }
     const auto t0 = std::chrono::steady_clock::now();
     TrajectoryGroup group;
     group.experiment = config.experiment;
@@ -192,13 +211,13 @@ int body(int argc, char** argv) {
     group.kind = o.demos ? GroupKind::Demo : o.eval ? GroupKind::Eval : GroupKind::Train;
     group.actor_id = actor_id;
     group.policy_version = source ? source->inference().version() : 0;
-    group.task_id = suite.name + "/" + task.id;
-    group.instruction = task.instruction;
+    group.task_id = suite.name + "/" + task->id;
+    group.instruction = task->instruction;
     group.seed = static_cast<uint64_t>(init);
     const actor::BatchPolicy policy =
-        source ? actor::network_policy(source->inference(), task.instruction, noise_seed, !o.eval)
+        source ? actor::network_policy(source->inference(), task->instruction, noise_seed, !o.eval)
                : actor::expert_policy(o.k, spec.controller, o.demo_noise, noise_seed);
-    pool.rollout(task, suite.initial_state(task, init), policy, {}, group);
+    pool.rollout(*task, suite.initial_state(*task, init), policy, {}, group);
     group.created_ns = dds_time();
     writer.write(group);
     if (source) source->used_once();
@@ -219,7 +238,7 @@ int body(int argc, char** argv) {
     if (o.video_every > 0 && g % o.video_every == 0) {
       const std::string path = o.video_dir + "/" + group.group_id + ".mp4";
       const auto& t = group.trajectories[0];
-      actor::write_video(path, t, {task.instruction, t.termination});
+      actor::write_video(path, t, {task->instruction, t.termination});
     }
   }
   heartbeat.set_state(ProcessState::Stopping);

@@ -35,46 +35,13 @@ common=(--config "$config" --domain "$domain")
 # Threads: three libtorch processes and llvmpipe must not oversubscribe two cores.
 export OMP_NUM_THREADS=1 LP_NUM_THREADS=1
 
-pids=()
-names=()
-learner_pid=""
-stop_all() {
-  # The learner first: it checkpoints and publishes its last weights while the others still run.
-  if [ -n "$learner_pid" ]; then kill -INT "$learner_pid" 2>/dev/null || true; wait "$learner_pid" 2>/dev/null || true; fi
-  learner_pid=""
-  for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done
-  for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
-  pids=()
-  names=()
-}
-trap 'echo "run_local: interrupted, stopping every process (the learner checkpoints)"; stop_all; exit 130' INT TERM
-
-# start NAME LOG CMD...: runs CMD in the background, remembered for stop_all.
-start() {
-  local name="$1" log="$2"
-  shift 2
-  "$@" --log-file "$log" 2>>"$log.stderr" &
-  pids+=($!)
-  names+=("$name")
-}
-
-# Stops everything if one of the started processes died (naming it and its exit code).
-check_alive() {
-  for i in "${!pids[@]}"; do
-    if ! kill -0 "${pids[$i]}" 2>/dev/null; then
-      local rc=0
-      wait "${pids[$i]}" || rc=$?
-      echo "run_local: ${names[$i]} exited with code $rc (see $run_dir/logs/)" >&2
-      stop_all
-      exit 1
-    fi
-  done
-}
+source launch_scripts/lib.sh
+trap lfh_interrupted INT TERM
 
 # ---------------------------------------------------------------- 1. demonstrations
 if [ ! -s "$run_dir/demos.mcap" ]; then
   echo "run_local: recording $demo_groups scripted demonstrations on the training suite"
-  start record "$run_dir/logs/record.log" "$bin/lfh-record" "${common[@]}" --experiment "$experiment.demos" \
+  lfh_start record "$run_dir/logs/record.log" "$bin/lfh-record" "${common[@]}" --experiment "$experiment.demos" \
     -o "$run_dir/demos.mcap.part" --topics TrajectoryGroup --count "$demo_groups"
   "$bin/lfh-actor" "${common[@]}" --experiment "$experiment.demos" --demos --suite train --k 1 \
     --groups "$demo_groups" --seed 7 --video-every 100 --video-dir "$run_dir/videos/demos" \
@@ -104,61 +71,19 @@ done
 # ---------------------------------------------------------------- 3. RL, one method at a time
 steps=$(sed -n 's/^  steps: *\([0-9]*\).*/\1/p' "$config" | head -1)
 for method in $methods; do
-  mdir="$run_dir/$method"
-  mkdir -p "$mdir"
-  part="$experiment.$method"
-  done_steps=0
-  [ -s "$mdir/metrics.jsonl" ] && done_steps=$(wc -l < "$mdir/metrics.jsonl")
-  if [ "$done_steps" -ge "${steps:-0}" ] && [ "${steps:-0}" -gt 0 ]; then
-    echo "run_local: $method already has $done_steps steps"
-    continue
-  fi
-  resume=()
-  [ -d "$mdir/checkpoints" ] && ls "$mdir/checkpoints" | grep -q step_ && resume=(--resume)
-  echo "run_local: training $method on the held-out suite (partition $part); progress:"
   algo=lfh
   [ "$method" = grpo ] && algo=grpo
-  if [ "$algo" = lfh ]; then
-    start relabeler "$run_dir/logs/$method-relabeler.log" "$bin/lfh-relabeler" "${common[@]}" --experiment "$part" \
-      --video-every 10 --video-dir "$mdir/hindsight_videos"
-  fi
-  start actor "$run_dir/logs/$method-actor.log" "$bin/lfh-actor" "${common[@]}" --experiment "$part" \
-    --video-every 10 --video-dir "$mdir/videos"
-  llog="$run_dir/logs/$method-learner.log"
-  : > "$llog"
-  LFH_TORCH_THREADS=2 "$bin/lfh-learner" "${common[@]}" --experiment "$part" train --algorithm "$algo" \
-    --init "$sft" --checkpoint-dir "$mdir/checkpoints" --metrics "$mdir/metrics.jsonl" "${resume[@]}" \
-    --log-file "$llog" 2>>"$llog.stderr" &
-  learner_pid=$!
-  tail -n 0 -F "$llog" 2>/dev/null | grep --line-buffered -E " step [0-9]+/| auto cap| resumed " | sed -u 's/^.*\] /run_local:   /' &
-  progress_pid=$!
-  while kill -0 "$learner_pid" 2>/dev/null; do
-    check_alive
-    sleep 2
-  done
-  rc=0
-  wait "$learner_pid" || rc=$?
-  learner_pid=""
-  kill "$progress_pid" 2>/dev/null || true
-  if [ "$rc" -ne 0 ]; then
-    echo "run_local: lfh-learner ($method) exited with code $rc:" >&2
-    tail -n 5 "$llog.stderr" >&2
-    stop_all
-    exit 1
-  fi
-  stop_all
+  LEARNER_ARGS=(--algorithm "$algo")
+  RELABELER_ARGS=()
+  [ "$algo" = lfh ] && RELABELER_ARGS=(--mode lfh)
+  ACTOR_ARGS=()
+  lfh_train_run "$method" "$run_dir/$method" "$experiment.$method" "$sft" "${steps:-0}" "$run_dir/logs/$method"
 done
 
 # ---------------------------------------------------------------- 4. frozen evaluations
 for method in $methods; do
-  for ck in "$run_dir/$method"/checkpoints/step_*; do
-    [ -f "$ck/meta.json" ] || continue
-    out="$run_dir/eval/${method}_$(basename "$ck").json"
-    [ -s "$out" ] && continue
-    echo "run_local: evaluating $method $(basename "$ck")"
-    "$bin/lfh-eval" --checkpoint "$ck" --suite heldout_task --episodes "$eval_episodes" --out "$out" \
-      --log-file "$run_dir/logs/eval-$method.log" | sed 's/^/run_local:   /'
-  done
+  lfh_eval_checkpoints "$run_dir/$method" heldout_task "$eval_episodes" "$run_dir/eval" "${method}_" \
+    "$run_dir/logs/eval-$method.log"
 done
 
 # ---------------------------------------------------------------- 5. report

@@ -24,7 +24,7 @@ struct CheckpointMeta {
   double cap = 0;             // the hindsight cap in force
   bool cap_fixed = true;      // false while auto_cap is still collecting
   std::vector<double> early_hindsight_losses;
-  std::string kind = "rl";    // "sft" or "rl"
+  std::string kind = "rl";    // "sft", "init" (untrained, lfh-learner init) or "rl"
 };
 
 // Returns the checkpoint's directory.

@@ -1,5 +1,6 @@
 // lfh-learner: `train` (default) runs GRPO or LfH against actors and a relabeler over DDS;
-// `sft` clones scripted demonstrations into the initial checkpoint; `loss` prints every loss
+// `sft` clones scripted demonstrations into the initial checkpoint; `init` writes an untrained
+// one (RL from scratch); `loss` prints every loss
 // term of a recorded batch under a checkpoint, without updating.
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
@@ -62,6 +63,27 @@ int run_sft(const Config& config, const std::string& demos_path, std::string out
   m.architecture = arch.to_json();
   const std::string where = learner::save_checkpoint(out, m, net, nullptr);
   spdlog::info("sft: {} train / {} validation samples; checkpoint {}", res.train_samples, res.val_samples, where);
+  return 0;
+}
+
+// A checkpoint of an untrained network for RL from scratch, its vocabulary taken from the
+// scene of a recording (any groups recorded in that scene).
+int run_init(const Config& config, const std::string& scene_recording, std::string out, uint64_t seed) {
+  ReadFilter f;
+  f.hindsight = false;
+  const Recorded r = read_recording(scene_recording, f);
+  if (r.groups.empty()) throw Error(scene_recording + ": no TrajectoryGroup to take the scene's names from");
+  const auto arch = learner::architecture_for(config.policy, r.groups[0].scene_objects, r.groups[0].fixture_joints);
+  torch::manual_seed(static_cast<int64_t>(seed));
+  policy::PolicyNet net(arch);
+  policy::quiet_action_head(net);
+  if (out.empty()) out = "runs/" + config.experiment + "/init";
+  learner::CheckpointMeta m;
+  m.kind = "init";
+  m.architecture = arch.to_json();
+  const std::string where = learner::save_checkpoint(out, m, net, nullptr);
+  spdlog::info("init: untrained policy of {} parameters (architecture {}, seed {}): {}", policy::parameter_count(*net),
+               arch.hash(), seed, where);
   return 0;
 }
 
@@ -137,6 +159,18 @@ int body(int argc, char** argv) {
   sft->add_option("--demos", demos, "MCAP recording of DEMO TrajectoryGroups")->required();
   sft->add_option("--out", out, "checkpoint directory (default runs/<experiment>/sft)");
   sft->add_option("--seed", seed, "initialisation and shuffling seed");
+  std::string scene;
+  auto* init = app.add_subcommand("init", "an untrained checkpoint, for RL from scratch");
+  init->add_option("--scene-from", scene, "a recording of groups in the scene (for its object names)")->required();
+  init->add_option("--out", out, "checkpoint directory (default runs/<experiment>/init)");
+  init->add_option("--seed", seed, "initialisation seed");
+  train->add_option("--eval-every", to.eval_every, "evaluate every M-th policy version through EVAL actors")
+      ->check(CLI::NonNegativeNumber);
+  train->add_option("--eval-episodes", to.eval_episodes, "EVAL trajectories per evaluated version")
+      ->check(CLI::NonNegativeNumber);
+  train->add_option("--eval-metrics", to.eval_metrics, "evaluation JSONL (default eval.jsonl beside the metrics)");
+  int64_t train_seed = -1;
+  train->add_option("--seed", train_seed, "override learner.seed (shuffling)")->check(CLI::NonNegativeNumber);
   auto* loss = app.add_subcommand("loss", "print the loss terms of a recorded batch");
   loss->add_option("--batch", batch, "MCAP recording of TrajectoryGroups (and HindsightGroups)")->required();
   loss->add_option("--checkpoint", ckpt, "checkpoint whose policy is pi_theta")->required();
@@ -148,9 +182,11 @@ int body(int argc, char** argv) {
   if (!algorithm.empty()) config.learner.algorithm = algorithm;
   if (!relabel_mode.empty()) config.learner.relabel_mode = relabel_mode;
   if (steps >= 0) config.learner.steps = steps;
+  if (train_seed >= 0) config.learner.seed = static_cast<uint64_t>(train_seed);
   torch::set_num_threads(std::max(1, std::atoi(std::getenv("LFH_TORCH_THREADS") ? std::getenv("LFH_TORCH_THREADS") : "2")));
   to.learner_id = "learner" + po.id;
   if (*sft) return run_sft(config, demos, out, seed);
+  if (*init) return run_init(config, scene, out, seed);
   if (*loss) return run_loss(config, batch, ckpt, json);
   return learner::train(config, to);
 }

@@ -31,9 +31,77 @@ using namespace std::chrono_literals;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // The groups and answers that arrive, and the rules for which of them a step may use.
+// EVAL groups of the versions the learner has asked to be evaluated, tallied per version and
+// written as one JSON line each once all of a version's episodes are in.
+class EvalBook {
+ public:
+  EvalBook(const TrainOptions& o, const std::string& path) : every_(o.eval_every), episodes_(o.eval_episodes) {
+    if (every_ <= 0) return;
+    if (episodes_ <= 0) throw Error("learner: --eval-every needs --eval-episodes (the EVAL actors' K x groups per version)");
+    out_.open(path, std::ios::app);
+    if (!out_) throw Error("learner: cannot open evaluation file " + path);
+  }
+  bool enabled() const { return every_ > 0; }
+  // Rollouts collected when `version` was published: the x axis of its evaluation.
+  void published(uint64_t version, int64_t rollouts) {
+    if (enabled() && version % static_cast<uint64_t>(every_) == 0) rollouts_at_[version] = rollouts;
+  }
+  void add(const TrajectoryGroup& g) {
+    auto at = rollouts_at_.find(g.policy_version);
+    if (at == rollouts_at_.end()) {
+      spdlog::warn("EVAL group {} of policy version {}: not a version this learner evaluates (every {}); ignored",
+                   g.group_id, g.policy_version, every_);
+      return;
+    }
+    Tally& t = tally_[g.policy_version];
+    for (const auto& tr : g.trajectories) {
+      ++t.episodes;
+      t.successes += tr.success;
+      auto& task = t.tasks[g.task_id];
+      ++task.first;
+      task.second += tr.success;
+    }
+    if (t.episodes < episodes_) return;
+    nlohmann::ordered_json j;
+    j["version"] = g.policy_version;
+    j["rollouts"] = at->second;
+    j["episodes"] = t.episodes;
+    j["success_rate"] = double(t.successes) / t.episodes;
+    for (const auto& [id, c] : t.tasks) j["tasks"][id] = {{"episodes", c.first}, {"success", c.second}};
+    out_ << j.dump() << "\n";
+    out_.flush();
+    spdlog::info("eval of policy version {}: success {:.3f} ({}/{} episodes, mean action)", g.policy_version,
+                 j["success_rate"].get<double>(), t.successes, t.episodes);
+    tally_.erase(g.policy_version);
+    rollouts_at_.erase(at);
+  }
+  // True while the newest evaluated version up to `version` has not been written yet (EVAL
+  // actors take the newest weights, so an older one may have been skipped for good).
+  bool pending(uint64_t version) const {
+    auto it = rollouts_at_.upper_bound(version);
+    return it != rollouts_at_.begin();
+  }
+  void drop_pending() {
+    for (const auto& [v, r] : rollouts_at_)
+      spdlog::warn("no complete evaluation of policy version {} arrived ({} of {} episodes): not written", v,
+                   tally_.count(v) ? tally_.at(v).episodes : 0, episodes_);
+  }
+
+ private:
+  struct Tally {
+    int episodes = 0, successes = 0;
+    std::map<std::string, std::pair<int, int>> tasks;  // task id -> episodes, successes
+  };
+  int every_, episodes_;
+  std::ofstream out_;
+  std::map<uint64_t, int64_t> rollouts_at_;
+  std::map<uint64_t, Tally> tally_;
+};
+
 class Inbox {
  public:
-  Inbox(Participant& p, const LearnerConfig& c) : groups_(p), hindsight_(p), config_(c), mode_(relabel_mode_from_string(c.relabel_mode)) {}
+  Inbox(Participant& p, const LearnerConfig& c, EvalBook& eval)
+      : groups_(p), hindsight_(p), config_(c), mode_(relabel_mode_from_string(c.relabel_mode)), eval_(eval) {}
 
   // Pulls what arrived within `timeout`.
   void poll(uint64_t version, std::chrono::milliseconds timeout) {
@@ -73,6 +141,7 @@ class Inbox {
 
  private:
   void accept(TrajectoryGroup&& g, uint64_t version) {
+    if (g.kind == GroupKind::Eval && eval_.enabled()) eval_.add(g);
     if (g.kind != GroupKind::Train) return;  // EVAL and DEMO groups are not training data
     if (consumed_.count(g.group_id) || pending_.count(g.group_id)) {
       spdlog::warn("group {} arrived twice; the second copy is ignored", g.group_id);
@@ -105,6 +174,7 @@ class Inbox {
   Reader<HindsightGroup> hindsight_;
   const LearnerConfig& config_;
   RelabelMode mode_;
+  EvalBook& eval_;
   std::map<std::string, TrajectoryGroup> pending_;
   std::map<std::string, HindsightGroup> answers_;
   std::set<std::string> consumed_;
@@ -197,8 +267,12 @@ int train(const Config& config, const TrainOptions& opt) {
   Participant participant(domain, config.experiment);
   Heartbeat heartbeat(participant, config.experiment, "learner", opt.learner_id);
   Writer<PolicyWeights> weights_writer(participant);
-  Inbox inbox(participant, lc);
   std::filesystem::create_directories(std::filesystem::path(metrics_path).parent_path());
+  const std::string eval_path = opt.eval_metrics.empty()
+                                    ? (std::filesystem::path(metrics_path).parent_path() / "eval.jsonl").string()
+                                    : opt.eval_metrics;
+  EvalBook eval(opt, eval_path);
+  Inbox inbox(participant, lc, eval);
   std::ofstream metrics(metrics_path, std::ios::app);
   if (!metrics) throw Error("learner: cannot open metrics file " + metrics_path);
 
@@ -223,6 +297,7 @@ int train(const Config& config, const TrainOptions& opt) {
     spdlog::info("checkpoint {}", where);
   };
   publish();
+  eval.published(st.version, st.rollouts);
   spdlog::info("published policy version {}; waiting for {} group(s) of it", st.version, lc.groups_per_step);
   heartbeat.set_state(ProcessState::Running);
   const policy::Tokenizer tokenizer(net->architecture());
@@ -305,9 +380,11 @@ int train(const Config& config, const TrainOptions& opt) {
     for (const auto& u : batch.groups) {
       grpo_groups += u.grpo;
       hind_groups += u.hindsight;
-      if (use_hindsight) ++outcomes[u.status == HindsightStatus::NotSelected ? "missing" : to_string(u.status)];
+      // "missing": no answer came within the timeout (NOT_SELECTED is the relabeler's answer).
+      if (use_hindsight) ++outcomes[answers.count(u.group_id) ? to_string(u.status) : "missing"];
     }
     st.rollouts += trajectories;
+    eval.published(st.version, st.rollouts);
     nlohmann::ordered_json j;
     j["step"] = st.step;
     j["version"] = st.version;
@@ -363,6 +440,13 @@ int train(const Config& config, const TrainOptions& opt) {
   }
   heartbeat.set_state(ProcessState::Stopping);
   if (st.step != last_checkpoint_step || !newest_checkpoint(ckpt_dir)) checkpoint();
+  if (eval.enabled() && !shutdown::requested()) {
+    // The last evaluations are still being rolled: wait for them (a signal cuts this short).
+    const auto t0 = Clock::now();
+    while (eval.pending(st.version) && !shutdown::requested() && seconds_since(t0) < opt.eval_timeout_s)
+      inbox.poll(st.version, 200ms);
+  }
+  if (eval.enabled()) eval.drop_pending();
   dds_wait_for_acks(weights_writer.handle(), DDS_SECS(5));
   spdlog::info("stopped after step {} (policy version {}, {} rollouts)", st.step, st.version, st.rollouts);
   return 0;

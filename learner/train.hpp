@@ -16,6 +16,14 @@ struct TrainOptions {
   std::string metrics;          // default runs/<experiment>/metrics.jsonl
   bool resume = false;
   std::string learner_id = "learner0";
+  // Frozen-policy evaluation through EVAL actors (`lfh-actor --eval --eval-every M`, mean
+  // action): every version divisible by eval_every is written to eval_metrics once
+  // eval_episodes of its EVAL trajectories have arrived; they never enter a training batch.
+  // eval_every 0: EVAL groups are ignored.
+  int eval_every = 0;
+  int eval_episodes = 0;
+  std::string eval_metrics;      // default: eval.jsonl beside the metrics
+  double eval_timeout_s = 300;   // after the last step, how long to wait for its evaluation
 };
 
 // Hash of the learner settings that shape the update (not steps, checkpoint period, timeouts).

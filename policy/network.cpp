@@ -213,6 +213,13 @@ torch::Tensor PolicyNetImpl::log_prob(const torch::Tensor& mean, const torch::Te
   return (-0.5 * z * z - ls - 0.5 * kLog2Pi).sum(-1);
 }
 
+void quiet_action_head(PolicyNet& net, double scale) {
+  torch::NoGradGuard no_grad;
+  for (auto& p : net->named_parameters())
+    if (p.key() == "mean_fc.weight") p.value().mul_(scale);
+    else if (p.key() == "mean_fc.bias") p.value().zero_();
+}
+
 int64_t parameter_count(const torch::nn::Module& m) {
   int64_t n = 0;
   for (const auto& p : m.parameters()) n += p.numel();

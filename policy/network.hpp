@@ -97,4 +97,9 @@ TORCH_MODULE(PolicyNet);
 
 int64_t parameter_count(const torch::nn::Module& m);
 
+// For RL from scratch: scales the action head's weights by `scale` and zeroes its bias, so an
+// untrained policy's mean action is near zero and its exploration is the noise, not an
+// arbitrary drift of the random network.
+void quiet_action_head(PolicyNet& net, double scale = 0.1);
+
 }  // namespace lfh::policy

@@ -59,6 +59,19 @@ Suite load_suite(const std::string& path, const SceneVocabulary& scene) {
     }
   }
   layout.finish();
+  const auto gripper = root.get_string_list("gripper", {});
+  if (!gripper.empty()) {
+    if (gripper.size() != 3) throw config::ConfigError(path + ": 'gripper': expected [x, y, z] of the grip site");
+    std::array<double, 3> g{};
+    try {
+      for (int k = 0; k < 3; ++k) g[k] = std::stod(gripper[k]);
+    } catch (const std::exception&) {
+      throw config::ConfigError(path + ": 'gripper': expected three numbers");
+    }
+    if (g[2] < 0.01 || g[2] > 0.5) throw config::ConfigError(path + ": 'gripper': z must be in [0.01, 0.5] m above the table");
+    s.layout.gripper = g;
+  }
+  s.layout.gripper_closed = root.get_bool("gripper_closed", false);
   config::Node fixtures = root.section("fixtures");
   for (const auto& name : fixtures.keys()) {
     if (std::find(scene.fixtures.begin(), scene.fixtures.end(), name) == scene.fixtures.end())

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,10 @@ namespace lfh::tasks {
 struct InitialState {
   std::map<std::string, std::array<double, 3>> objects;  // name -> x, y, yaw (rad)
   std::map<std::string, double> fixtures;
+  // Where the grip site starts (m, world frame) and whether the fingers start closed. Unset:
+  // the arm's home posture with the fingers open.
+  std::optional<std::array<double, 3>> gripper;
+  bool gripper_closed = false;
 };
 
 struct Task {

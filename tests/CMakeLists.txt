@@ -68,3 +68,6 @@ target_link_libraries(test_openai PRIVATE lfh_relabel lfh_video nlohmann_json::n
 
 lfh_add_test(test_fixture slow SOURCES relabeler/test_fixture.cpp DEPENDS lfh-relabeler)
 target_link_libraries(test_fixture PRIVATE lfh_relabel)
+
+lfh_add_torch_test(test_cold_start slow SOURCES system/test_cold_start.cpp)
+target_link_libraries(test_cold_start PRIVATE lfh_sim lfh_relabel)

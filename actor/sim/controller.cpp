@@ -36,6 +36,30 @@ void Controller::reset(const Sim& sim) {
   gripper_open_ = d->ctrl[7] > 0.5 * kGripperOpen;
 }
 
+double Controller::place(Sim& sim, const std::array<double, 3>& p, bool open) {
+  constexpr int kIterations = 400;  // damped IK steps of at most kMaxJointStep each
+  mjData* d = sim.data();
+  reset(sim);
+  target_ = p;
+  const double* site = d->site_xpos + 3 * site_;
+  auto error = [&] { return std::hypot(std::hypot(p[0] - site[0], p[1] - site[1]), p[2] - site[2]); };
+  for (int it = 0; it < kIterations && error() > 1e-4; ++it) {
+    update_ik(sim);  // writes the joint targets into ctrl: take them as the pose
+    for (int j = 0; j < 7; ++j) d->qpos[arm_qpos_[j]] = d->ctrl[j];
+    mj_forward(m_, d);
+  }
+  const int finger = mj_name2id(m_, mjOBJ_JOINT, "finger_left"), other = mj_name2id(m_, mjOBJ_JOINT, "finger_right");
+  if (finger < 0 || other < 0) throw Error("controller: the model has no finger joints");
+  const double opening = open ? kGripperOpen : kGripperClosed;
+  d->qpos[m_->jnt_qposadr[finger]] = d->qpos[m_->jnt_qposadr[other]] = opening;
+  d->ctrl[7] = opening;
+  for (int j = 0; j < 7; ++j) d->ctrl[j] = d->qpos[arm_qpos_[j]];
+  mju_zero(d->qvel, m_->nv);
+  mj_forward(m_, d);
+  reset(sim);
+  return error();
+}
+
 ActionCheck Controller::check_action(const float* a, float* out) const {
   ActionCheck c;
   for (int k = 0; k < kActionDim; ++k)

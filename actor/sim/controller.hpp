@@ -35,6 +35,11 @@ class Controller {
   Controller(const Model& model, ControllerConfig config);
   // Takes the current grip pose as the target; call after every reset of the sim.
   void reset(const Sim& sim);
+  // Puts the arm, kinematically (no dynamics, no time passing), where the grip site is at `p`
+  // with the gripper pointing down, fingers open or closed; then takes that pose as the target.
+  // Returns the grip site's remaining distance from `p` (m): the caller decides what is close
+  // enough. A start pose for suites that do not begin at home; objects in the way are not checked.
+  double place(Sim& sim, const std::array<double, 3>& p, bool open);
   // Clips or refuses an action by rule; `out` receives what will be applied.
   ActionCheck check_action(const float* action, float* out) const;
   // Applies a checked action for one control period; false when the simulation went unstable.

@@ -94,7 +94,7 @@ TEST_CASE("a NaN action is refused and an out-of-range one clipped", "[expert][e
 TEST_CASE("the experts solve every task of every suite from its seeded initial states", "[expert][suite]") {
   // A small seeded sample here; lfh-bench actor sweeps every initial state.
   constexpr int kSample = 6;
-  for (const char* name : {"train", "heldout_task", "heldout_position"}) {
+  for (const char* name : {"train", "heldout_task", "heldout_position", "close_start"}) {
     Env env = make_env(40);
     const auto suite = tasks::load_suite(std::string(LFH_TASKS_DIR) + "/suites/" + name + ".yaml", env.vocabulary());
     CHECK_NOTHROW(tasks::check_layout(suite, Env::footprints()));
@@ -149,4 +149,34 @@ TEST_CASE("a layout whose jittered objects could overlap is refused", "[suite]")
   const auto suite = tasks::load_suite(path, env.vocabulary());
   CHECK_THROWS_WITH(tasks::check_layout(suite, Env::footprints()),
                     Catch::Contains("overlap.yaml") && Catch::Contains("plate") && Catch::Contains("red cube"));
+}
+
+TEST_CASE("a suite's gripper start puts the grip site there before the first observation", "[suite][env]") {
+  Env env = make_env(20);
+  const auto suite = tasks::load_suite(tasks::suite_path("cold_start"), env.vocabulary());
+  REQUIRE(suite.layout.gripper.has_value());
+  CHECK(suite.layout.gripper_closed);
+  const Observation o = env.reset(suite.initial_state(suite.tasks[0], 0), suite.tasks[0].goal);
+  const auto& want = *suite.layout.gripper;
+  for (int k = 0; k < 3; ++k) CHECK(std::abs(o.proprio[k] - want[k]) < 0.01);
+  CHECK(o.proprio[3] < 0.01);  // fingers closed
+  // The red cube was not knocked over by the placement: it rests where the layout put it.
+  CHECK(std::abs(o.world.objects.at("red cube")[2] - 0.02) < 0.003);
+  CHECK(o.world.touching.empty());
+  // Without a gripper start, the episode begins at home with open fingers.
+  const Observation home = env.reset(jittered(0), suite.tasks[0].goal);
+  CHECK(home.proprio[2] > 0.15);
+  CHECK(home.proprio[3] > 0.05);
+}
+
+TEST_CASE("a bad gripper start is refused at load, naming the key", "[suite]") {
+  Env env = make_env(20);
+  const std::string path = test::scratch_dir() + "/gripper.yaml";
+  std::ofstream(path) << "suite: s\ngripper: [0, 0]\ntasks:\n  t1: {instruction: pick up the red cube}\n";
+  CHECK_THROWS_WITH(tasks::load_suite(path, env.vocabulary()), Catch::Contains("gripper.yaml") && Catch::Contains("'gripper'"));
+  std::ofstream(path) << "suite: s\ngripper: [0, 0, 0.9]\ntasks:\n  t1: {instruction: pick up the red cube}\n";
+  CHECK_THROWS_WITH(tasks::load_suite(path, env.vocabulary()), Catch::Contains("z must be in"));
+  std::ofstream(path) << "suite: s\ngripper: [2.0, 0, 0.1]\ntasks:\n  t1: {instruction: pick up the red cube}\n";
+  const auto far = tasks::load_suite(path, env.vocabulary());
+  CHECK_THROWS_WITH(env.reset(far.initial_state(far.tasks[0], 0), far.tasks[0].goal), Catch::Contains("cannot start at"));
 }

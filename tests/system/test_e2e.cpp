@@ -126,9 +126,12 @@ TEST_CASE("learner, relabeler and actor train over DDS and stop cleanly", "[e2e]
   test::Process recorder({test::bin("lfh-record"), "--config", cfg, "-o", rec, "--topics", "TrajectoryGroup,HindsightGroup"});
   test::Process relabeler({test::bin("lfh-relabeler"), "--config", cfg});
   test::Process actor({test::bin("lfh-actor"), "--config", cfg, "--video-every", "0"});
+  // An evaluating actor beside the training one: mean action, every version, 2 episodes each.
+  test::Process eval_actor({test::bin("lfh-actor"), "--config", cfg, "--id", "1", "--eval", "--eval-every", "1", "--k", "1",
+                            "--groups-per-version", "2", "--video-every", "0"});
   {
     test::Process learner({test::bin("lfh-learner"), "--config", cfg, "train", "--init", init, "--metrics", metrics,
-                           "--checkpoint-dir", ckpts});
+                           "--checkpoint-dir", ckpts, "--eval-every", "1", "--eval-episodes", "2"});
     const int rc = learner.wait(240s);
     INFO(learner.err());
     REQUIRE(rc == 0);
@@ -149,6 +152,26 @@ TEST_CASE("learner, relabeler and actor train over DDS and stop cleanly", "[e2e]
     CHECK(answers == 2);  // one answer per group: selection all takes them all
   }
   CHECK(learner::newest_checkpoint(ckpts).value_or("").find("step_000003") != std::string::npos);
+  // The EVAL groups were reported per version, not trained on (the training lines above count
+  // only the training actor's groups and rollouts). The final version is always evaluated;
+  // an earlier one may be skipped when the learner outpaced the evaluating actor.
+  const auto evals = read_metrics(dir + "/eval.jsonl");
+  REQUIRE(!evals.empty());
+  int64_t last_version = -1;
+  for (const auto& e : evals) {
+    INFO(e.dump());
+    CHECK(e["version"].get<int64_t>() > last_version);
+    last_version = e["version"].get<int64_t>();
+    CHECK(e["episodes"] == 2);
+    CHECK(e["rollouts"] == 8 * last_version);
+    CHECK(e["success_rate"].get<double>() >= 0.0);
+    int episodes = 0;
+    for (const auto& [task, c] : e["tasks"].items()) episodes += c["episodes"].get<int>();
+    CHECK(episodes == 2);
+  }
+  CHECK(last_version == 3);
+  eval_actor.signal(SIGINT);
+  CHECK(eval_actor.wait(30s) == 0);
   recorder.signal(SIGINT);
   REQUIRE(recorder.wait(30s) == 0);
   check_loss_report(cfg, rec, init);

@@ -1,0 +1,117 @@
+# Shared by run_local.sh and run_comparison.sh (sourced, not run): starting the processes of one
+# training run, supervising them, stopping them cleanly, evaluating its checkpoints.
+# The caller sets: bin (binaries), common (array: --config ... --domain ...), and traps INT/TERM
+# with lfh_interrupted.
+
+pids=()
+names=()
+learner_pid=""
+
+lfh_stop_all() {
+  # The learner first: it checkpoints and publishes its last weights while the others still run.
+  if [ -n "$learner_pid" ]; then kill -INT "$learner_pid" 2>/dev/null || true; wait "$learner_pid" 2>/dev/null || true; fi
+  learner_pid=""
+  for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done
+  for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
+  pids=()
+  names=()
+}
+
+lfh_interrupted() {
+  echo "$(basename "$0"): interrupted, stopping every process (the learner checkpoints)"
+  lfh_stop_all
+  exit 130
+}
+
+# lfh_start NAME LOG CMD...: runs CMD in the background, remembered for lfh_stop_all.
+lfh_start() {
+  local name="$1" log="$2"
+  shift 2
+  "$@" --log-file "$log" 2>>"$log.stderr" &
+  pids+=($!)
+  names+=("$name")
+}
+
+# Stops everything if one of the started processes died, naming it and its exit code.
+lfh_check_alive() {
+  for i in "${!pids[@]}"; do
+    if ! kill -0 "${pids[$i]}" 2>/dev/null; then
+      local rc=0
+      wait "${pids[$i]}" || rc=$?
+      echo "$(basename "$0"): ${names[$i]} exited with code $rc (see ${1:-the logs})" >&2
+      lfh_stop_all
+      exit 1
+    fi
+  done
+}
+
+# Lines in a metrics JSONL (0 when there is none): the learner steps a run has done.
+lfh_steps_done() { [ -s "$1" ] && wc -l < "$1" || echo 0; }
+
+# lfh_train_run LABEL RUN_DIR PARTITION INIT STEPS LOG_DIR
+# One training run in RUN_DIR (metrics.jsonl, checkpoints/, videos/, hindsight_videos/): the
+# relabeler (when RELABELER_ARGS is set), the actor and the learner as separate processes in
+# DDS partition PARTITION, a progress line per learner step, resumed from RUN_DIR's newest
+# checkpoint when there is one. Extra arguments come from the arrays LEARNER_ARGS,
+# RELABELER_ARGS (empty: no relabeler) and ACTOR_ARGS. Returns at once when the run has
+# STEPS steps already.
+lfh_train_run() {
+  local label="$1" rdir="$2" part="$3" init="$4" steps="$5" logs="$6"
+  mkdir -p "$rdir" "$logs"
+  local done_steps
+  done_steps=$(lfh_steps_done "$rdir/metrics.jsonl")
+  if [ "$steps" -gt 0 ] && [ "$done_steps" -ge "$steps" ]; then
+    echo "$(basename "$0"): $label already has $done_steps steps"
+    return 0
+  fi
+  local resume=()
+  [ -d "$rdir/checkpoints" ] && ls "$rdir/checkpoints" | grep -q step_ && resume=(--resume)
+  echo "$(basename "$0"): training $label (partition $part); progress:"
+  if [ "${#RELABELER_ARGS[@]}" -gt 0 ]; then
+    lfh_start relabeler "$logs/relabeler.log" "$bin/lfh-relabeler" "${common[@]}" --experiment "$part" \
+      --video-every 10 --video-dir "$rdir/hindsight_videos" "${RELABELER_ARGS[@]}"
+  fi
+  lfh_start actor "$logs/actor.log" "$bin/lfh-actor" "${common[@]}" --experiment "$part" \
+    --video-every 10 --video-dir "$rdir/videos" "${ACTOR_ARGS[@]}"
+  local llog="$logs/learner.log"
+  : > "$llog"
+  LFH_TORCH_THREADS=2 "$bin/lfh-learner" "${common[@]}" --experiment "$part" train --init "$init" \
+    --checkpoint-dir "$rdir/checkpoints" --metrics "$rdir/metrics.jsonl" --steps "$steps" "${resume[@]}" \
+    "${LEARNER_ARGS[@]}" --log-file "$llog" 2>>"$llog.stderr" &
+  learner_pid=$!
+  tail -n 0 -F "$llog" 2>/dev/null | grep --line-buffered -E " step [0-9]+/| auto cap| resumed " |
+    sed -u "s/^.*\] /$(basename "$0"):   /" &
+  local progress_pid=$!
+  while kill -0 "$learner_pid" 2>/dev/null; do
+    lfh_check_alive "$logs"
+    sleep 2
+  done
+  local rc=0
+  wait "$learner_pid" || rc=$?
+  learner_pid=""
+  kill "$progress_pid" 2>/dev/null || true
+  if [ "$rc" -ne 0 ]; then
+    echo "$(basename "$0"): lfh-learner ($label) exited with code $rc:" >&2
+    tail -n 5 "$llog.stderr" >&2
+    lfh_stop_all
+    exit 1
+  fi
+  lfh_stop_all
+}
+
+# lfh_eval_checkpoints RUN_DIR SUITE EPISODES OUT_DIR PREFIX LOG
+# Frozen-policy evaluation (lfh-eval, mean action) of every checkpoint of a run that has none
+# yet: OUT_DIR/PREFIXstep_NNNNNN.json.
+lfh_eval_checkpoints() {
+  local rdir="$1" suite="$2" episodes="$3" out_dir="$4" prefix="$5" log="$6"
+  mkdir -p "$out_dir"
+  for ck in "$rdir"/checkpoints/step_*; do
+    [ -f "$ck/meta.json" ] || continue
+    local out="$out_dir/${prefix}$(basename "$ck").json"
+    [ -s "$out" ] && continue
+    echo "$(basename "$0"): evaluating $(basename "$rdir") $(basename "$ck") on $suite"
+    "$bin/lfh-eval" --checkpoint "$ck" --suite "$suite" --episodes "$episodes" --out "$out.part" \
+      --log-file "$log" | sed "s/^/$(basename "$0"):   /"
+    mv "$out.part" "$out"
+  done
+}

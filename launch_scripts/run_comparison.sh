@@ -1,0 +1,132 @@
+#!/usr/bin/env bash
+# The comparison behind the main job's claim: GRPO, LfH and the paper's ablations, several seeds
+# each, on one or more suites, every run from the same initial policy with the same rollout
+# budget, every saved checkpoint evaluated with frozen-policy rollouts; then mean and spread
+# over seeds as plots and a table (launch_scripts/report_comparison.sh).
+#
+# It takes hours with the defaults. It resumes: a finished run is skipped, an interrupted one
+# continues from its newest checkpoint, an evaluation that exists is not redone. Ctrl-C stops
+# every process cleanly.
+#
+# Usage: launch_scripts/run_comparison.sh [experiment] [config]
+#   LFH_METHODS  runs to make (default: grpo lfh rephrase-only reward-only random-reward
+#                lfh-eta0.5 lfh-all lfh-random). lfh-etaX: threshold selection at eta = X;
+#                lfh-all / lfh-random: those group selections.
+#   LFH_SEEDS    (default "1 2 3") actor and learner seed; with LFH_INIT=scratch also the init's
+#   LFH_SUITES   (default "heldout_task heldout_position")
+#   LFH_INIT     sft (demonstrations + behaviour cloning, cached) or scratch (lfh-learner init)
+#   LFH_EVAL_EPISODES (8 per task), LFH_DEMO_GROUPS (300), LFH_DOMAIN (0), LFH_SKIP_INSTALL=1
+# The whole body is one compound command, read before it runs: editing this file during an
+# hours-long run cannot change what the run does.
+{
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$here"
+experiment="${1:-comparison}"
+config="${2:-launch_scripts/configs/local.yaml}"
+methods="${LFH_METHODS:-grpo lfh rephrase-only reward-only random-reward lfh-eta0.5 lfh-all lfh-random}"
+seeds="${LFH_SEEDS:-1 2 3}"
+suites="${LFH_SUITES:-heldout_task heldout_position}"
+init_kind="${LFH_INIT:-sft}"
+eval_episodes="${LFH_EVAL_EPISODES:-8}"
+demo_groups="${LFH_DEMO_GROUPS:-300}"
+domain="${LFH_DOMAIN:-0}"
+
+[ "${LFH_SKIP_INSTALL:-0}" = 1 ] || launch_scripts/install_deps.sh
+launch_scripts/build.sh
+
+run_dir="runs/$experiment"
+mkdir -p "$run_dir/logs"
+cp "$config" "$run_dir/config.yaml"
+bin=build/bin
+common=(--config "$config" --domain "$domain")
+export OMP_NUM_THREADS=1 LP_NUM_THREADS=1
+source launch_scripts/lib.sh
+trap lfh_interrupted INT TERM
+steps=$(sed -n 's/^  steps: *\([0-9]*\).*/\1/p' "$config" | head -1)
+[ -n "$steps" ] || { echo "run_comparison: $config has no learner.steps" >&2; exit 2; }
+
+# method_args METHOD: sets LEARNER_ARGS and RELABELER_ARGS for it (seed arguments come later).
+method_args() {
+  LEARNER_ARGS=(--algorithm lfh)
+  case "$1" in
+    grpo) LEARNER_ARGS=(--algorithm grpo); RELABELER_ARGS=() ;;
+    lfh) RELABELER_ARGS=(--mode lfh) ;;
+    rephrase-only | reward-only | random-reward)
+      LEARNER_ARGS+=(--relabel-mode "$1"); RELABELER_ARGS=(--mode "$1") ;;
+    lfh-eta*) RELABELER_ARGS=(--mode lfh --selection threshold --eta "${1#lfh-eta}") ;;
+    lfh-all) RELABELER_ARGS=(--mode lfh --selection all) ;;
+    lfh-random) RELABELER_ARGS=(--mode lfh --selection random) ;;
+    *) echo "run_comparison: unknown method '$1'" >&2; exit 2 ;;
+  esac
+}
+for m in $methods; do method_args "$m"; done  # every name checked before hours are spent
+
+# record_demos OUT SUITE GROUPS: scripted demonstrations (K = 1) through lfh-record.
+record_demos() {
+  local out="$1" suite="$2" groups="$3"
+  [ -s "$out" ] && return 0
+  lfh_start record "$run_dir/logs/record.log" "$bin/lfh-record" "${common[@]}" --experiment "$experiment.demos" \
+    -o "$out.part" --topics TrajectoryGroup --count "$groups"
+  "$bin/lfh-actor" "${common[@]}" --experiment "$experiment.demos" --demos --suite "$suite" --k 1 \
+    --groups "$groups" --seed 7 --log-file "$run_dir/logs/demos-actor.log"
+  wait "${pids[0]}"
+  pids=()
+  names=()
+  mv "$out.part" "$out"
+}
+
+# init_for SEED: sets `init` to the initial checkpoint of that seed's runs (one SFT for all, or
+# one untrained network per seed), made when missing.
+init_for() {
+  if [ "$init_kind" = sft ]; then
+    record_demos "$run_dir/demos.mcap" train "$demo_groups"
+    if [ ! -f "$run_dir/init/step_000000/meta.json" ]; then
+      echo "run_comparison: behaviour cloning (progress in $run_dir/logs/sft.log)"
+      LFH_TORCH_THREADS=2 "$bin/lfh-learner" "${common[@]}" --experiment "$experiment" sft --demos "$run_dir/demos.mcap" \
+        --out "$run_dir/init" --log-file "$run_dir/logs/sft.log"
+    fi
+    init="$run_dir/init"
+  else
+    local first_suite="${suites%% *}"
+    record_demos "$run_dir/scene.mcap" "$first_suite" 1
+    if [ ! -f "$run_dir/init_seed$1/step_000000/meta.json" ]; then
+      "$bin/lfh-learner" "${common[@]}" --experiment "$experiment" init --scene-from "$run_dir/scene.mcap" \
+        --seed "$1" --out "$run_dir/init_seed$1" --log-file "$run_dir/logs/init.log"
+    fi
+    init="$run_dir/init_seed$1"
+  fi
+}
+
+total=0
+for suite in $suites; do for seed in $seeds; do for m in $methods; do total=$((total + 1)); done; done; done
+n=0
+for seed in $seeds; do
+  init_for "$seed"
+  for suite in $suites; do
+    out="$run_dir/$suite/eval/init_seed$seed.json"
+    [ "$init_kind" = sft ] && out="$run_dir/$suite/eval/init.json"
+    if [ ! -s "$out" ]; then
+      mkdir -p "$(dirname "$out")"
+      echo "run_comparison: evaluating the initial policy on $suite"
+      "$bin/lfh-eval" --checkpoint "$init" --suite "$suite" --episodes "$eval_episodes" --out "$out.part" \
+        --log-file "$run_dir/logs/eval-init.log" | sed 's/^/run_comparison:   /'
+      mv "$out.part" "$out"
+    fi
+    for m in $methods; do
+      n=$((n + 1))
+      rdir="$run_dir/$suite/$m/seed$seed"
+      echo "run_comparison: [$n/$total] $suite / $m / seed $seed"
+      method_args "$m"
+      LEARNER_ARGS+=(--seed "$seed")
+      ACTOR_ARGS=(--suite "$suite" --seed "$seed")
+      lfh_train_run "$suite/$m/seed$seed" "$rdir" "$experiment.$suite.$m.s$seed" "$init" "$steps" "$rdir/logs"
+      lfh_eval_checkpoints "$rdir" "$suite" "$eval_episodes" "$rdir/eval" "" "$rdir/logs/eval.log"
+    done
+    launch_scripts/report_comparison.sh "$run_dir" "$suite" $methods > /dev/null
+  done
+done
+for suite in $suites; do launch_scripts/report_comparison.sh "$run_dir" "$suite" $methods; done
+echo "run_comparison: done; see $run_dir/<suite>/summary.md"
+exit 0
+}

@@ -1,0 +1,195 @@
+// The learning test of the main job: a cold start (initial success 0) on the cold_start suite,
+// trained in-process with the project's own parts (EnvPool rollouts through the actor's policy
+// path, the relabeler's rules with the oracle backend, the learner's batch and update), GRPO
+// and LfH from the same initial network and seed.
+//
+// The commanded goal is out of an untrained policy's reach, so every group is all-zero: GRPO
+// keeps no group and its network must come out bit-identical. LfH relabels the groups whose
+// anchor shoved the cube; commanded afterwards with the goal hindsight named most, its
+// mean-action success must have risen from the initial policy's 0.
+#include <catch2/catch.hpp>
+#include <spdlog/spdlog.h>
+#include <torch/torch.h>
+
+#include <chrono>
+#include <map>
+#include <memory>
+
+#include "actor/network_policy.hpp"
+#include "actor/rollout.hpp"
+#include "learner/batch.hpp"
+#include "learner/update.hpp"
+#include "policy/inference.hpp"
+#include "policy/network.hpp"
+#include "policy/weights.hpp"
+#include "relabeler/oracle.hpp"
+#include "relabeler/rules.hpp"
+#include "tasks/grammar.hpp"
+#include "tasks/suite.hpp"
+
+namespace {
+
+using namespace lfh;
+
+// Small enough for two cores (~2.5 min): 16 px frames, K = 8, 20 control steps.
+constexpr int kK = 8;
+constexpr int kGroupsPerStep = 4;
+constexpr int kSteps = 12;      // LfH learner steps: ~0.9 success after them (0.5 asserted)
+constexpr int kGrpoSteps = 4;   // enough to show the update leaves GRPO's network untouched
+constexpr int kEpochs = 4;
+constexpr double kLr = 3e-3;
+constexpr uint64_t kSeed = 5;
+
+struct Setup {
+  std::shared_ptr<const sim::Model> model = std::make_shared<const sim::Model>(std::string(LFH_SIM_ASSETS) + "/tabletop.xml");
+  tasks::Thresholds thresholds = tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml");
+  actor::EnvSpec spec = [] {
+    actor::EnvSpec s;
+    s.image_size = 16;
+    s.max_steps = 20;
+    return s;
+  }();
+  actor::EnvPool pool{model, spec, thresholds, kK};
+  actor::EnvPool probe_pool{model, spec, thresholds, 1};  // mean-action probes: one env suffices
+  tasks::Suite suite = tasks::load_suite(tasks::suite_path("cold_start"), pool.env(0).vocabulary());
+  actor::RolloutOptions rollout{.relabel_size = 16, .relabel_every = 100, .jpeg_quality = 50};
+};
+
+policy::Architecture architecture(const tasks::SceneVocabulary& scene) {
+  policy::Architecture a;
+  a.image_size = 16;
+  a.stem_channels = {8, 16};
+  a.film_blocks = 1;
+  a.word_dim = 16;
+  a.lang_dim = 16;
+  a.hidden = 64;
+  a.max_words = 12;
+  a.log_std = -0.7;  // std 0.5: enough exploration to shove the cube now and then
+  a.log_std_min = -0.7;
+  a.learn_log_std = false;
+  a.vocabulary = tasks::vocabulary(scene);
+  a.validate();
+  return a;
+}
+
+std::unique_ptr<policy::Inference> inference_of(policy::PolicyNet& net, uint64_t version) {
+  return policy::Inference::from_weights(policy::make_weights(net, version, "cold-start", "test"));
+}
+
+TrajectoryGroup roll(Setup& s, actor::EnvPool& pool, policy::Inference& inf, const tasks::Task& task, int init, uint64_t noise_seed,
+                     bool explore, const std::string& id) {
+  TrajectoryGroup g;
+  g.experiment = "cold-start";
+  g.group_id = id;
+  g.kind = explore ? GroupKind::Train : GroupKind::Eval;
+  g.policy_version = inf.version();
+  g.task_id = s.suite.name + "/" + task.id;
+  g.instruction = task.instruction;
+  g.seed = static_cast<uint64_t>(init);
+  pool.rollout(task, s.suite.initial_state(task, init), actor::network_policy(inf, task.instruction, noise_seed, explore),
+                 s.rollout, g);
+  return g;
+}
+
+// Mean-action success over the suite's initial states when commanded `instruction`.
+double success_when_commanded(Setup& s, policy::PolicyNet& net, const std::string& instruction) {
+  tasks::Task probe = s.suite.tasks.at(0);
+  probe.instruction = instruction;
+  probe.goal = tasks::parse(instruction, s.pool.env(0).vocabulary());
+  auto inf = inference_of(net, 0);
+  int ok = 0, n = 0;
+  for (int i = 0; i < s.suite.initial_states; ++i) {
+    const TrajectoryGroup g = roll(s, s.probe_pool, *inf, probe, i, 0, false, "probe-" + std::to_string(i));
+    ok += g.trajectories[0].success ? 1 : 0;
+    ++n;
+  }
+  return double(ok) / n;
+}
+
+struct RunResult {
+  int groups_kept = 0, relabeled = 0;
+  std::map<std::string, int> named;  // g' -> groups with a hindsight gradient
+};
+
+RunResult train(Setup& s, policy::PolicyNet& net, bool hindsight, int steps) {
+  const policy::Tokenizer tokenizer(net->architecture());
+  std::vector<torch::Tensor> params;
+  for (const auto& p : net->parameters())
+    if (p.requires_grad()) params.push_back(p);
+  torch::optim::AdamW optimizer(params, torch::optim::AdamWOptions(kLr).betas({0.9, 0.95}).eps(1e-8).weight_decay(0));
+  learner::UpdateOptions uo;
+  uo.epochs = kEpochs;
+  uo.micro_batch = 160;
+  uo.global_batch = 160;
+  std::mt19937_64 rng(kSeed);
+  relabeler::OracleBackend oracle(s.thresholds, OracleConfig{}, kSeed);
+  relabeler::Rules rules;
+  rules.seed = kSeed;
+  const tasks::Task& task = s.suite.tasks.at(0);
+  RunResult r;
+  for (int step = 0; step < steps; ++step) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto inf = inference_of(net, static_cast<uint64_t>(step));
+    std::vector<TrajectoryGroup> groups;
+    std::map<std::string, HindsightGroup> answers;
+    for (int b = 0; b < kGroupsPerStep; ++b) {
+      const int init = (step * kGroupsPerStep + b) % s.suite.initial_states;
+      const std::string id = "g" + std::to_string(step) + "-" + std::to_string(b);
+      groups.push_back(roll(s, s.pool, *inf, task, init, kSeed * 1000003 + step * 101 + b, true, id));
+      if (hindsight) answers[id] = relabeler::relabel(groups.back(), oracle, rules, "test");
+    }
+    const learner::StepBatch batch = learner::build_batch(groups, answers, tokenizer, net->architecture());
+    const learner::UpdateStats st = learner::update(net, optimizer, batch, uo, rng, nullptr);
+    int relabeled = 0;
+    for (const auto& u : batch.groups) {
+      relabeled += u.status == HindsightStatus::Relabeled ? 1 : 0;
+      if (u.hindsight) ++r.named[answers.at(u.group_id).instruction];
+    }
+    r.groups_kept += batch.groups_kept();
+    r.relabeled += relabeled;
+    spdlog::info("cold start {} step {}: kept {}/{}, relabeled {}, hindsight samples {}, L_H {:.4f}, {:.1f} s",
+                 hindsight ? "lfh" : "grpo", step, batch.groups_kept(), kGroupsPerStep, relabeled, batch.hind_samples,
+                 st.loss_hindsight,
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return r;
+}
+
+std::vector<torch::Tensor> snapshot(policy::PolicyNet& net) {
+  std::vector<torch::Tensor> v;
+  for (const auto& p : net->parameters()) v.push_back(p.detach().clone());
+  return v;
+}
+
+}  // namespace
+
+TEST_CASE("cold start: LfH learns what hindsight names where GRPO's gradient is zero", "[slow]") {
+  Setup s;
+  torch::manual_seed(kSeed);
+  policy::PolicyNet init(architecture(s.pool.env(0).vocabulary()));
+  policy::quiet_action_head(init);  // as `lfh-learner init` starts RL from scratch
+  const PolicyWeights w0 = policy::make_weights(init, 0, "cold-start", "test");
+  policy::PolicyNet grpo = policy::network_from_weights(w0);
+  policy::PolicyNet lfh = policy::network_from_weights(w0);
+  const auto before = snapshot(grpo);
+
+  const RunResult g = train(s, grpo, false, kGrpoSteps);
+  CHECK(g.groups_kept == 0);
+  const auto after = snapshot(grpo);
+  for (size_t i = 0; i < before.size(); ++i) REQUIRE(torch::equal(before[i], after[i]));
+
+  const RunResult h = train(s, lfh, true, kSteps);
+  REQUIRE(h.groups_kept > 0);
+  REQUIRE(!h.named.empty());
+  std::string most;
+  for (const auto& [instruction, n] : h.named)
+    if (most.empty() || n > h.named.at(most)) most = instruction;
+  const double sr0 = success_when_commanded(s, init, most);
+  const double sr_grpo = success_when_commanded(s, grpo, most);
+  const double sr_lfh = success_when_commanded(s, lfh, most);
+  spdlog::info("cold start: hindsight named '{}' in {} groups; success when commanded it: initial {:.3f}, GRPO {:.3f}, LfH {:.3f}",
+               most, h.named.at(most), sr0, sr_grpo, sr_lfh);
+  CHECK(sr0 == 0.0);
+  CHECK(sr_grpo == sr0);
+  CHECK(sr_lfh >= 0.5);
+}
