@@ -1,16 +1,22 @@
 // lfh-bench actor: env steps per second on one core through the actor's rollout path (env pool,
-// controller IK, observation, privileged state, relabeler JPEGs, the scripted policy), against
-// the bare cost of the same simulation in the same run: mj_step x substeps + one render.
+// controller IK, observation, privileged state, relabeler JPEGs, the policy: by default an
+// untrained network of the default architecture, sampled, one batched forward per lock-step
+// step), against the bare cost of the same simulation in the same run: mj_step x substeps + one
+// render per env step, and one batched forward of the same network per K env steps.
 //
 // lfh-bench experts: the full sweep of the scripted experts over every task and initial state
 // of the suites (ctest runs a small seeded sample of it).
 #include <mujoco/mujoco.h>
+#include <torch/torch.h>
 
 #include <chrono>
 #include <cstdio>
 
 #include "actor/expert.hpp"
+#include "actor/network_policy.hpp"
 #include "actor/rollout.hpp"
+#include "learner/sft.hpp"
+#include "policy/weights.hpp"
 #include "bench/bench.hpp"
 #include "common/log.hpp"
 #include "common/process.hpp"
@@ -25,6 +31,7 @@ struct ActorOptions {
   int k = 8;
   int image_size = 64;
   int relabel_every = 5;
+  std::string policy = "network";  // network | expert
 };
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -32,13 +39,23 @@ double seconds_since(Clock::time_point t) { return std::chrono::duration<double>
 int run_actor(const ActorOptions& o) {
   log::init({"bench", "0", "warn", ""});
   tune_allocator_for_large_samples();  // as lfh-actor does
+  torch::set_num_threads(1);           // one core, as the figure says
   auto model = std::make_shared<const sim::Model>(std::string(LFH_SIM_ASSETS) + "/tabletop.xml");
   const auto thresholds = tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml");
   actor::EnvSpec spec;
   spec.image_size = o.image_size;
   actor::EnvPool pool(model, spec, thresholds, o.k);
   const auto suite = tasks::load_suite(std::string(LFH_TASKS_DIR) + "/suites/train.yaml", pool.env(0).vocabulary());
-  const auto policy = actor::expert_policy(o.k, spec.controller);
+  const bool network = o.policy == "network";
+  PolicyConfig pc;
+  pc.image_size = o.image_size;
+  torch::manual_seed(1);
+  policy::PolicyNet net(learner::architecture_for(pc, pool.env(0).objects(), pool.env(0).fixtures()));
+  auto inference = policy::Inference::from_weights(policy::make_weights(net, 0, "bench", "bench"));
+  auto policy_for = [&](const tasks::Task& task, uint64_t seed) {
+    return network ? actor::network_policy(*inference, task.instruction, seed, true)
+                   : actor::expert_policy(o.k, spec.controller);
+  };
 
   // Baseline: the same number of env steps as bare physics + one policy-frame render each.
   sim::Sim bare(model);
@@ -47,10 +64,16 @@ int run_actor(const ActorOptions& o) {
   std::vector<uint8_t> rgb(3 * o.image_size * o.image_size);
   const int substeps = pool.env(0).controller().substeps();
   const int cam = model->camera("agentview");
+  // The policy's share of the baseline: one batched forward of K frames per K env steps.
+  const std::vector<const uint8_t*> frames(o.k, rgb.data());
+  const std::vector<std::array<float, 4>> proprio(o.k, std::array<float, 4>{0.f, 0.f, 0.2f, 0.08f});
+  const std::vector<float> noise(static_cast<size_t>(o.k) * sim::kActionDim, 0.5f);
+  std::vector<float> actions, logprobs;
   auto bare_steps = [&](long n) {
     for (long s = 0; s < n; ++s) {
       for (int k = 0; k < substeps; ++k) mj_step(model->get(), bare.data());
       renderer.render(bare.data(), cam, rgb.data());
+      if (network && s % o.k == 0) inference->act(frames, proprio, "pick up the red cube", noise, actions, logprobs);
     }
   };
 
@@ -59,7 +82,7 @@ int run_actor(const ActorOptions& o) {
   // shared machine lands on both.
   {
     TrajectoryGroup warm;
-    pool.rollout(suite.tasks[0], suite.initial_state(suite.tasks[0], 99), policy, {}, warm);
+    pool.rollout(suite.tasks[0], suite.initial_state(suite.tasks[0], 99), policy_for(suite.tasks[0], 99), {}, warm);
     bare_steps(20);
   }
   long steps = 0;
@@ -70,7 +93,7 @@ int run_actor(const ActorOptions& o) {
     const auto t0 = Clock::now();
     actor::RolloutOptions ro;
     ro.relabel_every = o.relabel_every;
-    pool.rollout(task, suite.initial_state(task, g), policy, ro, group);
+    pool.rollout(task, suite.initial_state(task, g), policy_for(task, static_cast<uint64_t>(g)), ro, group);
     actor_s += seconds_since(t0);
     long n = 0;
     for (const auto& t : group.trajectories) n += static_cast<long>(t.steps.size());
@@ -80,13 +103,16 @@ int run_actor(const ActorOptions& o) {
     bare_s += seconds_since(t1);
   }
 
-  std::printf("lfh-bench actor: %d groups x K=%d, %ld env steps (%d physics steps each), %dx%d frames, 1 core\n",
-              o.groups, o.k, steps, substeps, o.image_size, o.image_size);
-  std::printf("%-34s %10s %12s\n", "", "steps/s", "ms/step");
-  std::printf("%-34s %10.1f %12.3f\n", "actor rollout path", steps / actor_s, 1e3 * actor_s / steps);
-  std::printf("%-34s %10.1f %12.3f\n", "bare: mj_step x substeps + render", steps / bare_s, 1e3 * bare_s / steps);
-  std::printf("overhead over bare = %.1f %% (aim <= 15 %%); policy forward not included (no network yet)\n",
-              100.0 * (actor_s / bare_s - 1.0));
+  std::printf("lfh-bench actor: %d groups x K=%d, %ld env steps (%d physics steps each), %dx%d frames, 1 core, "
+              "policy: %s\n",
+              o.groups, o.k, steps, substeps, o.image_size, o.image_size,
+              network ? "untrained network (sampled)" : "scripted experts");
+  std::printf("%-44s %10s %12s\n", "", "steps/s", "ms/step");
+  std::printf("%-44s %10.1f %12.3f\n", "actor rollout path", steps / actor_s, 1e3 * actor_s / steps);
+  std::printf("%-44s %10.1f %12.3f\n",
+              network ? "bare: mj_step x substeps + render + forward/K" : "bare: mj_step x substeps + render",
+              steps / bare_s, 1e3 * bare_s / steps);
+  std::printf("overhead over bare = %.1f %% (aim <= 15 %%)\n", 100.0 * (actor_s / bare_s - 1.0));
   return 0;
 }
 
@@ -129,6 +155,7 @@ void add_actor(CLI::App& app) {
   c->add_option("--k", o->k);
   c->add_option("--image-size", o->image_size);
   c->add_option("--relabel-every", o->relabel_every, "steps between relabeler frames (as lfh-actor)");
+  c->add_option("--policy", o->policy, "network (untrained, sampled) or expert")->check(CLI::IsMember({"network", "expert"}));
   c->callback([o] { run_actor(*o); });
   auto states = std::make_shared<int>(0);
   auto* e = app.add_subcommand("experts", "scripted experts over every task and initial state of the suites");

@@ -18,7 +18,7 @@ lfh_stop_all() {
 }
 
 lfh_interrupted() {
-  echo "$(basename "$0"): interrupted, stopping every process (the learner checkpoints)"
+  echo "$(basename "$0" .sh): interrupted, stopping every process (the learner checkpoints)"
   lfh_stop_all
   exit 130
 }
@@ -38,7 +38,7 @@ lfh_check_alive() {
     if ! kill -0 "${pids[$i]}" 2>/dev/null; then
       local rc=0
       wait "${pids[$i]}" || rc=$?
-      echo "$(basename "$0"): ${names[$i]} exited with code $rc (see ${1:-the logs})" >&2
+      echo "$(basename "$0" .sh): ${names[$i]} exited with code $rc (see ${1:-the logs})" >&2
       lfh_stop_all
       exit 1
     fi
@@ -61,12 +61,12 @@ lfh_train_run() {
   local done_steps
   done_steps=$(lfh_steps_done "$rdir/metrics.jsonl")
   if [ "$steps" -gt 0 ] && [ "$done_steps" -ge "$steps" ]; then
-    echo "$(basename "$0"): $label already has $done_steps steps"
+    echo "$(basename "$0" .sh): $label already has $done_steps steps"
     return 0
   fi
   local resume=()
   [ -d "$rdir/checkpoints" ] && ls "$rdir/checkpoints" | grep -q step_ && resume=(--resume)
-  echo "$(basename "$0"): training $label (partition $part); progress:"
+  echo "$(basename "$0" .sh): training $label (partition $part); progress:"
   if [ "${#RELABELER_ARGS[@]}" -gt 0 ]; then
     lfh_start relabeler "$logs/relabeler.log" "$bin/lfh-relabeler" "${common[@]}" --experiment "$part" \
       --video-every 10 --video-dir "$rdir/hindsight_videos" "${RELABELER_ARGS[@]}"
@@ -80,7 +80,7 @@ lfh_train_run() {
     "${LEARNER_ARGS[@]}" --log-file "$llog" 2>>"$llog.stderr" &
   learner_pid=$!
   tail -n 0 -F "$llog" 2>/dev/null | grep --line-buffered -E " step [0-9]+/| auto cap| resumed " |
-    sed -u "s/^.*\] /$(basename "$0"):   /" &
+    sed -u "s/^.*\] /$(basename "$0" .sh):   /" &
   local progress_pid=$!
   while kill -0 "$learner_pid" 2>/dev/null; do
     lfh_check_alive "$logs"
@@ -91,7 +91,7 @@ lfh_train_run() {
   learner_pid=""
   kill "$progress_pid" 2>/dev/null || true
   if [ "$rc" -ne 0 ]; then
-    echo "$(basename "$0"): lfh-learner ($label) exited with code $rc:" >&2
+    echo "$(basename "$0" .sh): lfh-learner ($label) exited with code $rc:" >&2
     tail -n 5 "$llog.stderr" >&2
     lfh_stop_all
     exit 1
@@ -109,9 +109,9 @@ lfh_eval_checkpoints() {
     [ -f "$ck/meta.json" ] || continue
     local out="$out_dir/${prefix}$(basename "$ck").json"
     [ -s "$out" ] && continue
-    echo "$(basename "$0"): evaluating $(basename "$rdir") $(basename "$ck") on $suite"
+    echo "$(basename "$0" .sh): evaluating $(basename "$rdir") $(basename "$ck") on $suite"
     "$bin/lfh-eval" --checkpoint "$ck" --suite "$suite" --episodes "$episodes" --out "$out.part" \
-      --log-file "$log" | sed "s/^/$(basename "$0"):   /"
+      --log-file "$log" | sed "s/^/$(basename "$0" .sh):   /"
     mv "$out.part" "$out"
   done
 }
