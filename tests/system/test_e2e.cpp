@@ -35,6 +35,8 @@ learner:
   micro_batch: 64
   global_batch: 128
   hindsight_timeout_s: 60
+  auto_cap: true                # c from the first 2 steps' hindsight losses
+  auto_cap_steps: 2
 actor: {suite: heldout_task, k: 4, groups_per_version: 2, max_steps: 8}
 relabeler: {selection: all, mode: random-reward}
 )";
@@ -152,6 +154,12 @@ TEST_CASE("learner, relabeler and actor train over DDS and stop cleanly", "[e2e]
     CHECK(answers == 2);  // one answer per group: selection all takes them all
   }
   CHECK(learner::newest_checkpoint(ckpts).value_or("").find("step_000003") != std::string::npos);
+  // The auto cap: no cap while the first two steps' losses are collected, then a finite c from
+  // them, kept.
+  CHECK(lines[0]["cap"].get<double>() >= 1e8);
+  const double cap = lines[1]["cap"].get<double>();
+  CHECK(cap < 1e8);
+  CHECK(lines[2]["cap"].get<double>() == cap);
   // The EVAL groups were reported per version, not trained on (the training lines above count
   // only the training actor's groups and rollouts). The final version is always evaluated;
   // an earlier one may be skipped when the learner outpaced the evaluating actor.
@@ -194,6 +202,7 @@ TEST_CASE("learner, relabeler and actor train over DDS and stop cleanly", "[e2e]
   REQUIRE(lines.size() == 4);
   CHECK(lines[3]["step"] == 4);
   CHECK(lines[3]["version"] == 4);
+  CHECK(lines[3]["cap"].get<double>() == cap);  // the cap state came back with the checkpoint
 
   actor.signal(SIGINT);
   relabeler.signal(SIGINT);
