@@ -33,32 +33,11 @@ for m in "${methods[@]}"; do
   } | sort -n > "$tmp/$m.eval.tsv"
 done
 
-plot() {  # plot OUT TITLE XLABEL YLABEL COLUMNS SUFFIX [extra]
-  local out="$1" title="$2" xl="$3" yl="$4" cols="$5" suffix="$6" extra="${7:-}"
-  local cmd="" sep=""
-  for m in "${methods[@]}"; do
-    [ -s "$tmp/$m.$suffix" ] || continue
-    cmd+="$sep'$tmp/$m.$suffix' using $cols with linespoints lw 2 title '$m'"
-    sep=", "
-  done
-  [ -n "$cmd" ] || return 0
-  gnuplot <<GP
-set terminal pngcairo size 900,560 font "DejaVu Sans,11"
-set output '$out'
-set title '$title'
-set xlabel '$xl'
-set ylabel '$yl'
-set yrange [0:1]
-set grid
-set key left top
-$extra
-plot $cmd
-GP
-}
-plot "$run_dir/success.png" "Held-out task success (frozen policy)" "rollouts collected" "success rate" "2:3" eval.tsv \
+source "$(dirname "${BASH_SOURCE[0]}")/plot.sh"
+lfh_plot "$run_dir/success.png" "Held-out task success (frozen policy)" "rollouts collected" "success rate" eval.tsv "2:3" linespoints \
   "set arrow from graph 0, first $sft_sr to graph 1, first $sft_sr nohead dt 2 lw 2 lc rgb 'gray'; set label 'SFT policy' at graph 0.02, first $sft_sr offset 0,0.7"
-plot "$run_dir/groups_kept.png" "Groups that give gradient" "learner step" "fraction of groups kept" "1:4" steps.tsv
-plot "$run_dir/train_success.png" "Training rollouts (with exploration noise)" "learner step" "success rate" "1:3" steps.tsv
+lfh_plot "$run_dir/groups_kept.png" "Groups that give gradient" "learner step" "fraction of groups kept" steps.tsv "1:4" linespoints
+lfh_plot "$run_dir/train_success.png" "Training rollouts (with exploration noise)" "learner step" "success rate" steps.tsv "1:3" linespoints
 
 # Summary: final success = mean of the last 3 evaluations; steps to reach GRPO's final success.
 final() { tail -n 3 "$tmp/$1.eval.tsv" | awk '{s += $3; n++} END {if (n) printf "%.3f", s / n; else print "nan"}'; }

@@ -6,8 +6,11 @@
 #   success.png      frozen-policy success against rollouts: mean over seeds, min-max bars,
 #                    the initial policy's level marked
 #   groups_kept.png  mean fraction of groups with gradient per learner step
-#   summary.md       per method: seeds, final success mean ± sd, groups kept, the step at which
-#                    the mean first reaches GRPO's final mean, and the sample-efficiency ratio
+#   summary.md       per method: seeds, final success (per seed the mean of its last two
+#                    evaluations; mean ± sd over seeds), groups kept, the step at which the mean
+#                    curve first reaches GRPO's final success, the sample-efficiency ratio, and
+#                    the mean over all evaluations (area under the curve: robust where curves
+#                    are not monotone)
 # Needs jq, awk and gnuplot (install_deps.sh).
 set -euo pipefail
 run_dir="$1"
@@ -55,48 +58,30 @@ for m in "${methods[@]}"; do
     END { for (i = 1; i <= c; i++) { k = order[i]; printf "%s\t%.4f\t%d\n", k, s[k] / n[k], n[k] } }' > "$tmp/$m.kept.tsv"
 done
 
-plot() {  # plot OUT TITLE XLABEL YLABEL SUFFIX USING STYLE [extra]
-  local out="$1" title="$2" xl="$3" yl="$4" suffix="$5" using="$6" style="$7" extra="${8:-}"
-  local cmd="" sep=""
-  for m in "${methods[@]}"; do
-    [ -s "$tmp/$m.$suffix" ] || continue
-    cmd+="$sep'$tmp/$m.$suffix' using $using with $style lw 2 title '$m'"
-    sep=", "
-  done
-  [ -n "$cmd" ] || return 0
-  gnuplot <<GP
-set terminal pngcairo size 1000,600 font "DejaVu Sans,11"
-set output '$out'
-set title '$title'
-set xlabel '$xl'
-set ylabel '$yl'
-set yrange [0:1.05]
-set grid
-set key outside right top
-$extra
-plot $cmd
-GP
-}
-plot "$sdir/success.png" "$suite: frozen-policy success (mean over seeds, min-max bars)" "rollouts collected" \
+source "$(dirname "${BASH_SOURCE[0]}")/plot.sh"
+lfh_plot "$sdir/success.png" "$suite: frozen-policy success (mean over seeds, min-max bars)" "rollouts collected" \
   "success rate" eval.tsv "2:3:4:5" yerrorlines \
   "set arrow from graph 0, first $init_mean to graph 1, first $init_mean nohead dt 2 lw 2 lc rgb 'gray'; set label 'initial policy' at graph 0.02, first $init_mean offset 0,0.7"
-plot "$sdir/groups_kept.png" "$suite: groups that give gradient (mean over seeds)" "learner step" \
+lfh_plot "$sdir/groups_kept.png" "$suite: groups that give gradient (mean over seeds)" "learner step" \
   "fraction of groups kept" kept.tsv "1:2" linespoints
 
-# The last step every seed of a method has evaluated, and the mean / sd there.
-final_row() { awk -F'\t' -v want="$2" '$6 == want {row = $0} END {print row}' "$tmp/$1.eval.tsv"; }
-seeds_of() { cut -f1 "$tmp/$1.raw.tsv" | sort -u | grep -c . || true; }
-final_sd() {  # final_sd METHOD STEP
-  awk -F'\t' -v k="$2" '$2 == k {s += $4; q += $4 * $4; n++} END {if (n > 1) printf "%.3f", sqrt((q - s * s / n) / (n - 1)); else print "-"}' "$tmp/$1.raw.tsv"
+# Final success of a method: per seed the mean of its last two evaluations (one evaluation of
+# 32 episodes is noisy), then mean and sd over seeds; its step is the earliest last step of any
+# seed. Prints "step mean sd".
+final_of() {
+  sort -k1,1 -k2,2n "$tmp/$1.raw.tsv" | awk -F'\t' '
+    $2 > 0 { if ($1 != seed) { if (seed != "") emit(); seed = $1; a = b = ""; last = 0 } a = b; b = $4; last = $2 }
+    function emit() { v = (a == "" ? b : (a + b) / 2); s += v; q += v * v; n++; if (minlast == "" || last < minlast) minlast = last }
+    END { if (seed != "") emit(); if (!n) { print "0 nan -"; exit }
+          m = s / n; sd = n > 1 ? sprintf("%.3f", sqrt((q - s * s / n) / (n - 1))) : "-"; printf "%d %.4f %s\n", minlast, m, sd }'
 }
+seeds_of() { cut -f1 "$tmp/$1.raw.tsv" | sort -u | grep -c . || true; }
 first_reach() { awk -F'\t' -v t="$2" '$1 > 0 && $3 + 1e-9 >= t {print $1; exit}' "$tmp/$1.eval.tsv"; }
+curve_mean() { awk -F'\t' '$1 > 0 {s += $3; n++} END {if (n) printf "%.3f", s / n; else print "nan"}' "$tmp/$1.eval.tsv"; }
 kept_mean() { awk -F'\t' '{s += $3; n++} END {if (n) printf "%.2f", s / n; else print "nan"}' "$tmp/$1.keptraw.tsv"; }
 
 grpo_final=""
-if [ -s "$tmp/grpo.eval.tsv" ]; then
-  row=$(final_row grpo "$(seeds_of grpo)")
-  [ -n "$row" ] && grpo_final=$(echo "$row" | cut -f3)
-fi
+[ -s "$tmp/grpo.raw.tsv" ] && grpo_final=$(final_of grpo | awk '$1 > 0 {print $2}')
 grpo_t=""
 [ -n "$grpo_final" ] && awk -v s="$grpo_final" 'BEGIN {exit !(s > 0)}' && grpo_t=$(first_reach grpo "$grpo_final")
 {
@@ -104,20 +89,17 @@ grpo_t=""
   echo
   echo "Initial policy on $suite: $init_mean (mean over its evaluations)."
   echo
-  echo "| method | seeds | last step (all seeds) | success there, mean ± sd | mean groups kept | first step at GRPO's final mean | ratio t_GRPO / t |"
-  echo "|---|---|---|---|---|---|---|"
+  echo "| method | seeds | last step (all seeds) | final success (last 2 evals), mean ± sd over seeds | mean success over all evals (area) | mean groups kept | first step the mean reaches GRPO's final | ratio t_GRPO / t |"
+  echo "|---|---|---|---|---|---|---|---|"
   for m in "${methods[@]}"; do
-    [ -s "$tmp/$m.eval.tsv" ] || continue
-    ns=$(seeds_of "$m")
-    row=$(final_row "$m" "$ns")
-    [ -n "$row" ] || continue
-    step=$(echo "$row" | cut -f1)
-    mean=$(echo "$row" | cut -f3)
+    [ -s "$tmp/$m.raw.tsv" ] || continue
+    read -r step mean sd <<< "$(final_of "$m")"
+    [ "$step" -gt 0 ] || continue
     t=""
     [ -n "$grpo_t" ] && t=$(first_reach "$m" "$grpo_final")
     ratio="-"
     [ -n "$grpo_t" ] && [ -n "$t" ] && ratio=$(awk -v a="$grpo_t" -v b="$t" 'BEGIN {printf "%.2f", a / b}')
-    echo "| $m | $ns | $step | $(printf '%.3f' "$mean") ± $(final_sd "$m" "$step") | $(kept_mean "$m") | ${t:--} | $ratio |"
+    echo "| $m | $(seeds_of "$m") | $step | $(printf '%.3f' "$mean") ± $sd | $(curve_mean "$m") | $(kept_mean "$m") | ${t:--} | $ratio |"
   done
   echo
   if [ -z "$grpo_final" ]; then
@@ -125,7 +107,8 @@ grpo_t=""
   elif [ -z "$grpo_t" ]; then
     echo "GRPO's final mean success is $grpo_final: the step and ratio columns are undefined."
   else
-    echo "GRPO's final mean success $grpo_final, first reached by GRPO's mean at step $grpo_t."
+    echo "GRPO's final success $grpo_final, first reached by GRPO's mean curve at step $grpo_t. Runs still in"
+    echo "progress are listed at their last evaluated step."
   fi
   echo
   echo "Plots: success.png, groups_kept.png."
