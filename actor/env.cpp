@@ -35,7 +35,10 @@ Env::Env(std::shared_ptr<const sim::Model> model, EnvSpec spec, tasks::Threshold
     object_bodies_.push_back(model_->body(o));
     object_joints_.push_back(model_->joint(o));
   }
-  for (const auto& f : fixtures_) fixture_joints_.push_back(model_->joint(f));
+  for (const auto& f : fixtures_) {
+    fixture_joints_.push_back(model_->joint(f));
+    fixture_handles_.push_back(mj_name2id(model_->get(), mjOBJ_SITE, (f + " handle").c_str()));  // -1: none
+  }
   pad_left_ = mj_name2id(model_->get(), mjOBJ_GEOM, "pad_left");
   pad_right_ = mj_name2id(model_->get(), mjOBJ_GEOM, "pad_right");
   finger_left_joint_ = model_->joint("finger_left");
@@ -169,6 +172,11 @@ Observation Env::observe(tasks::WorldState w) {
   const mjData* d = sim_.data();
   for (int k = 0; k < 3; ++k) o.proprio[k] = static_cast<float>(d->site_xpos[3 * grip_site_ + k]);
   o.proprio[3] = static_cast<float>(2 * d->qpos[model_->get()->jnt_qposadr[finger_left_joint_]]);
+  for (size_t k = 0; k < fixtures_.size(); ++k)
+    if (fixture_handles_[k] >= 0) {
+      const double* h = d->site_xpos + 3 * fixture_handles_[k];
+      o.handles[fixtures_[k]] = {h[0], h[1], h[2]};
+    }
   o.world = std::move(w);
   return o;
 }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
@@ -32,6 +33,9 @@ struct Observation {
   std::vector<uint8_t> rgb;        // image_size^2 * 3, top row first
   std::array<float, 4> proprio{};  // grip site x, y, z; gripper opening (m between pads)
   tasks::WorldState world;         // privileged state
+  // Privileged too, for the scripted experts: where each fixture's handle is (site
+  // "<fixture> handle"; the space between a bar handle and its panel).
+  std::map<std::string, std::array<double, 3>> handles;
 };
 
 struct StepResult {
@@ -80,7 +84,7 @@ class Env {
   std::unique_ptr<sim::Renderer> big_renderer_;
   int camera_;
   std::vector<std::string> objects_, fixtures_;
-  std::vector<int> object_bodies_, object_joints_, fixture_joints_;
+  std::vector<int> object_bodies_, object_joints_, fixture_joints_, fixture_handles_;
   int pad_left_, pad_right_, finger_left_joint_, grip_site_;
   std::vector<int> gripper_bodies_;  // hand and fingers: contact with any of them is "touching"
   std::set<std::string> touched_;    // objects touched during the last control period

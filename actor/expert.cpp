@@ -17,6 +17,11 @@ constexpr double kReached = 0.012;   // a waypoint counts as reached within this
 constexpr double kAligned = 0.006;   // horizontal error allowed before going down, m
 constexpr double kPushHeight = 0.022; // grip site height while pushing, m (fingertips ~1.7 cm up)
 constexpr int kGripSteps = 4;        // control steps to close or open the gripper
+// Drawers (this scene's open toward the robot, along -x): the closed fingers go down into the gap
+// between the bar handle and the panel and pull, or push the bar from the front.
+constexpr double kPull = 0.13;       // pull this far past the handle's start, m
+constexpr double kBarOffset = 0.027; // the bar's centre, -x of the handle site, m
+constexpr double kFingerHalf = 0.008; // the fingers' half thickness along x, m
 
 Vec3 grip(const Observation& o) { return {o.proprio[0], o.proprio[1], o.proprio[2]}; }
 
@@ -33,14 +38,17 @@ Expert::Expert(const tasks::Goal& goal) : goal_(goal) {
     case Pred::On:
     case Pred::In:
     case Pred::Pushed:
-    case Pred::Near: break;
+    case Pred::Near:
+    case Pred::Open:
+    case Pred::Closed: break;
     default: throw Error(std::string("expert: no scripted plan for ") + tasks::to_string(goal.pred) + " yet");
   }
 }
 
 std::array<float, sim::kActionDim> Expert::act(const Observation& o, const sim::ControllerConfig& c) {
   const Vec3 g = grip(o);
-  const Vec3 x = o.world.objects.at(goal_.object);
+  const bool on_fixture = goal_.pred == Pred::Open || goal_.pred == Pred::Closed;
+  const Vec3 x = on_fixture ? g : o.world.objects.at(goal_.object);  // the object moved (not for fixtures)
   Vec3 aim = g;
   bool open = true;
   bool advance = false;
@@ -74,7 +82,30 @@ std::array<float, sim::kActionDim> Expert::act(const Observation& o, const sim::
   };
 
   const bool pick_family = goal_.pred == Pred::Lifted || goal_.pred == Pred::On || goal_.pred == Pred::In;
-  if (pick_family) {
+  if (on_fixture) {
+    const auto it = o.handles.find(goal_.object);
+    if (it == o.handles.end()) throw Error("expert: fixture '" + goal_.object + "' has no handle site");
+    const Vec3 h = it->second;
+    if (!anchored_) {  // where the pull or push ends, fixed when the plan starts
+      const double opening = o.world.fixtures.at(goal_.object);
+      const double front = h[0] - kBarOffset - 0.005 - kFingerHalf;  // fingers just in front of the bar
+      anchor_ = goal_.pred == Pred::Open ? Vec3{h[0] - kPull, h[1], h[2]}
+                                         : Vec3{front + opening + 0.01, h[1], h[2]};  // bar back to closed, +1 cm
+      start_ = goal_.pred == Pred::Open ? Vec3{h[0], h[1], h[2]} : Vec3{front - 0.01, h[1], h[2]};
+      anchored_ = true;
+    }
+    const Vec3& start = start_;
+    switch (phase_) {
+      case 0: hover_at({start[0], start[1], start[2] + kHover}, false); break;
+      case 1: descend(start, false); break;
+      case 2: toward(anchor_, false); break;
+      case 3:  // open: centre in the gap before rising, so the fingers touch neither bar nor panel
+        if (goal_.pred == Pred::Open) toward({h[0], h[1], h[2]}, false);
+        else toward({g[0] - 0.03, g[1], g[2]}, false);
+        break;
+      default: toward({g[0], g[1], h[2] + kHover}, false);
+    }
+  } else if (pick_family) {
     switch (phase_) {
       case 0: hover_at({x[0], x[1], x[2] + kHover}, true); break;
       case 1: descend({x[0], x[1], x[2]}, true); break;

@@ -23,6 +23,7 @@ class Expert {
   int wait_ = 0;
   // A push is planned once, when it starts: where the fingers go down, the direction, how far.
   tasks::Vec3 anchor_{}, push_dir_{};
+  tasks::Vec3 start_{};  // a drawer plan: where the fingers go down (anchor_: where they stop)
   double push_travel_ = 0;
   bool anchored_ = false;
 };

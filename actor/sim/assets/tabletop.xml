@@ -135,20 +135,26 @@
       <geom class="object" type="box" size="0.006 0.012 0.025" pos="0.038 0 0.005" rgba="0.75 0.4 0.2 1"/>
     </body>
 
-    <!-- The drawer: a fixed cabinet on the table's far left, the drawer sliding out along +x. -->
-    <body name="cabinet" pos="0.25 -0.42 0">
+    <!-- The drawer: a cabinet on the far side of the table (clear of every suite's layout),
+         its opening toward the robot; the drawer slides out along -x. Low and open-topped: the
+         hand is 20 cm wide along y and met taller walls when the fingers reached the handle. -->
+    <body name="cabinet" pos="0.45 0 0">
       <geom type="box" size="0.12 0.1 0.005" pos="0 0 0.005" rgba="0.45 0.3 0.2 1"/>
-      <geom type="box" size="0.12 0.1 0.005" pos="0 0 0.155" rgba="0.45 0.3 0.2 1"/>
-      <geom type="box" size="0.12 0.005 0.08" pos="0 0.095 0.08" rgba="0.45 0.3 0.2 1"/>
-      <geom type="box" size="0.12 0.005 0.08" pos="0 -0.095 0.08" rgba="0.45 0.3 0.2 1"/>
-      <geom type="box" size="0.005 0.1 0.08" pos="-0.115 0 0.08" rgba="0.45 0.3 0.2 1"/>
-      <body name="drawer" pos="0.005 0 0.05">
-        <joint name="drawer" type="slide" axis="1 0 0" range="0 0.16" damping="5"/>
+      <geom type="box" size="0.12 0.005 0.045" pos="0 0.095 0.045" rgba="0.45 0.3 0.2 1"/>
+      <geom type="box" size="0.12 0.005 0.045" pos="0 -0.095 0.045" rgba="0.45 0.3 0.2 1"/>
+      <geom type="box" size="0.005 0.1 0.045" pos="0.115 0 0.045" rgba="0.45 0.3 0.2 1"/>
+      <body name="drawer" pos="-0.005 0 0.05">
+        <joint name="drawer" type="slide" axis="-1 0 0" range="0 0.16" damping="5"/>
         <geom type="box" size="0.11 0.085 0.004" pos="0 0 -0.03" rgba="0.6 0.42 0.28 1" mass="0.3"/>
-        <geom type="box" size="0.004 0.085 0.035" pos="0.113 0 0" rgba="0.6 0.42 0.28 1" mass="0.1"/>
+        <geom type="box" size="0.004 0.085 0.035" pos="-0.113 0 0" rgba="0.6 0.42 0.28 1" mass="0.1"/>
         <geom type="box" size="0.11 0.004 0.03" pos="0 0.081 0" rgba="0.6 0.42 0.28 1" mass="0.05"/>
         <geom type="box" size="0.11 0.004 0.03" pos="0 -0.081 0" rgba="0.6 0.42 0.28 1" mass="0.05"/>
-        <geom name="drawer handle" type="box" size="0.012 0.04 0.008" pos="0.13 0 0.01" rgba="0.2 0.2 0.2 1" mass="0.02"/>
+        <!-- A bar handle on two posts, 4 cm out from the panel: closed fingers go down behind
+             the bar and pull, or push the bar from the front. -->
+        <geom type="box" size="0.022 0.005 0.008" pos="-0.139 0.035 0.01" rgba="0.2 0.2 0.2 1" mass="0.01"/>
+        <geom type="box" size="0.022 0.005 0.008" pos="-0.139 -0.035 0.01" rgba="0.2 0.2 0.2 1" mass="0.01"/>
+        <geom name="drawer handle" type="box" size="0.005 0.04 0.008" pos="-0.166 0 0.01" rgba="0.2 0.2 0.2 1" mass="0.01"/>
+        <site name="drawer handle" pos="-0.139 0 0.01" size="0.004" rgba="1 0 1 0"/>
       </body>
     </body>
   </worldbody>
