@@ -94,10 +94,9 @@ std::array<float, sim::kActionDim> Expert::act(const Observation& o, const sim::
       start_ = goal_.pred == Pred::Open ? Vec3{h[0], h[1], h[2]} : Vec3{front - 0.01, h[1], h[2]};
       anchored_ = true;
     }
-    const Vec3& start = start_;
     switch (phase_) {
-      case 0: hover_at({start[0], start[1], start[2] + kHover}, false); break;
-      case 1: descend(start, false); break;
+      case 0: hover_at({start_[0], start_[1], start_[2] + kHover}, false); break;
+      case 1: descend(start_, false); break;
       case 2: toward(anchor_, false); break;
       case 3:  // open: centre in the gap before rising, so the fingers touch neither bar nor panel
         if (goal_.pred == Pred::Open) toward({h[0], h[1], h[2]}, false);

@@ -1,11 +1,67 @@
-# Shared by run_local.sh and run_comparison.sh (sourced, not run): starting the processes of one
-# training run, supervising them, stopping them cleanly, evaluating its checkpoints.
-# The caller sets: bin (binaries), common (array: --config ... --domain ...), and traps INT/TERM
-# with lfh_interrupted.
+# Shared by run_local.sh and run_comparison.sh (sourced, not run): the setup of a run folder,
+# demonstrations and SFT, starting the processes of one training run, supervising them,
+# stopping them cleanly, evaluating checkpoints. lfh_setup sets what the rest use: run_dir, bin,
+# common (--config ... --domain ...), experiment; the caller traps INT/TERM with lfh_interrupted.
 
 pids=()
 names=()
 learner_pid=""
+
+# lfh_setup EXPERIMENT CONFIG DOMAIN: installs what is missing (unless LFH_SKIP_INSTALL=1),
+# builds, and makes runs/EXPERIMENT/ with the config used in it.
+lfh_setup() {
+  experiment="$1"
+  [ "${LFH_SKIP_INSTALL:-0}" = 1 ] || launch_scripts/install_deps.sh
+  launch_scripts/build.sh
+  run_dir="runs/$experiment"
+  mkdir -p "$run_dir/logs"
+  cp "$2" "$run_dir/config.yaml"
+  bin=build/bin
+  common=(--config "$2" --domain "$3")
+  # Threads: three libtorch processes and llvmpipe must not oversubscribe two cores.
+  export OMP_NUM_THREADS=1 LP_NUM_THREADS=1
+}
+
+# learner.steps of a config file (empty when it has none).
+lfh_config_steps() { sed -n 's/^  steps: *\([0-9]*\).*/\1/p' "$1" | head -1; }
+
+# lfh_record_demos OUT SUITE GROUPS [ACTOR ARGS...]: scripted demonstrations (K = 1) of a suite
+# through lfh-record, unless OUT exists.
+lfh_record_demos() {
+  local out="$1" suite="$2" groups="$3"
+  shift 3
+  [ -s "$out" ] && return 0
+  echo "$(basename "$0" .sh): recording $groups scripted demonstration group(s) on '$suite'"
+  lfh_start record "$run_dir/logs/record.log" "$bin/lfh-record" "${common[@]}" --experiment "$experiment.demos" \
+    -o "$out.part" --topics TrajectoryGroup --count "$groups"
+  "$bin/lfh-actor" "${common[@]}" --experiment "$experiment.demos" --demos --suite "$suite" --k 1 \
+    --groups "$groups" --seed 7 "$@" --log-file "$run_dir/logs/demos-actor.log"
+  wait "${pids[0]}"
+  pids=()
+  names=()
+  mv "$out.part" "$out"
+}
+
+# lfh_sft DEMOS OUT: behaviour cloning into the checkpoint OUT, unless it exists.
+lfh_sft() {
+  [ -f "$2/step_000000/meta.json" ] && return 0
+  echo "$(basename "$0" .sh): behaviour cloning (progress in $run_dir/logs/sft.log)"
+  LFH_TORCH_THREADS=2 "$bin/lfh-learner" "${common[@]}" --experiment "$experiment" sft --demos "$1" \
+    --out "$2" --log-file "$run_dir/logs/sft.log"
+}
+
+# lfh_eval CHECKPOINT SUITE EPISODES OUT LOG [LFH-EVAL ARGS...]: one frozen-policy evaluation
+# (lfh-eval, mean action) into OUT, unless it exists; written whole or not at all.
+lfh_eval() {
+  local ck="$1" suite="$2" episodes="$3" out="$4" log="$5"
+  shift 5
+  [ -s "$out" ] && return 0
+  mkdir -p "$(dirname "$out")"
+  echo "$(basename "$0" .sh): evaluating $ck on '$suite' ($episodes episodes per task)"
+  "$bin/lfh-eval" --checkpoint "$ck" --suite "$suite" --episodes "$episodes" --out "$out.part" "$@" \
+    --log-file "$log" | sed "s/^/$(basename "$0" .sh):   /"
+  mv "$out.part" "$out"
+}
 
 lfh_stop_all() {
   # The learner first: it checkpoints and publishes its last weights while the others still run.
@@ -104,14 +160,8 @@ lfh_train_run() {
 # yet: OUT_DIR/PREFIXstep_NNNNNN.json.
 lfh_eval_checkpoints() {
   local rdir="$1" suite="$2" episodes="$3" out_dir="$4" prefix="$5" log="$6"
-  mkdir -p "$out_dir"
   for ck in "$rdir"/checkpoints/step_*; do
     [ -f "$ck/meta.json" ] || continue
-    local out="$out_dir/${prefix}$(basename "$ck").json"
-    [ -s "$out" ] && continue
-    echo "$(basename "$0" .sh): evaluating $(basename "$rdir") $(basename "$ck") on $suite"
-    "$bin/lfh-eval" --checkpoint "$ck" --suite "$suite" --episodes "$episodes" --out "$out.part" \
-      --log-file "$log" | sed "s/^/$(basename "$0" .sh):   /"
-    mv "$out.part" "$out"
+    lfh_eval "$ck" "$suite" "$episodes" "$out_dir/${prefix}$(basename "$ck").json" "$log"
   done
 }

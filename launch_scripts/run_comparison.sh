@@ -32,18 +32,10 @@ eval_episodes="${LFH_EVAL_EPISODES:-8}"
 demo_groups="${LFH_DEMO_GROUPS:-300}"
 domain="${LFH_DOMAIN:-0}"
 
-[ "${LFH_SKIP_INSTALL:-0}" = 1 ] || launch_scripts/install_deps.sh
-launch_scripts/build.sh
-
-run_dir="runs/$experiment"
-mkdir -p "$run_dir/logs"
-cp "$config" "$run_dir/config.yaml"
-bin=build/bin
-common=(--config "$config" --domain "$domain")
-export OMP_NUM_THREADS=1 LP_NUM_THREADS=1
 source launch_scripts/lib.sh
+lfh_setup "$experiment" "$config" "$domain"
 trap lfh_interrupted INT TERM
-steps=$(sed -n 's/^  steps: *\([0-9]*\).*/\1/p' "$config" | head -1)
+steps=$(lfh_config_steps "$config")
 [ -n "$steps" ] || { echo "run_comparison: $config has no learner.steps" >&2; exit 2; }
 
 # method_args METHOD: sets LEARNER_ARGS and RELABELER_ARGS for it (seed arguments come later).
@@ -62,34 +54,16 @@ method_args() {
 }
 for m in $methods; do method_args "$m"; done  # every name checked before hours are spent
 
-# record_demos OUT SUITE GROUPS: scripted demonstrations (K = 1) through lfh-record.
-record_demos() {
-  local out="$1" suite="$2" groups="$3"
-  [ -s "$out" ] && return 0
-  lfh_start record "$run_dir/logs/record.log" "$bin/lfh-record" "${common[@]}" --experiment "$experiment.demos" \
-    -o "$out.part" --topics TrajectoryGroup --count "$groups"
-  "$bin/lfh-actor" "${common[@]}" --experiment "$experiment.demos" --demos --suite "$suite" --k 1 \
-    --groups "$groups" --seed 7 --log-file "$run_dir/logs/demos-actor.log"
-  wait "${pids[0]}"
-  pids=()
-  names=()
-  mv "$out.part" "$out"
-}
-
 # init_for SEED: sets `init` to the initial checkpoint of that seed's runs (one SFT for all, or
 # one untrained network per seed), made when missing.
 init_for() {
   if [ "$init_kind" = sft ]; then
-    record_demos "$run_dir/demos.mcap" train "$demo_groups"
-    if [ ! -f "$run_dir/init/step_000000/meta.json" ]; then
-      echo "run_comparison: behaviour cloning (progress in $run_dir/logs/sft.log)"
-      LFH_TORCH_THREADS=2 "$bin/lfh-learner" "${common[@]}" --experiment "$experiment" sft --demos "$run_dir/demos.mcap" \
-        --out "$run_dir/init" --log-file "$run_dir/logs/sft.log"
-    fi
+    lfh_record_demos "$run_dir/demos.mcap" train "$demo_groups"
+    lfh_sft "$run_dir/demos.mcap" "$run_dir/init"
     init="$run_dir/init"
   else
     local first_suite="${suites%% *}"
-    record_demos "$run_dir/scene.mcap" "$first_suite" 1
+    lfh_record_demos "$run_dir/scene.mcap" "$first_suite" 1
     if [ ! -f "$run_dir/init_seed$1/step_000000/meta.json" ]; then
       "$bin/lfh-learner" "${common[@]}" --experiment "$experiment" init --scene-from "$run_dir/scene.mcap" \
         --seed "$1" --out "$run_dir/init_seed$1" --log-file "$run_dir/logs/init.log"
@@ -106,13 +80,7 @@ for seed in $seeds; do
   for suite in $suites; do
     out="$run_dir/$suite/eval/init_seed$seed.json"
     [ "$init_kind" = sft ] && out="$run_dir/$suite/eval/init.json"
-    if [ ! -s "$out" ]; then
-      mkdir -p "$(dirname "$out")"
-      echo "run_comparison: evaluating the initial policy on $suite"
-      "$bin/lfh-eval" --checkpoint "$init" --suite "$suite" --episodes "$eval_episodes" --out "$out.part" \
-        --log-file "$run_dir/logs/eval-init.log" | sed 's/^/run_comparison:   /'
-      mv "$out.part" "$out"
-    fi
+    lfh_eval "$init" "$suite" "$eval_episodes" "$out" "$run_dir/logs/eval-init.log"
     for m in $methods; do
       n=$((n + 1))
       rdir="$run_dir/$suite/$m/seed$seed"

@@ -23,53 +23,23 @@ demo_groups="${LFH_DEMO_GROUPS:-300}"
 eval_episodes="${LFH_EVAL_EPISODES:-8}"
 methods="${LFH_METHODS:-grpo lfh}"
 
-[ "${LFH_SKIP_INSTALL:-0}" = 1 ] || launch_scripts/install_deps.sh
-launch_scripts/build.sh
-
-run_dir="runs/$experiment"
-mkdir -p "$run_dir/logs" "$run_dir/eval"
-cp "$config" "$run_dir/config.yaml"
-bin=build/bin
-common=(--config "$config" --domain "$domain")
-
-# Threads: three libtorch processes and llvmpipe must not oversubscribe two cores.
-export OMP_NUM_THREADS=1 LP_NUM_THREADS=1
-
 source launch_scripts/lib.sh
+lfh_setup "$experiment" "$config" "$domain"
 trap lfh_interrupted INT TERM
 
 # ---------------------------------------------------------------- 1. demonstrations
-if [ ! -s "$run_dir/demos.mcap" ]; then
-  echo "run_local: recording $demo_groups scripted demonstrations on the training suite"
-  lfh_start record "$run_dir/logs/record.log" "$bin/lfh-record" "${common[@]}" --experiment "$experiment.demos" \
-    -o "$run_dir/demos.mcap.part" --topics TrajectoryGroup --count "$demo_groups"
-  "$bin/lfh-actor" "${common[@]}" --experiment "$experiment.demos" --demos --suite train --k 1 \
-    --groups "$demo_groups" --seed 7 --video-every 100 --video-dir "$run_dir/videos/demos" \
-    --log-file "$run_dir/logs/demos-actor.log"
-  wait "${pids[0]}"
-  pids=()
-  names=()
-  mv "$run_dir/demos.mcap.part" "$run_dir/demos.mcap"
-fi
+lfh_record_demos "$run_dir/demos.mcap" train "$demo_groups" --video-every 100 --video-dir "$run_dir/videos/demos"
 
 # ---------------------------------------------------------------- 2. SFT
 sft="$run_dir/sft"
-if [ ! -f "$sft/step_000000/meta.json" ]; then
-  echo "run_local: behaviour cloning (progress in $run_dir/logs/sft.log)"
-  LFH_TORCH_THREADS=2 "$bin/lfh-learner" "${common[@]}" --experiment "$experiment" sft --demos "$run_dir/demos.mcap" \
-    --out "$sft" --log-file "$run_dir/logs/sft.log"
-fi
+lfh_sft "$run_dir/demos.mcap" "$sft"
 for suite in train heldout_task; do
-  if [ ! -s "$run_dir/eval/sft_$suite.json" ]; then
-    echo "run_local: evaluating the SFT policy on '$suite' ($eval_episodes episodes per task)"
-    "$bin/lfh-eval" --checkpoint "$sft" --suite "$suite" --episodes "$eval_episodes" \
-      --out "$run_dir/eval/sft_$suite.json" --video-dir "$run_dir/videos/sft_$suite" \
-      --log-file "$run_dir/logs/eval-sft-$suite.log" | sed 's/^/run_local:   /'
-  fi
+  lfh_eval "$sft" "$suite" "$eval_episodes" "$run_dir/eval/sft_$suite.json" "$run_dir/logs/eval-sft-$suite.log" \
+    --video-dir "$run_dir/videos/sft_$suite"
 done
 
 # ---------------------------------------------------------------- 3. RL, one method at a time
-steps=$(sed -n 's/^  steps: *\([0-9]*\).*/\1/p' "$config" | head -1)
+steps=$(lfh_config_steps "$config")
 for method in $methods; do
   algo=lfh
   [ "$method" = grpo ] && algo=grpo

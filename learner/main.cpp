@@ -40,11 +40,24 @@ std::vector<TrajectoryGroup> load_demos(const std::string& path) {
   return std::move(r.groups);
 }
 
+// A new network of the configured policy for a scene, seeded: the start of SFT and of RL from scratch.
+policy::PolicyNet fresh_policy(const Config& config, const TrajectoryGroup& scene, uint64_t seed) {
+  torch::manual_seed(static_cast<int64_t>(seed));
+  return policy::PolicyNet(learner::architecture_for(config.policy, scene.scene_objects, scene.fixture_joints));
+}
+
+// Saves a network that has no optimizer state yet, as a checkpoint of `kind` ("sft", "init").
+std::string save_initial(const std::string& dir, const char* kind, policy::PolicyNet& net) {
+  learner::CheckpointMeta m;
+  m.kind = kind;
+  m.architecture = net->architecture().to_json();
+  return learner::save_checkpoint(dir, m, net, nullptr);
+}
+
 int run_sft(const Config& config, const std::string& demos_path, std::string out, uint64_t seed) {
   const auto demos = load_demos(demos_path);
-  const auto arch = learner::architecture_for(config.policy, demos[0].scene_objects, demos[0].fixture_joints);
-  torch::manual_seed(static_cast<int64_t>(seed));
-  policy::PolicyNet net(arch);
+  policy::PolicyNet net = fresh_policy(config, demos[0], seed);
+  const policy::Architecture& arch = net->architecture();
   spdlog::info("sft: {} demonstration groups from {}; policy of {} parameters ({} words, architecture {})",
                demos.size(), demos_path, policy::parameter_count(*net), arch.vocabulary.size(), arch.hash());
   if (out.empty()) out = "runs/" + config.experiment + "/sft";
@@ -58,10 +71,7 @@ int run_sft(const Config& config, const std::string& demos_path, std::string out
           << "\n";
     curve.flush();
   });
-  learner::CheckpointMeta m;
-  m.kind = "sft";
-  m.architecture = arch.to_json();
-  const std::string where = learner::save_checkpoint(out, m, net, nullptr);
+  const std::string where = save_initial(out, "sft", net);
   spdlog::info("sft: {} train / {} validation samples; checkpoint {}", res.train_samples, res.val_samples, where);
   return 0;
 }
@@ -73,17 +83,12 @@ int run_init(const Config& config, const std::string& scene_recording, std::stri
   f.hindsight = false;
   const Recorded r = read_recording(scene_recording, f);
   if (r.groups.empty()) throw Error(scene_recording + ": no TrajectoryGroup to take the scene's names from");
-  const auto arch = learner::architecture_for(config.policy, r.groups[0].scene_objects, r.groups[0].fixture_joints);
-  torch::manual_seed(static_cast<int64_t>(seed));
-  policy::PolicyNet net(arch);
+  policy::PolicyNet net = fresh_policy(config, r.groups[0], seed);
   policy::quiet_action_head(net);
   if (out.empty()) out = "runs/" + config.experiment + "/init";
-  learner::CheckpointMeta m;
-  m.kind = "init";
-  m.architecture = arch.to_json();
-  const std::string where = learner::save_checkpoint(out, m, net, nullptr);
+  const std::string where = save_initial(out, "init", net);
   spdlog::info("init: untrained policy of {} parameters (architecture {}, seed {}): {}", policy::parameter_count(*net),
-               arch.hash(), seed, where);
+               net->architecture().hash(), seed, where);
   return 0;
 }
 
@@ -183,6 +188,8 @@ int body(int argc, char** argv) {
   if (!relabel_mode.empty()) config.learner.relabel_mode = relabel_mode;
   if (steps >= 0) config.learner.steps = steps;
   if (train_seed >= 0) config.learner.seed = static_cast<uint64_t>(train_seed);
+  if (to.eval_every > 0 && to.eval_episodes <= 0)
+    throw Error("lfh-learner train: --eval-every needs --eval-episodes (the EVAL actors' K x groups per version)");
   torch::set_num_threads(std::max(1, std::atoi(std::getenv("LFH_TORCH_THREADS") ? std::getenv("LFH_TORCH_THREADS") : "2")));
   to.learner_id = "learner" + po.id;
   if (*sft) return run_sft(config, demos, out, seed);

@@ -30,14 +30,12 @@ using namespace std::chrono_literals;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-// The groups and answers that arrive, and the rules for which of them a step may use.
 // EVAL groups of the versions the learner has asked to be evaluated, tallied per version and
 // written as one JSON line each once all of a version's episodes are in.
 class EvalBook {
  public:
   EvalBook(const TrainOptions& o, const std::string& path) : every_(o.eval_every), episodes_(o.eval_episodes) {
     if (every_ <= 0) return;
-    if (episodes_ <= 0) throw Error("learner: --eval-every needs --eval-episodes (the EVAL actors' K x groups per version)");
     out_.open(path, std::ios::app);
     if (!out_) throw Error("learner: cannot open evaluation file " + path);
   }
@@ -53,25 +51,23 @@ class EvalBook {
                    g.group_id, g.policy_version, every_);
       return;
     }
-    Tally& t = tally_[g.policy_version];
+    Tally& per_task = tally_[g.policy_version];
     for (const auto& tr : g.trajectories) {
-      ++t.episodes;
-      t.successes += tr.success;
-      auto& task = t.tasks[g.task_id];
-      ++task.first;
-      task.second += tr.success;
+      ++per_task[g.task_id].first;
+      per_task[g.task_id].second += tr.success;
     }
-    if (t.episodes < episodes_) return;
+    const auto [episodes, successes] = totals(per_task);
+    if (episodes < episodes_) return;
     nlohmann::ordered_json j;
     j["version"] = g.policy_version;
     j["rollouts"] = at->second;
-    j["episodes"] = t.episodes;
-    j["success_rate"] = double(t.successes) / t.episodes;
-    for (const auto& [id, c] : t.tasks) j["tasks"][id] = {{"episodes", c.first}, {"success", c.second}};
+    j["episodes"] = episodes;
+    j["success_rate"] = double(successes) / episodes;
+    for (const auto& [id, c] : per_task) j["tasks"][id] = {{"episodes", c.first}, {"success", c.second}};
     out_ << j.dump() << "\n";
     out_.flush();
     spdlog::info("eval of policy version {}: success {:.3f} ({}/{} episodes, mean action)", g.policy_version,
-                 j["success_rate"].get<double>(), t.successes, t.episodes);
+                 j["success_rate"].get<double>(), successes, episodes);
     tally_.erase(g.policy_version);
     rollouts_at_.erase(at);
   }
@@ -84,20 +80,26 @@ class EvalBook {
   void drop_pending() {
     for (const auto& [v, r] : rollouts_at_)
       spdlog::warn("no complete evaluation of policy version {} arrived ({} of {} episodes): not written", v,
-                   tally_.count(v) ? tally_.at(v).episodes : 0, episodes_);
+                   tally_.count(v) ? totals(tally_.at(v)).first : 0, episodes_);
   }
 
  private:
-  struct Tally {
-    int episodes = 0, successes = 0;
-    std::map<std::string, std::pair<int, int>> tasks;  // task id -> episodes, successes
-  };
+  using Tally = std::map<std::string, std::pair<int, int>>;  // task id -> episodes, successes
+  static std::pair<int, int> totals(const Tally& t) {
+    std::pair<int, int> sum{0, 0};
+    for (const auto& [id, c] : t) {
+      sum.first += c.first;
+      sum.second += c.second;
+    }
+    return sum;
+  }
   int every_, episodes_;
   std::ofstream out_;
   std::map<uint64_t, int64_t> rollouts_at_;
   std::map<uint64_t, Tally> tally_;
 };
 
+// The groups and answers that arrive, and the rules for which of them a step may use.
 class Inbox {
  public:
   Inbox(Participant& p, const LearnerConfig& c, EvalBook& eval)

@@ -19,7 +19,7 @@ struct TrainOptions {
   // Frozen-policy evaluation through EVAL actors (`lfh-actor --eval --eval-every M`, mean
   // action): every version divisible by eval_every is written to eval_metrics once
   // eval_episodes of its EVAL trajectories have arrived; they never enter a training batch.
-  // eval_every 0: EVAL groups are ignored.
+  // eval_every 0: EVAL groups are ignored; otherwise eval_episodes must be > 0 (lfh-learner checks).
   int eval_every = 0;
   int eval_episodes = 0;
   std::string eval_metrics;      // default: eval.jsonl beside the metrics

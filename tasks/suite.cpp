@@ -19,6 +19,17 @@ uint64_t mix(uint64_t h, uint64_t v) {  // splitmix64 step
   return h ^ (h >> 31);
 }
 
+// Three numbers from a YAML list, or a ConfigError naming the file, the key and what it holds.
+std::array<double, 3> three_numbers(const std::vector<std::string>& v, const std::string& where,
+                                    const std::string& meaning) {
+  if (v.size() != 3) throw config::ConfigError(where + ": expected " + meaning);
+  try {
+    return {std::stod(v[0]), std::stod(v[1]), std::stod(v[2])};
+  } catch (const std::exception&) {
+    throw config::ConfigError(where + ": expected three numbers");
+  }
+}
+
 }  // namespace
 
 InitialState Suite::initial_state(const Task& task, int k) const {
@@ -50,24 +61,12 @@ Suite load_suite(const std::string& path, const SceneVocabulary& scene) {
   for (const auto& name : layout.keys()) {
     if (std::find(scene.objects.begin(), scene.objects.end(), name) == scene.objects.end())
       throw config::ConfigError(path + ": 'layout." + name + "': not an object of the scene");
-    const auto v = layout.get_string_list(name, {});
-    if (v.size() != 3) throw config::ConfigError(path + ": 'layout." + name + "': expected [x, y, yaw]");
-    try {
-      s.layout.objects[name] = {std::stod(v[0]), std::stod(v[1]), std::stod(v[2])};
-    } catch (const std::exception&) {
-      throw config::ConfigError(path + ": 'layout." + name + "': expected three numbers");
-    }
+    s.layout.objects[name] = three_numbers(layout.get_string_list(name, {}), path + ": 'layout." + name + "'", "[x, y, yaw]");
   }
   layout.finish();
   const auto gripper = root.get_string_list("gripper", {});
   if (!gripper.empty()) {
-    if (gripper.size() != 3) throw config::ConfigError(path + ": 'gripper': expected [x, y, z] of the grip site");
-    std::array<double, 3> g{};
-    try {
-      for (int k = 0; k < 3; ++k) g[k] = std::stod(gripper[k]);
-    } catch (const std::exception&) {
-      throw config::ConfigError(path + ": 'gripper': expected three numbers");
-    }
+    const auto g = three_numbers(gripper, path + ": 'gripper'", "[x, y, z] of the grip site");
     if (g[2] < 0.01 || g[2] > 0.5) throw config::ConfigError(path + ": 'gripper': z must be in [0.01, 0.5] m above the table");
     s.layout.gripper = g;
   }

@@ -20,6 +20,8 @@ Controller::Controller(const Model& model, ControllerConfig config) : m_(model.g
   if (substeps_ < 1) throw Error("controller: control_hz " + std::to_string(config_.control_hz) + " is above the physics rate");
   site_ = mj_name2id(m_, mjOBJ_SITE, "grip");
   if (site_ < 0) throw Error("controller: the model has no 'grip' site");
+  finger_qpos_[0] = m_->jnt_qposadr[model.joint("finger_left")];
+  finger_qpos_[1] = m_->jnt_qposadr[model.joint("finger_right")];
   const int home = model.key("home");
   for (int j = 0; j < 7; ++j) {
     const int id = model.joint("joint" + std::to_string(j + 1));
@@ -48,10 +50,8 @@ double Controller::place(Sim& sim, const std::array<double, 3>& p, bool open) {
     for (int j = 0; j < 7; ++j) d->qpos[arm_qpos_[j]] = d->ctrl[j];
     mj_forward(m_, d);
   }
-  const int finger = mj_name2id(m_, mjOBJ_JOINT, "finger_left"), other = mj_name2id(m_, mjOBJ_JOINT, "finger_right");
-  if (finger < 0 || other < 0) throw Error("controller: the model has no finger joints");
   const double opening = open ? kGripperOpen : kGripperClosed;
-  d->qpos[m_->jnt_qposadr[finger]] = d->qpos[m_->jnt_qposadr[other]] = opening;
+  d->qpos[finger_qpos_[0]] = d->qpos[finger_qpos_[1]] = opening;
   d->ctrl[7] = opening;
   for (int j = 0; j < 7; ++j) d->ctrl[j] = d->qpos[arm_qpos_[j]];
   mju_zero(d->qvel, m_->nv);

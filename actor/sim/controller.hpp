@@ -59,6 +59,7 @@ class Controller {
   int substeps_;
   int site_;
   int arm_qpos_[7], arm_dof_[7];
+  int finger_qpos_[2];  // left, right
   double q_home_[7];
   std::array<double, 3> target_{};
   double target_rot_[9] = {};

@@ -18,6 +18,7 @@
 #include "actor/network_policy.hpp"
 #include "actor/rollout.hpp"
 #include "learner/batch.hpp"
+#include "learner/sft.hpp"
 #include "learner/update.hpp"
 #include "policy/inference.hpp"
 #include "policy/network.hpp"
@@ -55,21 +56,21 @@ struct Setup {
   actor::RolloutOptions rollout{.relabel_size = 16, .relabel_every = 100, .jpeg_quality = 50};
 };
 
-policy::Architecture architecture(const tasks::SceneVocabulary& scene) {
-  policy::Architecture a;
-  a.image_size = 16;
-  a.stem_channels = {8, 16};
-  a.film_blocks = 1;
-  a.word_dim = 16;
-  a.lang_dim = 16;
-  a.hidden = 64;
-  a.max_words = 12;
-  a.log_std = -0.7;  // std 0.5: enough exploration to shove the cube now and then
-  a.log_std_min = -0.7;
-  a.learn_log_std = false;
-  a.vocabulary = tasks::vocabulary(scene);
-  a.validate();
-  return a;
+// The policy section of configs/close_start.yaml: 16 px, a small stem, fixed std 0.5 (enough
+// exploration to shove the cube now and then).
+PolicyConfig policy_config() {
+  PolicyConfig c;
+  c.image_size = 16;
+  c.stem_channels = {8, 16};
+  c.film_blocks = 1;
+  c.word_dim = 16;
+  c.lang_dim = 16;
+  c.hidden = 64;
+  c.max_words = 12;
+  c.log_std = -0.7;
+  c.log_std_min = -0.7;
+  c.learn_log_std = false;
+  return c;
 }
 
 std::unique_ptr<policy::Inference> inference_of(policy::PolicyNet& net, uint64_t version) {
@@ -166,7 +167,7 @@ std::vector<torch::Tensor> snapshot(policy::PolicyNet& net) {
 TEST_CASE("cold start: LfH learns what hindsight names where GRPO's gradient is zero", "[slow]") {
   Setup s;
   torch::manual_seed(kSeed);
-  policy::PolicyNet init(architecture(s.pool.env(0).vocabulary()));
+  policy::PolicyNet init(learner::architecture_for(policy_config(), s.pool.env(0).objects(), s.pool.env(0).fixtures()));
   policy::quiet_action_head(init);  // as `lfh-learner init` starts RL from scratch
   const PolicyWeights w0 = policy::make_weights(init, 0, "cold-start", "test");
   policy::PolicyNet grpo = policy::network_from_weights(w0);
