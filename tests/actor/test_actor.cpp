@@ -116,6 +116,14 @@ TEST_CASE("lfh-actor refuses a bad suite with the file and the task", "[actor]")
   CHECK_THAT(err, Contains("bad_suite.yaml") && Contains("task 't'") && Contains("unknown word 'toaster'"));
 }
 
+TEST_CASE("lfh-actor refuses --eval-every without --eval", "[actor]") {
+  std::string out, err;
+  const int rc = test::run({test::bin("lfh-actor"), "--domain", "33", "--eval-every", "2", "--wait-readers", "0"}, &out,
+                           &err, 60s);
+  CHECK(rc == 1);
+  CHECK_THAT(err, Contains("--eval-every") && Contains("needs --eval"));
+}
+
 namespace {
 
 // A fresh policy for the tabletop scene saved as a checkpoint (version `version`).

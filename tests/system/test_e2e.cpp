@@ -12,6 +12,7 @@
 #include <fstream>
 #include <set>
 
+#include "common/mcap.hpp"
 #include "common/recorded.hpp"
 #include "learner/checkpoint.hpp"
 #include "learner/sft.hpp"
@@ -209,4 +210,39 @@ TEST_CASE("learner, relabeler and actor train over DDS and stop cleanly", "[e2e]
   CHECK(actor.wait(30s) == 0);
   CHECK(relabeler.wait(30s) == 0);
   CHECK_THAT(relabeler.err(), Contains("RELABELED"));
+}
+
+TEST_CASE("lfh-learner init writes an untrained checkpoint for RL from scratch, and refuses a recording without groups",
+          "[e2e][init]") {
+  const std::string dir = test::scratch_dir();
+  const std::string out = dir + "/init";
+  std::string so, err;
+  // A recording of the scene (the fixture's DEMO groups) gives the vocabulary.
+  int rc = test::run({test::bin("lfh-learner"), "init", "--scene-from", std::string(LFH_SOURCE_DIR) + "/tests/data/heldout_noisy_demos.mcap",
+                      "--out", out, "--seed", "3"},
+                     &so, &err, 60s);
+  INFO(err);
+  REQUIRE(rc == 0);
+  learner::CheckpointMeta meta;
+  policy::PolicyNet net = learner::load_policy(out, &meta);
+  CHECK(meta.kind == "init");
+  const auto& words = net->architecture().vocabulary;
+  CHECK(std::find(words.begin(), words.end(), "drawer") != words.end());
+  const auto params = net->named_parameters();
+  REQUIRE(params.contains("mean_fc.bias"));
+  CHECK(params["mean_fc.bias"].abs().max().item<float>() == 0.f);  // the quiet head
+
+  const std::string empty = dir + "/empty.mcap";
+  { mcap::Writer w(empty); }
+  rc = test::run({test::bin("lfh-learner"), "init", "--scene-from", empty, "--out", dir + "/init2"}, &so, &err, 60s);
+  CHECK(rc == 1);
+  CHECK_THAT(err, Contains("empty.mcap") && Contains("no TrajectoryGroup"));
+}
+
+TEST_CASE("lfh-learner train refuses --eval-every without --eval-episodes before it starts", "[e2e][eval]") {
+  std::string out, err;
+  const int rc = test::run({test::bin("lfh-learner"), "--domain", "52", "train", "--init", "/nonexistent", "--eval-every", "2"},
+                           &out, &err, 60s);
+  CHECK(rc == 1);
+  CHECK_THAT(err, Contains("--eval-every needs --eval-episodes"));
 }
