@@ -4,7 +4,8 @@
 <mujoco model="lfh_tabletop">
   <compiler angle="radian" autolimits="true"/>
   <!-- Grasps hold through friction: elliptic cones, a large impratio, condim 4 pads. -->
-  <!-- Sparse constraint Jacobians: half the time per step of the dense default at nv = 46. -->
+  <!-- Sparse constraint Jacobians: bare physics + render 1.42x faster than the dense default at nv = 46
+       (docs/PERFORMANCE.md, lfh-bench actor). -->
   <option timestep="0.002" cone="elliptic" impratio="10" noslip_iterations="3" jacobian="sparse"/>
   <!-- The bowl's wall boxes alone make ~50 contacts with the table. -->
   <size nconmax="500" njmax="3000"/>
