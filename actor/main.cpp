@@ -164,7 +164,9 @@ int body(int argc, char** argv) {
   actor::EnvPool pool(model, spec, thresholds, o.k);
   tasks::Suite suite = tasks::load_suite(tasks::suite_path(o.suite), pool.env(0).vocabulary());
   tasks::check_layout(suite, actor::Env::footprints());
-  if (config.actor.max_steps > 0)
+  // The cap is a rollout budget for the policy. Demonstrations always run the suite's length: a
+  // plan cut short (a placement needs ~55 steps) would teach SFT to stop halfway.
+  if (config.actor.max_steps > 0 && !o.demos)
     for (auto& t : suite.tasks) t.max_steps = config.actor.max_steps;
   if (o.video_dir.empty()) o.video_dir = "runs/" + config.experiment + "/videos";
   if (o.video_every > 0) std::filesystem::create_directories(o.video_dir);

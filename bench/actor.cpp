@@ -1,8 +1,10 @@
 // lfh-bench actor: env steps per second on one core through the actor's rollout path (env pool,
 // controller IK, observation, privileged state, relabeler JPEGs, the policy: by default an
 // untrained network of the default architecture, sampled, one batched forward per lock-step
-// step), against the bare cost of the same simulation in the same run: mj_step x substeps + one
-// render per env step, and one batched forward of the same network per K env steps.
+// step), against the bare cost of the same simulation in the same run: from each physics state
+// the rollout passed through, mj_step x substeps + one render, and one batched forward of the
+// same network per K env steps. Starting the baseline from the rollout's own states (arm moving,
+// fingers on cubes) gives it the same contacts to solve; a resting arm would be cheaper.
 //
 // lfh-bench experts: the full sweep of the scripted experts over every task and initial state
 // of the suites (ctest runs a small seeded sample of it).
@@ -18,6 +20,7 @@
 #include "learner/sft.hpp"
 #include "policy/weights.hpp"
 #include "bench/bench.hpp"
+#include "common/error.hpp"
 #include "common/log.hpp"
 #include "common/process.hpp"
 
@@ -36,6 +39,32 @@ struct ActorOptions {
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+// The dynamic state of one env at one control step: what mj_step needs to continue from it.
+struct Snapshot {
+  std::vector<mjtNum> qpos, qvel, act, ctrl, warmstart;
+  mjtNum time = 0;
+};
+
+Snapshot take(const mjModel* m, const mjData* d) {
+  Snapshot s;
+  s.qpos.assign(d->qpos, d->qpos + m->nq);
+  s.qvel.assign(d->qvel, d->qvel + m->nv);
+  s.act.assign(d->act, d->act + m->na);
+  s.ctrl.assign(d->ctrl, d->ctrl + m->nu);
+  s.warmstart.assign(d->qacc_warmstart, d->qacc_warmstart + m->nv);
+  s.time = d->time;
+  return s;
+}
+
+void restore(const Snapshot& s, mjData* d) {
+  std::copy(s.qpos.begin(), s.qpos.end(), d->qpos);
+  std::copy(s.qvel.begin(), s.qvel.end(), d->qvel);
+  std::copy(s.act.begin(), s.act.end(), d->act);
+  std::copy(s.ctrl.begin(), s.ctrl.end(), d->ctrl);
+  std::copy(s.warmstart.begin(), s.warmstart.end(), d->qacc_warmstart);
+  d->time = s.time;
+}
+
 int run_actor(const ActorOptions& o) {
   log::init({"bench", "0", "warn", ""});
   tune_allocator_for_large_samples();  // as lfh-actor does
@@ -52,12 +81,23 @@ int run_actor(const ActorOptions& o) {
   torch::manual_seed(1);
   policy::PolicyNet net(learner::architecture_for(pc, pool.env(0).objects(), pool.env(0).fixtures()));
   auto inference = policy::Inference::from_weights(policy::make_weights(net, 0, "bench", "bench"));
-  auto policy_for = [&](const tasks::Task& task, uint64_t seed) {
-    return network ? actor::network_policy(*inference, task.instruction, seed, true)
-                   : actor::expert_policy(o.k, spec.controller);
+  // Each env's state at each policy call, kept for the baseline; the copying is timed and taken
+  // out of the actor's figure.
+  std::vector<Snapshot> snapshots;
+  double snapshot_s = 0;
+  auto policy_for = [&](const tasks::Task& task, uint64_t seed) -> actor::BatchPolicy {
+    auto inner = network ? actor::network_policy(*inference, task.instruction, seed, true)
+                         : actor::expert_policy(o.k, spec.controller);
+    return [&, inner](const actor::PolicyInput& in, std::vector<std::array<float, sim::kActionDim>>& actions,
+                      std::vector<float>& logprobs) {
+      const auto t = Clock::now();
+      for (int id : in.env_ids) snapshots.push_back(take(model->get(), pool.env(id).sim().data()));
+      snapshot_s += seconds_since(t);
+      inner(in, actions, logprobs);
+    };
   };
 
-  // Baseline: the same number of env steps as bare physics + one policy-frame render each.
+  // Baseline: from every state the rollout passed through, bare physics + one policy-frame render.
   sim::Sim bare(model);
   bare.reset_to_key("home");
   sim::Renderer renderer(*model, o.image_size, o.image_size);
@@ -69,8 +109,9 @@ int run_actor(const ActorOptions& o) {
   const std::vector<std::array<float, 4>> proprio(o.k, std::array<float, 4>{0.f, 0.f, 0.2f, 0.08f});
   const std::vector<float> noise(static_cast<size_t>(o.k) * sim::kActionDim, 0.5f);
   std::vector<float> actions, logprobs;
-  auto bare_steps = [&](long n) {
-    for (long s = 0; s < n; ++s) {
+  auto bare_steps = [&](const std::vector<Snapshot>& from) {
+    for (size_t s = 0; s < from.size(); ++s) {
+      restore(from[s], bare.data());
       for (int k = 0; k < substeps; ++k) mj_step(model->get(), bare.data());
       renderer.render(bare.data(), cam, rgb.data());
       if (network && s % o.k == 0) inference->act(frames, proprio, "pick up the red cube", noise, actions, logprobs);
@@ -83,23 +124,28 @@ int run_actor(const ActorOptions& o) {
   {
     TrajectoryGroup warm;
     pool.rollout(suite.tasks[0], suite.initial_state(suite.tasks[0], 99), policy_for(suite.tasks[0], 99), {}, warm);
-    bare_steps(20);
+    bare_steps(snapshots);
+    snapshots.clear();
   }
   long steps = 0;
   double actor_s = 0, bare_s = 0;
   for (int g = 0; g < o.groups; ++g) {
     const auto& task = suite.tasks[g % suite.tasks.size()];
     TrajectoryGroup group;
+    snapshots.clear();
+    snapshot_s = 0;
     const auto t0 = Clock::now();
     actor::RolloutOptions ro;
     ro.relabel_every = o.relabel_every;
     pool.rollout(task, suite.initial_state(task, g), policy_for(task, static_cast<uint64_t>(g)), ro, group);
-    actor_s += seconds_since(t0);
+    actor_s += seconds_since(t0) - snapshot_s;
     long n = 0;
     for (const auto& t : group.trajectories) n += static_cast<long>(t.steps.size());
+    if (static_cast<long>(snapshots.size()) != n)
+      throw Error("bench actor: " + std::to_string(snapshots.size()) + " states kept for " + std::to_string(n) + " steps");
     steps += n;
     const auto t1 = Clock::now();
-    bare_steps(n);
+    bare_steps(snapshots);
     bare_s += seconds_since(t1);
   }
 
@@ -107,10 +153,10 @@ int run_actor(const ActorOptions& o) {
               "policy: %s\n",
               o.groups, o.k, steps, substeps, o.image_size, o.image_size,
               network ? "untrained network (sampled)" : "scripted experts");
-  std::printf("%-44s %10s %12s\n", "", "steps/s", "ms/step");
-  std::printf("%-44s %10.1f %12.3f\n", "actor rollout path", steps / actor_s, 1e3 * actor_s / steps);
-  std::printf("%-44s %10.1f %12.3f\n",
-              network ? "bare: mj_step x substeps + render + forward/K" : "bare: mj_step x substeps + render",
+  std::printf("%-52s %10s %12s\n", "", "steps/s", "ms/step");
+  std::printf("%-52s %10.1f %12.3f\n", "actor rollout path", steps / actor_s, 1e3 * actor_s / steps);
+  std::printf("%-52s %10.1f %12.3f\n",
+              network ? "bare (rollout's states): physics + render + forward/K" : "bare (rollout's states): physics + render",
               steps / bare_s, 1e3 * bare_s / steps);
   std::printf("overhead over bare = %.1f %% (aim <= 15 %%)\n", 100.0 * (actor_s / bare_s - 1.0));
   return 0;

@@ -63,6 +63,7 @@ SftConfig parse_sft(config::Node n) {
   s.batch = static_cast<int>(n.get_int("batch", s.batch, 1, 1 << 16));
   s.lr = n.get_double("lr", s.lr, 1e-8, 1);
   s.val_fraction = n.get_double("val_fraction", s.val_fraction, 0, 0.5);
+  s.augment_shift = static_cast<int>(n.get_int("augment_shift", s.augment_shift, 0, 16));
   n.finish();
   return s;
 }

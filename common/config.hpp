@@ -49,6 +49,7 @@ struct SftConfig {
   int batch = 256;
   double lr = 1e-3;
   double val_fraction = 0.1;  // of the demonstration groups, held out for the validation loss
+  int augment_shift = 0;      // random image shift of up to this many pixels per sample (0 = off)
 };
 
 // The RL update (lfh-learner train): design brief section 3.
@@ -84,7 +85,7 @@ struct ActorConfig {
   std::string suite = "train";
   int k = 8;
   int groups_per_version = 4;  // with lag 0: groups rolled per policy version, then wait
-  int max_steps = 0;           // 0: the suite's
+  int max_steps = 0;           // caps every task's episode length in policy rollouts (not demos); 0: the suite's
   uint64_t seed = 1;
 };
 

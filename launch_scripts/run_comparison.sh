@@ -15,7 +15,7 @@
 #   LFH_SEEDS    (default "1 2 3") actor and learner seed; with LFH_INIT=scratch also the init's
 #   LFH_SUITES   (default "heldout_task heldout_position")
 #   LFH_INIT     sft (demonstrations + behaviour cloning, cached) or scratch (lfh-learner init)
-#   LFH_EVAL_EPISODES (8 per task), LFH_DEMO_GROUPS (300), LFH_DOMAIN (0), LFH_SKIP_INSTALL=1
+#   LFH_EVAL_EPISODES (8 per task), LFH_DEMO_GROUPS (600), LFH_DOMAIN (0), LFH_SKIP_INSTALL=1
 # The whole body is one compound command, read before it runs: editing this file during an
 # hours-long run cannot change what the run does.
 {
@@ -29,7 +29,7 @@ seeds="${LFH_SEEDS:-1 2 3}"
 suites="${LFH_SUITES:-heldout_task heldout_position}"
 init_kind="${LFH_INIT:-sft}"
 eval_episodes="${LFH_EVAL_EPISODES:-8}"
-demo_groups="${LFH_DEMO_GROUPS:-300}"
+demo_groups="${LFH_DEMO_GROUPS:-600}"
 domain="${LFH_DOMAIN:-0}"
 
 source launch_scripts/lib.sh

@@ -11,7 +11,7 @@
 # checkpoints); running the script again resumes where it stopped.
 #
 # Usage: launch_scripts/run_local.sh [experiment] [config]
-#   LFH_DOMAIN (0), LFH_DEMO_GROUPS (300), LFH_EVAL_EPISODES (8 per task), LFH_METHODS ("grpo lfh"),
+#   LFH_DOMAIN (0), LFH_DEMO_GROUPS (600), LFH_EVAL_EPISODES (8 per task), LFH_METHODS ("grpo lfh"),
 #   LFH_SKIP_INSTALL=1 to skip install_deps.sh.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -19,7 +19,7 @@ cd "$here"
 experiment="${1:-local}"
 config="${2:-launch_scripts/configs/local.yaml}"
 domain="${LFH_DOMAIN:-0}"
-demo_groups="${LFH_DEMO_GROUPS:-300}"
+demo_groups="${LFH_DEMO_GROUPS:-600}"
 eval_episodes="${LFH_EVAL_EPISODES:-8}"
 methods="${LFH_METHODS:-grpo lfh}"
 

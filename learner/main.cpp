@@ -72,7 +72,8 @@ int run_sft(const Config& config, const std::string& demos_path, std::string out
     curve.flush();
   });
   const std::string where = save_initial(out, "sft", net);
-  spdlog::info("sft: {} train / {} validation samples; checkpoint {}", res.train_samples, res.val_samples, where);
+  spdlog::info("sft: {} train / {} validation samples ({} unsuccessful demonstrations left out); checkpoint {}",
+               res.train_samples, res.val_samples, res.failed_trajectories, where);
   return 0;
 }
 

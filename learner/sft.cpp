@@ -15,16 +15,22 @@ namespace {
 struct Samples {
   torch::Tensor frames, proprio, actions, tokens;
   int64_t n = 0;
+  int64_t failed = 0;  // trajectories left out: the expert did not succeed
 };
 
 Samples to_samples(const std::vector<const TrajectoryGroup*>& groups, const policy::Architecture& arch) {
   const policy::Tokenizer tok(arch);
-  int64_t n = 0;
+  // Only successful expert episodes are demonstrations: a plan that timed out or lost the cube
+  // would be cloned as faithfully as one that worked.
+  int64_t n = 0, failed = 0;
   for (const auto* g : groups)
-    for (const auto& t : g->trajectories) n += static_cast<int64_t>(t.steps.size());
+    for (const auto& t : g->trajectories)
+      if (t.success) n += static_cast<int64_t>(t.steps.size());
+      else ++failed;
   const int64_t side = arch.image_size;
   Samples s;
   s.n = n;
+  s.failed = failed;
   s.frames = torch::empty({n, side, side, 3}, torch::kUInt8);
   s.proprio = torch::empty({n, arch.proprio_dim});
   s.actions = torch::empty({n, arch.action_dim});
@@ -38,7 +44,7 @@ Samples to_samples(const std::vector<const TrajectoryGroup*>& groups, const poli
   for (const auto* g : groups) {
     const auto ids = tok.encode(g->instruction);
     for (size_t ti = 0; ti < g->trajectories.size(); ++ti)
-      for (size_t si = 0; si < g->trajectories[ti].steps.size(); ++si) {
+      for (size_t si = 0; g->trajectories[ti].success && si < g->trajectories[ti].steps.size(); ++si) {
         const Step& st = g->trajectories[ti].steps[si];
         const auto where = [&] {
           return "demo group " + g->group_id + " trajectory " + std::to_string(ti) + " step " + std::to_string(si);
@@ -70,6 +76,25 @@ double mse(policy::PolicyNet& net, const Samples& s, int batch) {
 }
 
 }  // namespace
+
+torch::Tensor shift_frame(const torch::Tensor& frame, int dy, int dx) {
+  const int64_t h = frame.size(0), w = frame.size(1);
+  const auto rows = (torch::arange(h, torch::kInt64) + dy).clamp(0, h - 1);
+  const auto cols = (torch::arange(w, torch::kInt64) + dx).clamp(0, w - 1);
+  return frame.index_select(0, rows).index_select(1, cols);
+}
+
+torch::Tensor random_shift(const torch::Tensor& frames, int pad, std::mt19937_64& rng) {
+  if (pad <= 0) return frames;
+  std::uniform_int_distribution<int> shift(-pad, pad);
+  std::vector<torch::Tensor> out;
+  out.reserve(static_cast<size_t>(frames.size(0)));
+  for (int64_t i = 0; i < frames.size(0); ++i) {
+    const int dy = shift(rng), dx = shift(rng);
+    out.push_back(shift_frame(frames[i], dy, dx));
+  }
+  return torch::stack(out);
+}
 
 policy::Architecture architecture_for(const PolicyConfig& c, const std::vector<std::string>& objects,
                                       const std::vector<std::string>& fixtures) {
@@ -103,6 +128,9 @@ SftResult run_sft(policy::PolicyNet& net, const std::vector<TrajectoryGroup>& de
   SftResult res;
   res.train_samples = tr.n;
   res.val_samples = va.n;
+  res.failed_trajectories = tr.failed + va.failed;
+  if (tr.n == 0) throw Error("sft: none of the " + std::to_string(res.failed_trajectories) +
+                             " demonstration trajectories succeeded: nothing to clone");
 
   std::vector<torch::Tensor> params;
   for (const auto& p : net->named_parameters())
@@ -119,7 +147,8 @@ SftResult run_sft(policy::PolicyNet& net, const std::vector<TrajectoryGroup>& de
     for (int64_t b = 0; b < tr.n; b += config.batch) {
       const int64_t e = std::min(tr.n, b + config.batch);
       const auto idx = torch::tensor(std::vector<int64_t>(order.begin() + b, order.begin() + e));
-      const auto mean = net->mean(tr.frames.index_select(0, idx), tr.tokens.index_select(0, idx), tr.proprio.index_select(0, idx));
+      const auto frames = random_shift(tr.frames.index_select(0, idx), config.augment_shift, rng);
+      const auto mean = net->mean(frames, tr.tokens.index_select(0, idx), tr.proprio.index_select(0, idx));
       const auto loss = (mean - tr.actions.index_select(0, idx)).pow(2).sum(1).mean();
       opt.zero_grad();
       loss.backward();

@@ -4,6 +4,8 @@
 // exploration that GRPO and hindsight need.
 #pragma once
 
+#include <torch/torch.h>
+
 #include <functional>
 #include <random>
 #include <vector>
@@ -27,13 +29,24 @@ struct SftProgress {
 
 struct SftResult {
   int64_t train_samples = 0, val_samples = 0;
+  int64_t failed_trajectories = 0;  // unsuccessful expert episodes, not cloned
   std::vector<SftProgress> epochs;  // one per epoch
 };
 
 // Groups are split into train/validation by hash of group_id (val_fraction), independent of
-// their order in the file. Throws lfh::Error naming the group for a step the policy cannot take.
+// their order in the file; trajectories the expert did not succeed in are left out. Throws lfh::Error naming the group for a step the policy cannot take.
 SftResult run_sft(policy::PolicyNet& net, const std::vector<TrajectoryGroup>& demos, const SftConfig& config,
                   uint64_t seed, const std::function<void(const SftProgress&)>& progress = {});
+
+// A frame [H, W, C] moved so that output pixel (y, x) is input pixel (y + dy, x + dx), edges
+// repeated.
+torch::Tensor shift_frame(const torch::Tensor& frame, int dy, int dx);
+
+// SFT's augmentation: each frame of [N, H, W, C] shifted by its own dy, dx drawn from [-pad, pad].
+// The demonstrations' camera never moves, so without it the CNN can fit the pixel positions of a
+// few hundred scenes; shifted, it has to read where the cube is relative to the gripper, which
+// is what carries over to the states a cloned policy drifts into.
+torch::Tensor random_shift(const torch::Tensor& frames, int pad, std::mt19937_64& rng);
 
 // Mean squared error of the policy mean against the clipped actions over the given groups.
 double bc_loss(policy::PolicyNet& net, const std::vector<TrajectoryGroup>& demos);

@@ -43,8 +43,10 @@ std::set<std::string> touched(const TrajectoryGroup& g, size_t i) {
 
 int salience(Pred p) {
   switch (p) {
-    case Pred::In: return 5;
-    case Pred::On: return 4;
+    case Pred::In: return 6;
+    case Pred::On: return 5;
+    case Pred::Open:
+    case Pred::Closed: return 4;
     case Pred::Lifted: return 3;
     case Pred::Pushed: return 2;
     case Pred::Near: return 1;
@@ -52,9 +54,14 @@ int salience(Pred p) {
   }
 }
 
+// Goals on the objects the gripper touched, and on every fixture: the contact flags cover objects
+// only, but nothing in the scene moves a drawer except the arm (or what it pushes), so a drawer
+// that changed state is the robot's doing.
 std::vector<Goal> candidate_goals(const TrajectoryGroup& g, const std::set<std::string>& objects,
                                   const tasks::Thresholds& t) {
   std::vector<Goal> out;
+  for (const auto& f : g.fixture_joints)
+    for (auto p : {Pred::Open, Pred::Closed}) out.push_back({p, f, "", Direction::None});
   for (const auto& x : objects) {
     out.push_back({Pred::Lifted, x, "", Direction::None});
     for (auto d : {Direction::Left, Direction::Right, Direction::Forward, Direction::Back})
@@ -77,8 +84,10 @@ std::vector<Goal> achieved_goals(const TrajectoryGroup& g, size_t i, const tasks
   for (const Goal& goal : candidate_goals(g, touched(g, i), t)) {
     const auto j = tasks::judge(goal, w0, w1, t);
     if (!j.holds) continue;
-    // A relation that already held at the start (cubes placed near each other) is no achievement.
-    if (goal.pred == Pred::On || goal.pred == Pred::In || goal.pred == Pred::Near)
+    // A relation or fixture state that already held at the start (cubes placed near each other, a
+    // drawer left open) is no achievement.
+    if (goal.pred == Pred::On || goal.pred == Pred::In || goal.pred == Pred::Near || goal.pred == Pred::Open ||
+        goal.pred == Pred::Closed)
       if (tasks::judge(goal, w0, w0, t).holds) continue;
     held.emplace_back(goal, j.margin);
   }
@@ -97,14 +106,15 @@ OracleBackend::OracleBackend(tasks::Thresholds thresholds, OracleConfig config, 
 Proposal OracleBackend::propose(const TrajectoryGroup& g, int anchor) {
   Proposal p;
   const auto contact = touched(g, static_cast<size_t>(anchor));
-  if (contact.empty()) {
+  const auto goals = achieved_goals(g, static_cast<size_t>(anchor), thresholds_);
+  if (contact.empty() && goals.empty()) {
     p.kind = Proposal::Kind::Nothing;
-    p.reasoning = "the gripper never touched an object";
+    p.reasoning = "the gripper never touched an object and no fixture changed state";
     return p;
   }
   std::string touched_list;
   for (const auto& c : contact) touched_list += (touched_list.empty() ? "" : ", ") + c;
-  const auto goals = achieved_goals(g, static_cast<size_t>(anchor), thresholds_);
+  if (touched_list.empty()) touched_list = "no object";
   std::mt19937_64 rng(group_seed(seed_, g.group_id, "1"));  // "1": description noise
   if (config_.wrong_rate > 0 && std::uniform_real_distribution<double>(0, 1)(rng) < config_.wrong_rate) {
     const auto all = candidate_goals(g, contact, thresholds_);

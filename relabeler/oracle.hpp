@@ -1,6 +1,6 @@
 // The oracle backend (sim only): names what the anchor achieved from its privileged state, in
 // the task grammar's words, and scores by judging that goal on each trajectory's final state.
-// "Nothing" when the gripper never touched an object. Optional seeded noise (a rate of wrong
+// "Nothing" when the gripper touched no object and no fixture changed state. Optional seeded noise (a rate of wrong
 // descriptions, a rate of flipped rewards, an unsure band near thresholds) stands in for an
 // imperfect VLM.
 #pragma once
@@ -28,8 +28,8 @@ class OracleBackend : public Backend {
 
 // Every goal the grammar can state about the scene's objects that the trajectory achieved
 // (judged on its final state) and that did not already hold at its start, most salient first:
-// In, On, Lifted, Pushed, Near; among equals the larger margin. Only goals on objects the
-// gripper touched count.
+// In, On, Open/Closed, Lifted, Pushed, Near; among equals the larger margin. Goals on objects
+// count only if the gripper touched the object; a fixture's whenever it changed state.
 std::vector<tasks::Goal> achieved_goals(const TrajectoryGroup& group, size_t trajectory, const tasks::Thresholds& t);
 
 }  // namespace lfh::relabeler

@@ -39,10 +39,10 @@ learner:
   hindsight_lambda: 1.0
   hindsight_cap: 1.0e9
   steps: 30
-  checkpoint_every: 3
+  checkpoint_every: 5
   seed: 1
-  sft:
-    epochs: 60
+  sft:                        # on 600 demonstration groups (run_local.sh's default)
+    epochs: 40
     batch: 256
     lr: 1.0e-3
 
@@ -50,7 +50,7 @@ actor:
   suite: heldout_task
   k: 8
   groups_per_version: 4       # = learner.groups_per_step with one actor
-  max_steps: 40
+  max_steps: 0                # the suite's: 40 control steps to pick or push, 60 to place
   seed: 1
 
 relabeler:

@@ -1,6 +1,7 @@
 // SFT on a tiny demonstration set of one task: the BC loss falls and the policy, rolled out in
 // the sim with its mean action, succeeds where the untrained network does not.
 #include <catch2/catch.hpp>
+#include <set>
 #include <torch/torch.h>
 
 #include "actor/network_policy.hpp"
@@ -74,4 +75,87 @@ TEST_CASE("SFT lowers the BC loss and raises success on its task", "[sft][slow]"
   INFO("successes on 8 training initial states: " << ok0 << " -> " << ok1);
   CHECK(ok1 >= 3);  // 5 of 8 when this test was written
   CHECK(ok1 > ok0);
+}
+
+namespace {
+
+// One demonstration of `steps` identical steps (blank frame, zero proprio) whose expert action
+// is `push` along x; `success` as the expert's episode ended.
+TrajectoryGroup synthetic_demo(const std::string& id, bool success, int steps, float push) {
+  TrajectoryGroup g;
+  g.group_id = id;
+  g.kind = GroupKind::Demo;
+  g.instruction = "push the red cube forward";
+  g.scene_objects = {"red cube"};
+  Trajectory t;
+  t.success = success;
+  for (int i = 0; i < steps; ++i) {
+    Step s;
+    s.frame = {16, 16, 3, ImageEncoding::RawRgb8, std::vector<uint8_t>(16 * 16 * 3, 90)};
+    s.proprio = {0.f, 0.f, 0.1f, 0.08f};
+    s.action = {push, 0.f, 0.f, 1.f};
+    t.steps.push_back(std::move(s));
+  }
+  g.trajectories.push_back(std::move(t));
+  return g;
+}
+
+policy::PolicyNet tiny_net() {
+  PolicyConfig pc;
+  pc.image_size = 16;
+  pc.stem_channels = {8};
+  torch::manual_seed(4);
+  return policy::PolicyNet(learner::architecture_for(pc, {"red cube"}, {}));
+}
+
+}  // namespace
+
+TEST_CASE("SFT clones only the demonstrations whose expert succeeded", "[sft]") {
+  // The failed episode pushes the other way and is longer: cloned too, it would pull the mean
+  // action below zero.
+  const std::vector<TrajectoryGroup> demos = {synthetic_demo("ok", true, 5, 0.6f),
+                                              synthetic_demo("timed out", false, 9, -0.6f)};
+  auto net = tiny_net();
+  SftConfig sc;
+  sc.epochs = 150;
+  sc.batch = 16;
+  sc.val_fraction = 0;
+  const auto res = learner::run_sft(net, demos, sc, 1);
+  CHECK(res.train_samples == 5);
+  CHECK(res.failed_trajectories == 1);
+  torch::NoGradGuard ng;
+  const auto frame = torch::full({1, 16, 16, 3}, 90, torch::kUInt8);
+  const auto tokens = policy::Tokenizer(net->architecture()).encode("push the red cube forward");
+  const auto mean = net->mean(frame, torch::tensor(tokens).unsqueeze(0), torch::tensor({0.f, 0.f, 0.1f, 0.08f}).unsqueeze(0));
+  INFO("mean action x " << mean[0][0].item<float>());
+  CHECK(mean[0][0].item<float>() > 0.4f);
+
+  const std::vector<TrajectoryGroup> failures = {synthetic_demo("a", false, 3, 0.f), synthetic_demo("b", false, 3, 0.f)};
+  CHECK_THROWS_WITH(learner::run_sft(net, failures, sc, 1), Catch::Contains("none of the 2 demonstration trajectories succeeded"));
+}
+
+TEST_CASE("SFT's shift augmentation moves each frame by at most its pad, edges repeated", "[sft]") {
+  auto frame = torch::arange(16, torch::kUInt8).reshape({4, 4, 1});  // pixel (y, x) = 4y + x
+  const auto s = learner::shift_frame(frame, 1, -1);
+  CHECK(s[0][0][0].item<int>() == 4);   // (1, clamp(-1) = 0)
+  CHECK(s[0][2][0].item<int>() == 5);   // (1, 1)
+  CHECK(s[3][3][0].item<int>() == 14);  // (clamp(4) = 3, 2)
+
+  // One bright pixel in the middle of 16 x 16 frames: after the shift it is within 2 pixels of
+  // where it was, and the shifts differ between frames.
+  auto frames = torch::zeros({64, 16, 16, 3}, torch::kUInt8);
+  frames.select(1, 8).select(1, 8).fill_(255);
+  std::mt19937_64 rng(3);
+  CHECK(torch::equal(learner::random_shift(frames, 0, rng), frames));
+  const auto shifted = learner::random_shift(frames, 2, rng);
+  std::set<std::pair<int64_t, int64_t>> seen;
+  for (int64_t i = 0; i < 64; ++i) {
+    const auto hit = shifted[i].select(2, 0).nonzero();
+    REQUIRE(hit.size(0) == 1);
+    const int64_t y = hit[0][0].item<int64_t>(), x = hit[0][1].item<int64_t>();
+    CHECK(std::abs(y - 8) <= 2);
+    CHECK(std::abs(x - 8) <= 2);
+    seen.insert({y, x});
+  }
+  CHECK(seen.size() > 10);
 }

@@ -270,3 +270,37 @@ TEST_CASE("evaluate: the noiseless oracle agrees with the truth, a noisy one doe
   CHECK(j["reward_agreement"].get<double>() < 1.0);
   CHECK_THAT(to_text(clean), Catch::Contains("agreement 1.000"));
 }
+
+TEST_CASE("the oracle names a drawer the arm opened, and not one that was open from the start", "[relabeler]") {
+  // Two trajectories on a scene with a drawer; no object contact in either (the flags cover
+  // objects only).
+  const auto with_drawer = [](float start, float end) {
+    TrajectoryGroup g;
+    g.group_id = "drawer" + std::to_string(start);
+    g.instruction = "pick up the red cube";
+    g.scene_objects = kObjects;
+    g.fixture_joints = {"drawer"};
+    for (int i = 0; i < 2; ++i) {
+      Trajectory t;
+      Step st;
+      st.state = state(kStart, {0, 0, 0});
+      st.state.fixture_qpos = {start};
+      t.steps.push_back(st);
+      t.final_state = state(kStart, {0, 0, 0});
+      t.final_state.fixture_qpos = {i == 0 ? end : start};  // only the first one moved it
+      g.trajectories.push_back(t);
+    }
+    return g;
+  };
+  OracleBackend oracle(thresholds(), {}, 1);
+  const Proposal opened = oracle.propose(with_drawer(0.f, 0.12f), 0);
+  REQUIRE(opened.kind == Proposal::Kind::Instruction);
+  CHECK(opened.instruction == "open the drawer");
+  const Scores s = oracle.score(with_drawer(0.f, 0.12f), "open the drawer");
+  CHECK(s.rewards == std::vector<float>{1.f, 0.f});
+  // Left open from the start: the first trajectory closed it (end 0.0), the second did nothing.
+  const Proposal closed = oracle.propose(with_drawer(0.12f, 0.f), 0);
+  REQUIRE(closed.kind == Proposal::Kind::Instruction);
+  CHECK(closed.instruction == "close the drawer");
+  CHECK(oracle.propose(with_drawer(0.12f, 0.f), 1).kind == Proposal::Kind::Nothing);
+}
