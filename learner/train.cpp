@@ -99,6 +99,21 @@ class EvalBook {
   std::map<uint64_t, Tally> tally_;
 };
 
+// What the relabeler named for each group it relabeled: the commanded instruction, the hindsight
+// one, and how many of the K rollouts achieved the latter (R~ >= 0.5), so that a run shows which
+// goals hindsight taught.
+nlohmann::ordered_json named_goals(const std::vector<TrajectoryGroup>& groups,
+                                   const std::map<std::string, HindsightGroup>& answers) {
+  auto out = nlohmann::ordered_json::array();
+  for (const auto& g : groups) {
+    const auto a = answers.find(g.group_id);
+    if (a == answers.end() || a->second.status != HindsightStatus::Relabeled) continue;
+    const auto achieved = std::count_if(a->second.rewards.begin(), a->second.rewards.end(), [](float r) { return r >= 0.5f; });
+    out.push_back({{"instruction", g.instruction}, {"hindsight", a->second.instruction}, {"achieved", achieved}});
+  }
+  return out;
+}
+
 // The groups and answers that arrive, and the rules for which of them a step may use.
 class Inbox {
  public:
@@ -398,6 +413,7 @@ int train(const Config& config, const TrainOptions& opt) {
     j["groups_grpo"] = grpo_groups;
     j["groups_hindsight"] = hind_groups;
     j["relabel"] = outcomes;
+    if (use_hindsight) j["hindsight"] = named_goals(groups, answers);
     j["samples_grpo"] = batch.orig_samples;
     j["samples_hindsight"] = batch.hind_samples;
     j["dropped_stale"] = inbox.dropped_stale();

@@ -208,3 +208,20 @@ TEST_CASE("lfh-actor waits for weights, refuses a corrupt sample, and rolls one 
   CHECK(actor.wait(30s) == 0);
   CHECK_THAT(actor.err(), Contains("refused PolicyWeights") && Contains("checksum mismatch"));
 }
+
+TEST_CASE("actor.max_steps caps policy rollouts, not demonstrations", "[actor][policy]") {
+  // A placement demo takes ~55 control steps; cut at the cap, SFT would clone half a plan.
+  const std::string config = test::scratch_dir() + "/capped.yaml";
+  std::ofstream(config) << "actor:\n  max_steps: 6\n";
+  const auto demos = run_actor(35, "cap.demos", {"--config", config, "--demos", "--groups", "2", "--k", "1", "--seed", "5"}, 2);
+  REQUIRE(demos.size() == 2);
+  for (const auto& g : demos) {
+    INFO(g.task_id);
+    CHECK(g.trajectories[0].success);
+    CHECK(g.trajectories[0].steps.size() > 6);
+  }
+  const std::string ckpt = policy_checkpoint("cap", 1);
+  const auto rollouts = run_actor(35, "cap.policy", {"--config", config, "--checkpoint", ckpt, "--groups", "1", "--k", "2"}, 1);
+  REQUIRE(rollouts.size() == 1);
+  for (const auto& t : rollouts[0].trajectories) CHECK(t.steps.size() <= 6);
+}

@@ -153,6 +153,17 @@ TEST_CASE("learner, relabeler and actor train over DDS and stop cleanly", "[e2e]
       answers += v.get<int>();
     }
     CHECK(answers == 2);  // one answer per group: selection all takes them all
+    // One entry per RELABELED answer, naming both instructions and how many rollouts achieved g'
+    // (random-reward mode keeps g' = g).
+    const auto& named = lines[i]["hindsight"];
+    REQUIRE(named.is_array());
+    CHECK(named.size() == lines[i]["relabel"].value("RELABELED", 0));
+    for (const auto& n : named) {
+      CHECK_FALSE(n["instruction"].get<std::string>().empty());
+      CHECK(n["hindsight"].get<std::string>() == n["instruction"].get<std::string>());
+      CHECK(n["achieved"].get<int>() >= 0);
+      CHECK(n["achieved"].get<int>() <= 4);
+    }
   }
   CHECK(learner::newest_checkpoint(ckpts).value_or("").find("step_000003") != std::string::npos);
   // The auto cap: no cap while the first two steps' losses are collected, then a finite c from
