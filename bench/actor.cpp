@@ -125,7 +125,6 @@ int run_actor(const ActorOptions& o) {
     TrajectoryGroup warm;
     pool.rollout(suite.tasks[0], suite.initial_state(suite.tasks[0], 99), policy_for(suite.tasks[0], 99), {}, warm);
     bare_steps(snapshots);
-    snapshots.clear();
   }
   long steps = 0;
   double actor_s = 0, bare_s = 0;

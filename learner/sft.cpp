@@ -43,8 +43,9 @@ Samples to_samples(const std::vector<const TrajectoryGroup*>& groups, const poli
   int64_t row = 0;
   for (const auto* g : groups) {
     const auto ids = tok.encode(g->instruction);
-    for (size_t ti = 0; ti < g->trajectories.size(); ++ti)
-      for (size_t si = 0; g->trajectories[ti].success && si < g->trajectories[ti].steps.size(); ++si) {
+    for (size_t ti = 0; ti < g->trajectories.size(); ++ti) {
+      if (!g->trajectories[ti].success) continue;
+      for (size_t si = 0; si < g->trajectories[ti].steps.size(); ++si) {
         const Step& st = g->trajectories[ti].steps[si];
         const auto where = [&] {
           return "demo group " + g->group_id + " trajectory " + std::to_string(ti) + " step " + std::to_string(si);
@@ -60,6 +61,7 @@ Samples to_samples(const std::vector<const TrajectoryGroup*>& groups, const poli
         std::copy(ids.begin(), ids.end(), k + row * arch.max_words);
         ++row;
       }
+    }
   }
   return s;
 }

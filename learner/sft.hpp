@@ -34,7 +34,8 @@ struct SftResult {
 };
 
 // Groups are split into train/validation by hash of group_id (val_fraction), independent of
-// their order in the file; trajectories the expert did not succeed in are left out. Throws lfh::Error naming the group for a step the policy cannot take.
+// their order in the file; trajectories the expert did not succeed in are left out. Throws
+// lfh::Error naming the group for a step the policy cannot take, or when none succeeded.
 SftResult run_sft(policy::PolicyNet& net, const std::vector<TrajectoryGroup>& demos, const SftConfig& config,
                   uint64_t seed, const std::function<void(const SftProgress&)>& progress = {});
 
@@ -48,7 +49,8 @@ torch::Tensor shift_frame(const torch::Tensor& frame, int dy, int dx);
 // is what carries over to the states a cloned policy drifts into.
 torch::Tensor random_shift(const torch::Tensor& frames, int pad, std::mt19937_64& rng);
 
-// Mean squared error of the policy mean against the clipped actions over the given groups.
+// Mean squared error of the policy mean against the clipped actions over the given groups'
+// successful trajectories (the ones SFT clones).
 double bc_loss(policy::PolicyNet& net, const std::vector<TrajectoryGroup>& demos);
 
 }  // namespace lfh::learner

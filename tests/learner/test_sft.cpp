@@ -9,6 +9,7 @@
 #include "learner/checkpoint.hpp"
 #include "learner/sft.hpp"
 #include "policy/inference.hpp"
+#include "tests/learner/fixtures.hpp"
 #include "tests/support/process.hpp"
 
 using namespace lfh;
@@ -85,7 +86,7 @@ TrajectoryGroup synthetic_demo(const std::string& id, bool success, int steps, f
   TrajectoryGroup g;
   g.group_id = id;
   g.kind = GroupKind::Demo;
-  g.instruction = "push the red cube forward";
+  g.instruction = "push the red cube left";
   g.scene_objects = {"red cube"};
   Trajectory t;
   t.success = success;
@@ -100,14 +101,6 @@ TrajectoryGroup synthetic_demo(const std::string& id, bool success, int steps, f
   return g;
 }
 
-policy::PolicyNet tiny_net() {
-  PolicyConfig pc;
-  pc.image_size = 16;
-  pc.stem_channels = {8};
-  torch::manual_seed(4);
-  return policy::PolicyNet(learner::architecture_for(pc, {"red cube"}, {}));
-}
-
 }  // namespace
 
 TEST_CASE("SFT clones only the demonstrations whose expert succeeded", "[sft]") {
@@ -115,7 +108,8 @@ TEST_CASE("SFT clones only the demonstrations whose expert succeeded", "[sft]") 
   // action below zero.
   const std::vector<TrajectoryGroup> demos = {synthetic_demo("ok", true, 5, 0.6f),
                                               synthetic_demo("timed out", false, 9, -0.6f)};
-  auto net = tiny_net();
+  torch::manual_seed(4);
+  policy::PolicyNet net(test::tiny_architecture());
   SftConfig sc;
   sc.epochs = 150;
   sc.batch = 16;
@@ -125,7 +119,7 @@ TEST_CASE("SFT clones only the demonstrations whose expert succeeded", "[sft]") 
   CHECK(res.failed_trajectories == 1);
   torch::NoGradGuard ng;
   const auto frame = torch::full({1, 16, 16, 3}, 90, torch::kUInt8);
-  const auto tokens = policy::Tokenizer(net->architecture()).encode("push the red cube forward");
+  const auto tokens = policy::Tokenizer(net->architecture()).encode("push the red cube left");
   const auto mean = net->mean(frame, torch::tensor(tokens).unsqueeze(0), torch::tensor({0.f, 0.f, 0.1f, 0.08f}).unsqueeze(0));
   INFO("mean action x " << mean[0][0].item<float>());
   CHECK(mean[0][0].item<float>() > 0.4f);
