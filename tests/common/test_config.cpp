@@ -146,4 +146,7 @@ actor:
   CHECK_THROWS_WITH(parse_config("policy:\n  stem_channels: [8, x]\n", "bad.yaml"), Contains("policy.stem_channels"));
   CHECK_THROWS_WITH(parse_config("policy:\n  log_std: -4\n", "bad.yaml"), Contains("log_std_min"));
   CHECK_THROWS_WITH(parse_config("learner:\n  sft: {epoch: 3}\n", "bad.yaml"), Contains("learner.sft.epoch"));
+  CHECK(parse_config("learner:\n  sft: {augment_shift: 2}\n", "ok.yaml").learner.sft.augment_shift == 2);
+  CHECK_THROWS_WITH(parse_config("learner:\n  sft: {augment_shift: 40}\n", "bad.yaml"),
+                    Contains("bad.yaml") && Contains("augment_shift"));
 }
