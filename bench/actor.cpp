@@ -167,7 +167,7 @@ int run_experts(int states) {
   const auto thresholds = tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml");
   int all_ok = 0, all_n = 0;
   std::printf("%-18s %-18s %10s\n", "suite", "task", "success");
-  for (const char* name : {"train", "heldout_task", "heldout_position", "close_start", "drawer"}) {
+  for (const char* name : {"train", "heldout_task", "heldout_push", "heldout_position", "close_start", "drawer"}) {
     actor::EnvSpec spec;
     actor::Env env(model, spec, thresholds);
     const auto suite = tasks::load_suite(std::string(LFH_TASKS_DIR) + "/suites/" + name + ".yaml", env.vocabulary());
