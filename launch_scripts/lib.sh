@@ -24,6 +24,8 @@ lfh_setup() {
 
 # learner.steps of a config file (empty when it has none).
 lfh_config_steps() { sed -n 's/^  steps: *\([0-9]*\).*/\1/p' "$1" | head -1; }
+# actor.suite of a config file (empty when it has none).
+lfh_config_suite() { sed -n 's/^  suite: *\([A-Za-z0-9_./-]*\).*/\1/p' "$1" | head -1; }
 
 # lfh_record_demos OUT SUITE GROUPS [ACTOR ARGS...]: scripted demonstrations (K = 1) of a suite
 # through lfh-record, unless OUT exists.
@@ -31,6 +33,9 @@ lfh_record_demos() {
   local out="$1" suite="$2" groups="$3"
   shift 3
   [ -s "$out" ] && return 0
+  local fd
+  lfh_lock "$(dirname "$out")/.lock" fd
+  if [ -s "$out" ]; then exec {fd}>&-; return 0; fi
   echo "$(basename "$0" .sh): recording $groups scripted demonstration group(s) on '$suite'"
   lfh_start record "$run_dir/logs/record.log" "$bin/lfh-record" "${common[@]}" --experiment "$experiment.demos" \
     -o "$out.part" --topics TrajectoryGroup --count "$groups"
@@ -40,14 +45,20 @@ lfh_record_demos() {
   pids=()
   names=()
   mv "$out.part" "$out"
+  exec {fd}>&-
 }
 
 # lfh_sft DEMOS OUT: behaviour cloning into the checkpoint OUT, unless it exists.
 lfh_sft() {
   [ -f "$2/step_000000/meta.json" ] && return 0
-  echo "$(basename "$0" .sh): behaviour cloning (progress in $run_dir/logs/sft.log)"
-  LFH_TORCH_THREADS=2 "$bin/lfh-learner" "${common[@]}" --experiment "$experiment" sft --demos "$1" \
-    --out "$2" --log-file "$run_dir/logs/sft.log"
+  local fd
+  lfh_lock "$(dirname "$2")/.lock" fd
+  if [ ! -f "$2/step_000000/meta.json" ]; then
+    echo "$(basename "$0" .sh): behaviour cloning (progress in $run_dir/logs/sft.log)"
+    LFH_TORCH_THREADS=2 "$bin/lfh-learner" "${common[@]}" --experiment "$experiment" sft --demos "$1" \
+      --out "$2" --log-file "$run_dir/logs/sft.log"
+  fi
+  exec {fd}>&-
 }
 
 # lfh_eval CHECKPOINT SUITE EPISODES OUT LOG [LFH-EVAL ARGS...]: one frozen-policy evaluation
@@ -57,10 +68,15 @@ lfh_eval() {
   shift 5
   [ -s "$out" ] && return 0
   mkdir -p "$(dirname "$out")"
-  echo "$(basename "$0" .sh): evaluating $ck on '$suite' ($episodes episodes per task)"
-  "$bin/lfh-eval" --checkpoint "$ck" --suite "$suite" --episodes "$episodes" --out "$out.part" "$@" \
-    --log-file "$log" | sed "s/^/$(basename "$0" .sh):   /"
-  mv "$out.part" "$out"
+  local fd
+  lfh_lock "$(dirname "$out")/.lock" fd
+  if [ ! -s "$out" ]; then  # another launcher may have made it while this one waited
+    echo "$(basename "$0" .sh): evaluating $ck on '$suite' ($episodes episodes per task)"
+    "$bin/lfh-eval" --checkpoint "$ck" --suite "$suite" --episodes "$episodes" --out "$out.part" "$@" \
+      --log-file "$log" | sed "s/^/$(basename "$0" .sh):   /"
+    mv "$out.part" "$out"
+  fi
+  exec {fd}>&-
 }
 
 lfh_stop_all() {
@@ -79,11 +95,24 @@ lfh_interrupted() {
   exit 130
 }
 
-# lfh_start NAME LOG CMD...: runs CMD in the background, remembered for lfh_stop_all.
+# lfh_lock FILE VAR: opens FILE on a new descriptor (its number in VAR; close it to release) and
+# holds an exclusive lock on it, waiting while another launcher does: two launchers sharing an
+# experiment folder take turns on a run or an evaluation instead of writing the same files.
+lfh_lock() {
+  exec {fd_}>>"$1"
+  if ! flock -n "$fd_"; then
+    echo "$(basename "$0" .sh): waiting for another launcher working on $(dirname "$1")"
+    flock "$fd_"
+  fi
+  printf -v "$2" %s "$fd_"
+}
+
+# lfh_start NAME LOG CMD...: runs CMD in the background, remembered for lfh_stop_all. Its
+# stderr is the log (every log line goes there once, and so does anything a crash prints).
 lfh_start() {
   local name="$1" log="$2"
   shift 2
-  "$@" --log-file "$log" 2>>"$log.stderr" &
+  "$@" 2>>"$log" &
   pids+=($!)
   names+=("$name")
 }
@@ -112,8 +141,16 @@ lfh_steps_done() { [ -s "$1" ] && wc -l < "$1" || echo 0; }
 # RELABELER_ARGS (empty: no relabeler) and ACTOR_ARGS. Returns at once when the run has
 # STEPS steps already.
 lfh_train_run() {
+  mkdir -p "$2"
+  local fd
+  lfh_lock "$2/.lock" fd
+  lfh_train_run_unlocked "$@"
+  exec {fd}>&-
+}
+
+lfh_train_run_unlocked() {
   local label="$1" rdir="$2" part="$3" init="$4" steps="$5" logs="$6"
-  mkdir -p "$rdir" "$logs"
+  mkdir -p "$logs"
   local done_steps
   done_steps=$(lfh_steps_done "$rdir/metrics.jsonl")
   if [ "$steps" -gt 0 ] && [ "$done_steps" -ge "$steps" ]; then
@@ -130,13 +167,14 @@ lfh_train_run() {
   lfh_start actor "$logs/actor.log" "$bin/lfh-actor" "${common[@]}" --experiment "$part" \
     --video-every 10 --video-dir "$rdir/videos" "${ACTOR_ARGS[@]}"
   local llog="$logs/learner.log"
-  : > "$llog"
+  touch "$llog"  # a resumed run appends: its earlier log stays
   LFH_TORCH_THREADS=2 "$bin/lfh-learner" "${common[@]}" --experiment "$part" train --init "$init" \
     --checkpoint-dir "$rdir/checkpoints" --metrics "$rdir/metrics.jsonl" --steps "$steps" "${resume[@]}" \
-    "${LEARNER_ARGS[@]}" --log-file "$llog" 2>>"$llog.stderr" &
+    "${LEARNER_ARGS[@]}" 2>>"$llog" &
   learner_pid=$!
-  tail -n 0 -F "$llog" 2>/dev/null | grep --line-buffered -E " step [0-9]+/| auto cap| resumed " |
-    sed -u "s/^.*\] /$(basename "$0" .sh):   /" &
+  # $! is tail's own pid, so stopping it ends the filter too (no tail left following the file).
+  tail -n 0 -F "$llog" 2>/dev/null > >(grep --line-buffered -E " step [0-9]+/| auto cap| resumed " |
+    sed -u "s/^.*\] /$(basename "$0" .sh):   /") &
   local progress_pid=$!
   while kill -0 "$learner_pid" 2>/dev/null; do
     lfh_check_alive "$logs"
@@ -148,7 +186,7 @@ lfh_train_run() {
   kill "$progress_pid" 2>/dev/null || true
   if [ "$rc" -ne 0 ]; then
     echo "$(basename "$0" .sh): lfh-learner ($label) exited with code $rc:" >&2
-    tail -n 5 "$llog.stderr" >&2
+    tail -n 5 "$llog" >&2
     lfh_stop_all
     exit 1
   fi

@@ -71,3 +71,7 @@ target_link_libraries(test_fixture PRIVATE lfh_relabel)
 
 lfh_add_torch_test(test_cold_start slow SOURCES system/test_cold_start.cpp)
 target_link_libraries(test_cold_start PRIVATE lfh_sim lfh_relabel)
+
+# The launchers' shell library: locks shared by two launchers on one experiment folder.
+add_test(NAME test_launch_lib COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/test_launch_lib.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_launch_lib PROPERTIES LABELS quick TIMEOUT 60)
