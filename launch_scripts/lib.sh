@@ -95,6 +95,24 @@ lfh_interrupted() {
   exit 130
 }
 
+# lfh_config_with CONFIG OUT KEY=VALUE...: writes CONFIG with the given keys of its learner
+# section set (replaced where the file has them, added after "learner:" where it does not).
+lfh_config_with() {
+  local src="$1" out="$2"
+  shift 2
+  cp "$src" "$out.part"
+  local kv key value
+  for kv in "$@"; do
+    key="${kv%%=*}" value="${kv#*=}"
+    if grep -q "^  $key:" "$out.part"; then
+      sed -i "s|^  $key:.*|  $key: $value|" "$out.part"
+    else
+      sed -i "s|^learner:.*|&\n  $key: $value|" "$out.part"
+    fi
+  done
+  mv "$out.part" "$out"
+}
+
 # lfh_lock FILE VAR: opens FILE on a new descriptor (its number in VAR; close it to release) and
 # holds an exclusive lock on it, waiting while another launcher does: two launchers sharing an
 # experiment folder take turns on a run or an evaluation instead of writing the same files.
@@ -137,7 +155,8 @@ lfh_steps_done() { [ -s "$1" ] && wc -l < "$1" || echo 0; }
 # One training run in RUN_DIR (metrics.jsonl, checkpoints/, videos/, hindsight_videos/): the
 # relabeler (when RELABELER_ARGS is set), the actor and the learner as separate processes in
 # DDS partition PARTITION, a progress line per learner step, resumed from RUN_DIR's newest
-# checkpoint when there is one. Extra arguments come from the arrays LEARNER_ARGS,
+# checkpoint when there is one. LEARNER_CONFIG, when set, is the learner's config file instead
+# of the common one. Extra arguments come from the arrays LEARNER_ARGS,
 # RELABELER_ARGS (empty: no relabeler) and ACTOR_ARGS. Returns at once when the run has
 # STEPS steps already.
 lfh_train_run() {
@@ -168,7 +187,9 @@ lfh_train_run_unlocked() {
     --video-every 10 --video-dir "$rdir/videos" "${ACTOR_ARGS[@]}"
   local llog="$logs/learner.log"
   touch "$llog"  # a resumed run appends: its earlier log stays
-  LFH_TORCH_THREADS=2 "$bin/lfh-learner" "${common[@]}" --experiment "$part" train --init "$init" \
+  local lcommon=("${common[@]}")
+  [ -n "${LEARNER_CONFIG:-}" ] && lcommon[1]="$LEARNER_CONFIG"  # a method's own learner settings
+  LFH_TORCH_THREADS=2 "$bin/lfh-learner" "${lcommon[@]}" --experiment "$part" train --init "$init" \
     --checkpoint-dir "$rdir/checkpoints" --metrics "$rdir/metrics.jsonl" --steps "$steps" "${resume[@]}" \
     "${LEARNER_ARGS[@]}" 2>>"$llog" &
   learner_pid=$!

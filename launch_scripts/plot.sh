@@ -1,4 +1,4 @@
-# Sourced by the report scripts: one gnuplot PNG with a line per method.
+# Sourced by the report scripts: one gnuplot PNG with a line per method, and the per-task table.
 # lfh_plot OUT TITLE XLABEL YLABEL SUFFIX USING STYLE [EXTRA]
 #   plots $tmp/<method>.SUFFIX for every method of the array `methods` that has that file,
 #   `using USING with STYLE`; EXTRA: more gnuplot commands before the plot (arrows, labels).
@@ -23,4 +23,24 @@ set key outside right top
 $extra
 plot $cmd
 GP
+}
+
+# lfh_task_table WHEN: reads "METHOD<TAB>EVAL.json" lines (lfh-eval results) and prints a markdown
+# table of per-task success, one row per method (the mean over its files): which goals a method
+# learned, not only how many. WHEN words the table's caption.
+lfh_task_table() {
+  local pairs tasks m
+  pairs=$(cat)
+  [ -n "$pairs" ] || return 0
+  tasks=$(cut -f2 <<< "$pairs" | xargs jq -r '.result.tasks | keys[]' | sort -u | tr '\n' ' ')
+  echo "Success per task $1:"
+  echo
+  echo "| method | $(echo $tasks | sed 's/ / | /g') |"
+  echo "|---|$(for t in $tasks; do printf -- '---|'; done)"
+  for m in $(cut -f1 <<< "$pairs" | awk '!seen[$0]++'); do
+    echo "| $m | $(awk -F'\t' -v m="$m" '$1 == m {print $2}' <<< "$pairs" | xargs jq -s -r --arg t "$tasks" '
+      ($t | split(" ") | map(select(. != ""))) as $ts
+      | [$ts[] as $k | ([.[].result.tasks[$k].success_rate // 0] | add / length | . * 1000 | round / 1000 | tostring)]
+      | join(" | ")') |"
+  done
 }

@@ -13,7 +13,9 @@ methods=("$@")
 tmp="$run_dir/plots"
 mkdir -p "$tmp"
 
-sft_json="$run_dir/eval/sft_heldout_task.json"
+# The held-out suite is the run's config's actor.suite.
+suite=$(sed -n 's/^  suite: *\([A-Za-z0-9_./-]*\).*/\1/p' "$run_dir/config.yaml" | head -1)
+sft_json="$run_dir/eval/sft_${suite:-heldout_task}.json"
 sft_sr=$(jq '.result.success_rate' "$sft_json" 2>/dev/null || echo 0)
 
 # Per method: eval.tsv (step rollouts success), steps.tsv (step rollouts train_success kept).
@@ -34,7 +36,7 @@ for m in "${methods[@]}"; do
 done
 
 source "$(dirname "${BASH_SOURCE[0]}")/plot.sh"
-lfh_plot "$run_dir/success.png" "Held-out task success (frozen policy)" "rollouts collected" "success rate" eval.tsv "2:3" linespoints \
+lfh_plot "$run_dir/success.png" "Held-out success on $suite (frozen policy)" "rollouts collected" "success rate" eval.tsv "2:3" linespoints \
   "set arrow from graph 0, first $sft_sr to graph 1, first $sft_sr nohead dt 2 lw 2 lc rgb 'gray'; set label 'SFT policy' at graph 0.02, first $sft_sr offset 0,0.7"
 lfh_plot "$run_dir/groups_kept.png" "Groups that give gradient" "learner step" "fraction of groups kept" steps.tsv "1:4" linespoints
 lfh_plot "$run_dir/train_success.png" "Training rollouts (with exploration noise)" "learner step" "success rate" steps.tsv "1:3" linespoints
@@ -46,7 +48,7 @@ kept() { awk '{s += $4; n++} END {if (n) printf "%.2f", s / n; else print "nan"}
 {
   echo "# Run $(basename "$run_dir")"
   echo
-  echo "SFT policy on the held-out suite: $sft_sr (train suite: $(jq '.result.success_rate' "$run_dir/eval/sft_train.json" 2>/dev/null || echo '?'))"
+  echo "SFT policy on the held-out suite ($suite): $sft_sr (train suite: $(jq '.result.success_rate' "$run_dir/eval/sft_train.json" 2>/dev/null || echo '?'))"
   echo
   echo "| method | steps | final success (mean of last 3 evals) | mean groups kept |"
   echo "|---|---|---|---|"
@@ -68,6 +70,14 @@ kept() { awk '{s += $4; n++} END {if (n) printf "%.2f", s / n; else print "nan"}
       echo "Sample-efficiency ratio t_G / t_L = $(awk -v a="$tg" -v b="$tl" 'BEGIN {printf "%.2f", a / b}') (one seed)."
     fi
   fi
+  echo
+  {
+    [ -s "$sft_json" ] && printf 'sft\t%s\n' "$sft_json"
+    for m in "${methods[@]}"; do
+      last=$(ls "$run_dir"/eval/"${m}"_step_*.json 2>/dev/null | tail -1 || true)
+      [ -n "$last" ] && printf '%s\t%s\n' "$m" "$last"
+    done
+  } | lfh_task_table "on $suite (SFT, and each method's last evaluation)"
   echo
   echo "Plots: success.png, groups_kept.png, train_success.png. Videos: videos/."
 } > "$run_dir/summary.md"

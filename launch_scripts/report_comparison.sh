@@ -80,6 +80,17 @@ first_reach() { awk -F'\t' -v t="$2" '$1 > 0 && $3 + 1e-9 >= t {print $1; exit}'
 curve_mean() { awk -F'\t' '$1 > 0 {s += $3; n++} END {if (n) printf "%.3f", s / n; else print "nan"}' "$tmp/$1.eval.tsv"; }
 kept_mean() { awk -F'\t' '{s += $3; n++} END {if (n) printf "%.2f", s / n; else print "nan"}' "$tmp/$1.keptraw.tsv"; }
 
+# Per task, each method's success at its seeds' last evaluations (mean over seeds).
+per_task_table() {
+  local m sd f
+  for m in "${methods[@]}"; do
+    for sd in "$sdir/$m"/seed*; do
+      f=$(ls "$sd"/eval/step_*.json 2>/dev/null | tail -1 || true)
+      [ -n "$f" ] && printf '%s\t%s\n' "$m" "$f"
+    done
+  done | lfh_task_table "at each seed's last evaluation (mean over seeds)"
+}
+
 grpo_final=""
 [ -s "$tmp/grpo.raw.tsv" ] && grpo_final=$(final_of grpo | awk '$1 > 0 {print $2}')
 grpo_t=""
@@ -110,6 +121,8 @@ grpo_t=""
     echo "GRPO's final success $grpo_final, first reached by GRPO's mean curve at step $grpo_t. Runs still in"
     echo "progress are listed at their last evaluated step."
   fi
+  echo
+  per_task_table
   echo
   echo "Plots: success.png, groups_kept.png."
 } > "$sdir/summary.md"

@@ -11,9 +11,11 @@
 # Usage: launch_scripts/run_comparison.sh [experiment] [config]
 #   LFH_METHODS  runs to make (default: grpo lfh rephrase-only reward-only random-reward
 #                lfh-eta0.5 lfh-all lfh-random). lfh-etaX: threshold selection at eta = X;
-#                lfh-all / lfh-random: those group selections.
+#                lfh-all / lfh-random: those group selections. LfH variants chain options:
+#                lfh-lamX (hindsight_lambda X), lfh-dualX (dual_clip X), lfh-autocap, with
+#                -etaX / -all / -random, e.g. lfh-lam0.5-dual3.
 #   LFH_SEEDS    (default "1 2 3") actor and learner seed; with LFH_INIT=scratch also the init's
-#   LFH_SUITES   (default "heldout_task heldout_position")
+#   LFH_SUITES   (default "heldout_push heldout_position"; heldout_task is the harder third)
 #   LFH_INIT     sft (demonstrations + behaviour cloning, cached) or scratch (lfh-learner init)
 #   LFH_EVAL_EPISODES (8 per task), LFH_DEMO_GROUPS (600), LFH_DOMAIN (0), LFH_SKIP_INSTALL=1
 # The whole body is one compound command, read before it runs: editing this file during an
@@ -26,7 +28,7 @@ experiment="${1:-comparison}"
 config="${2:-launch_scripts/configs/local.yaml}"
 methods="${LFH_METHODS:-grpo lfh rephrase-only reward-only random-reward lfh-eta0.5 lfh-all lfh-random}"
 seeds="${LFH_SEEDS:-1 2 3}"
-suites="${LFH_SUITES:-heldout_task heldout_position}"
+suites="${LFH_SUITES:-heldout_push heldout_position}"
 init_kind="${LFH_INIT:-sft}"
 eval_episodes="${LFH_EVAL_EPISODES:-8}"
 demo_groups="${LFH_DEMO_GROUPS:-600}"
@@ -38,19 +40,38 @@ trap lfh_interrupted INT TERM
 steps=$(lfh_config_steps "$config")
 [ -n "$steps" ] || { echo "run_comparison: $config has no learner.steps" >&2; exit 2; }
 
-# method_args METHOD: sets LEARNER_ARGS and RELABELER_ARGS for it (seed arguments come later).
+# method_args METHOD: sets LEARNER_ARGS, RELABELER_ARGS and LEARNER_CONFIG for it (seed
+# arguments come later); a method with learner settings of its own gets a config file made
+# from the common one in $run_dir/configs/.
 method_args() {
   LEARNER_ARGS=(--algorithm lfh)
+  LEARNER_CONFIG=""
   case "$1" in
-    grpo) LEARNER_ARGS=(--algorithm grpo); RELABELER_ARGS=() ;;
-    lfh) RELABELER_ARGS=(--mode lfh) ;;
+    grpo) LEARNER_ARGS=(--algorithm grpo); RELABELER_ARGS=(); return ;;
     rephrase-only | reward-only | random-reward)
-      LEARNER_ARGS+=(--relabel-mode "$1"); RELABELER_ARGS=(--mode "$1") ;;
-    lfh-eta*) RELABELER_ARGS=(--mode lfh --selection threshold --eta "${1#lfh-eta}") ;;
-    lfh-all) RELABELER_ARGS=(--mode lfh --selection all) ;;
-    lfh-random) RELABELER_ARGS=(--mode lfh --selection random) ;;
+      LEARNER_ARGS+=(--relabel-mode "$1"); RELABELER_ARGS=(--mode "$1"); return ;;
+    lfh | lfh-*) ;;
     *) echo "run_comparison: unknown method '$1'" >&2; exit 2 ;;
   esac
+  RELABELER_ARGS=(--mode lfh)
+  local sets=() opts opt
+  IFS=- read -ra opts <<< "${1#lfh}"
+  for opt in "${opts[@]}"; do
+    case "$opt" in
+      "") ;;
+      eta[0-9]*) RELABELER_ARGS+=(--selection threshold --eta "${opt#eta}") ;;
+      all | random) RELABELER_ARGS+=(--selection "$opt") ;;
+      lam[0-9]*) sets+=("hindsight_lambda=${opt#lam}") ;;
+      dual[0-9]*) sets+=("dual_clip=${opt#dual}") ;;
+      autocap) sets+=("auto_cap=true") ;;
+      *) echo "run_comparison: unknown option '$opt' in method '$1'" >&2; exit 2 ;;
+    esac
+  done
+  if [ "${#sets[@]}" -gt 0 ]; then
+    mkdir -p "$run_dir/configs"
+    LEARNER_CONFIG="$run_dir/configs/$1.yaml"
+    lfh_config_with "$config" "$LEARNER_CONFIG" "${sets[@]}"
+  fi
 }
 for m in $methods; do method_args "$m"; done  # every name checked before hours are spent
 

@@ -2,7 +2,8 @@
 # The main job on one machine: installs what is missing, builds, then
 #   1. records scripted demonstrations on the training suite (cached),
 #   2. behaviour-clones them into the SFT checkpoint (cached),
-#   3. trains GRPO and then LfH from that checkpoint on the held-out task suite, same seed and
+#   3. trains GRPO and then LfH from that checkpoint on the held-out suite (the config's
+#      actor.suite: heldout_push in configs/local.yaml), same seed and
 #      rollout budget, each in its own DDS partition <experiment>.<method>, with the learner,
 #      the relabeler (oracle backend, LfH only) and the actor as separate processes,
 #   4. evaluates the initial and the saved checkpoints with frozen-policy rollouts,
@@ -33,7 +34,9 @@ lfh_record_demos "$run_dir/demos.mcap" train "$demo_groups" --video-every 100 --
 # ---------------------------------------------------------------- 2. SFT
 sft="$run_dir/sft"
 lfh_sft "$run_dir/demos.mcap" "$sft"
-for suite in train heldout_task; do
+heldout=$(lfh_config_suite "$config")
+[ -n "$heldout" ] || { echo "run_local: $config has no actor.suite" >&2; exit 2; }
+for suite in train "$heldout"; do
   lfh_eval "$sft" "$suite" "$eval_episodes" "$run_dir/eval/sft_$suite.json" "$run_dir/logs/eval-sft-$suite.log" \
     --video-dir "$run_dir/videos/sft_$suite"
 done
@@ -52,7 +55,7 @@ done
 
 # ---------------------------------------------------------------- 4. frozen evaluations
 for method in $methods; do
-  lfh_eval_checkpoints "$run_dir/$method" heldout_task "$eval_episodes" "$run_dir/eval" "${method}_" \
+  lfh_eval_checkpoints "$run_dir/$method" "$heldout" "$eval_episodes" "$run_dir/eval" "${method}_" \
     "$run_dir/logs/eval-$method.log"
 done
 

@@ -47,10 +47,10 @@ learner:
     lr: 1.0e-3
 
 actor:
-  suite: heldout_task
+  suite: heldout_push         # pushes SFT never made: what failed attempts achieve (docs/RESULTS.md)
   k: 8
   groups_per_version: 4       # = learner.groups_per_step with one actor
-  max_steps: 0                # the suite's: 40 control steps to pick or push, 60 to place
+  max_steps: 0                # the suite's: 40 control steps per push
   seed: 1
 
 relabeler:

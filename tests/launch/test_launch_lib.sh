@@ -33,4 +33,11 @@ lfh_eval ck suite 1 "$dir/eval/a.json" "$dir/eval.log" > /dev/null
 wait
 [ "$(wc -l < "$bin/calls")" -eq 1 ] || fail "lfh-eval ran $(wc -l < "$bin/calls") times"
 [ -s "$dir/eval/a.json" ] && [ ! -e "$dir/eval/a.json.part" ] || fail "result not moved into place"
+# A method's learner settings: an existing key replaced, a missing one added to learner:.
+printf 'experiment: x\nlearner:\n  lr: 3.0e-4\n  hindsight_lambda: 1.0\nactor:\n  k: 8\n' > "$dir/base.yaml"
+lfh_config_with "$dir/base.yaml" "$dir/variant.yaml" hindsight_lambda=0.5 dual_clip=3
+expected=$'experiment: x\nlearner:\n  dual_clip: 3\n  lr: 3.0e-4\n  hindsight_lambda: 0.5\nactor:\n  k: 8'
+[ "$(cat "$dir/variant.yaml")" = "$expected" ] || fail "variant config: $(cat "$dir/variant.yaml")"
+grep -q "hindsight_lambda: 1.0" "$dir/base.yaml" || fail "the base config was changed"
+
 echo "test_launch_lib: passed"
