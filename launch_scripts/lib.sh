@@ -6,6 +6,7 @@
 pids=()
 names=()
 learner_pid=""
+progress_pid=""
 
 # lfh_setup EXPERIMENT CONFIG DOMAIN: installs what is missing (unless LFH_SKIP_INSTALL=1),
 # builds, and makes runs/EXPERIMENT/ with the config used in it.
@@ -20,6 +21,9 @@ lfh_setup() {
   common=(--config "$2" --domain "$3")
   # Threads: three libtorch processes and llvmpipe must not oversubscribe two cores.
   export OMP_NUM_THREADS=1 LP_NUM_THREADS=1
+  # However the launcher ends (a failed command under set -e too), nothing it started outlives
+  # it to hold a run's lock.
+  trap lfh_stop_all EXIT
 }
 
 # learner.steps of a config file (empty when it has none).
@@ -61,16 +65,28 @@ lfh_sft() {
   exec {fd}>&-
 }
 
+# lfh_eval_matches OUT SUITE: OUT exists and is an evaluation on SUITE (a name or a YAML path);
+# an evaluation of another suite in its place is an error, never reused.
+lfh_eval_matches() {
+  [ -s "$1" ] || return 1
+  local had
+  had=$(jq -r '.suite' "$1" 2>/dev/null || echo "?")
+  if [ "$had" != "$(basename "$2" .yaml)" ]; then
+    echo "$(basename "$0" .sh): $1 is an evaluation on '$had', not on '$2': move it away or use another experiment" >&2
+    exit 2
+  fi
+}
+
 # lfh_eval CHECKPOINT SUITE EPISODES OUT LOG [LFH-EVAL ARGS...]: one frozen-policy evaluation
 # (lfh-eval, mean action) into OUT, unless it exists; written whole or not at all.
 lfh_eval() {
   local ck="$1" suite="$2" episodes="$3" out="$4" log="$5"
   shift 5
-  [ -s "$out" ] && return 0
+  lfh_eval_matches "$out" "$suite" && return 0
   mkdir -p "$(dirname "$out")"
   local fd
   lfh_lock "$(dirname "$out")/.lock" fd
-  if [ ! -s "$out" ]; then  # another launcher may have made it while this one waited
+  if ! lfh_eval_matches "$out" "$suite"; then  # another launcher may have made it while this one waited
     echo "$(basename "$0" .sh): evaluating $ck on '$suite' ($episodes episodes per task)"
     "$bin/lfh-eval" --checkpoint "$ck" --suite "$suite" --episodes "$episodes" --out "$out.part" "$@" \
       --log-file "$log" | sed "s/^/$(basename "$0" .sh):   /"
@@ -83,6 +99,8 @@ lfh_stop_all() {
   # The learner first: it checkpoints and publishes its last weights while the others still run.
   if [ -n "$learner_pid" ]; then kill -INT "$learner_pid" 2>/dev/null || true; wait "$learner_pid" 2>/dev/null || true; fi
   learner_pid=""
+  if [ -n "$progress_pid" ]; then kill "$progress_pid" 2>/dev/null || true; fi
+  progress_pid=""
   for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done
   for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
   pids=()
@@ -104,8 +122,9 @@ lfh_config_with() {
   local kv key value
   for kv in "$@"; do
     key="${kv%%=*}" value="${kv#*=}"
-    if grep -q "^  $key:" "$out.part"; then
-      sed -i "s|^  $key:.*|  $key: $value|" "$out.part"
+    # Only inside the learner section: other sections have keys of the same name (seed, k).
+    if [ -n "$(sed -n "/^learner:/,/^[^ #]/{/^  $key:/p}" "$out.part")" ]; then
+      sed -i "/^learner:/,/^[^ #]/ s|^  $key:.*|  $key: $value|" "$out.part"
     else
       sed -i "s|^learner:.*|&\n  $key: $value|" "$out.part"
     fi
@@ -196,7 +215,7 @@ lfh_train_run_unlocked() {
   # $! is tail's own pid, so stopping it ends the filter too (no tail left following the file).
   tail -n 0 -F "$llog" 2>/dev/null > >(grep --line-buffered -E " step [0-9]+/| auto cap| resumed " |
     sed -u "s/^.*\] /$(basename "$0" .sh):   /") &
-  local progress_pid=$!
+  progress_pid=$!
   while kill -0 "$learner_pid" 2>/dev/null; do
     lfh_check_alive "$logs"
     sleep 2
@@ -205,6 +224,7 @@ lfh_train_run_unlocked() {
   wait "$learner_pid" || rc=$?
   learner_pid=""
   kill "$progress_pid" 2>/dev/null || true
+  progress_pid=""
   if [ "$rc" -ne 0 ]; then
     echo "$(basename "$0" .sh): lfh-learner ($label) exited with code $rc:" >&2
     tail -n 5 "$llog" >&2

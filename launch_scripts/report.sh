@@ -72,10 +72,10 @@ kept() { awk '{s += $4; n++} END {if (n) printf "%.2f", s / n; else print "nan"}
   fi
   echo
   {
-    [ -s "$sft_json" ] && printf 'sft\t%s\n' "$sft_json"
+    if [ -s "$sft_json" ]; then printf 'sft\t%s\n' "$sft_json"; fi
     for m in "${methods[@]}"; do
       last=$(ls "$run_dir"/eval/"${m}"_step_*.json 2>/dev/null | tail -1 || true)
-      [ -n "$last" ] && printf '%s\t%s\n' "$m" "$last"
+      if [ -n "$last" ]; then printf '%s\t%s\n' "$m" "$last"; fi
     done
   } | lfh_task_table "on $suite (SFT, and each method's last evaluation)"
   echo

@@ -86,7 +86,7 @@ per_task_table() {
   for m in "${methods[@]}"; do
     for sd in "$sdir/$m"/seed*; do
       f=$(ls "$sd"/eval/step_*.json 2>/dev/null | tail -1 || true)
-      [ -n "$f" ] && printf '%s\t%s\n' "$m" "$f"
+      if [ -n "$f" ]; then printf '%s\t%s\n' "$m" "$f"; fi
     done
   done | lfh_task_table "at each seed's last evaluation (mean over seeds)"
 }

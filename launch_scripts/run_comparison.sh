@@ -57,6 +57,9 @@ method_args() {
   local sets=() opts opt
   IFS=- read -ra opts <<< "${1#lfh}"
   for opt in "${opts[@]}"; do
+    if [[ "$opt" =~ ^(eta|lam|dual) ]] && ! [[ "$opt" =~ ^(eta|lam|dual)[0-9]+(\.[0-9]+)?$ ]]; then
+      echo "run_comparison: '$opt' in method '$1' needs a number (e.g. lam0.5)" >&2; exit 2
+    fi
     case "$opt" in
       "") ;;
       eta[0-9]*) RELABELER_ARGS+=(--selection threshold --eta "${opt#eta}") ;;
