@@ -25,6 +25,13 @@ plot $cmd
 GP
 }
 
+# lfh_latest_eval METHOD FILE...: prints "METHOD<TAB>the last FILE" (the files of a glob, in its
+# sorted order: step_NNNNNN names sort by step), nothing when the glob matched none.
+lfh_latest_eval() {
+  local m="$1" last="${*: -1}"
+  if [ $# -gt 1 ] && [ -s "$last" ]; then printf '%s\t%s\n' "$m" "$last"; fi
+}
+
 # lfh_task_table WHEN: reads "METHOD<TAB>EVAL.json" lines (lfh-eval results) and prints a markdown
 # table of per-task success, one row per method (the mean over its files): which goals a method
 # learned, not only how many. WHEN words the table's caption.

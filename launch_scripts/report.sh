@@ -13,8 +13,8 @@ methods=("$@")
 tmp="$run_dir/plots"
 mkdir -p "$tmp"
 
-# The held-out suite is the run's config's actor.suite.
-suite=$(sed -n 's/^  suite: *\([A-Za-z0-9_./-]*\).*/\1/p' "$run_dir/config.yaml" | head -1)
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+suite=$(lfh_config_suite "$run_dir/config.yaml")  # the held-out suite the run was evaluated on
 sft_json="$run_dir/eval/sft_${suite:-heldout_task}.json"
 sft_sr=$(jq '.result.success_rate' "$sft_json" 2>/dev/null || echo 0)
 
@@ -73,10 +73,7 @@ kept() { awk '{s += $4; n++} END {if (n) printf "%.2f", s / n; else print "nan"}
   echo
   {
     if [ -s "$sft_json" ]; then printf 'sft\t%s\n' "$sft_json"; fi
-    for m in "${methods[@]}"; do
-      last=$(ls "$run_dir"/eval/"${m}"_step_*.json 2>/dev/null | tail -1 || true)
-      if [ -n "$last" ]; then printf '%s\t%s\n' "$m" "$last"; fi
-    done
+    for m in "${methods[@]}"; do lfh_latest_eval "$m" "$run_dir"/eval/"${m}"_step_*.json; done
   } | lfh_task_table "on $suite (SFT, and each method's last evaluation)"
   echo
   echo "Plots: success.png, groups_kept.png, train_success.png. Videos: videos/."

@@ -82,12 +82,9 @@ kept_mean() { awk -F'\t' '{s += $3; n++} END {if (n) printf "%.2f", s / n; else 
 
 # Per task, each method's success at its seeds' last evaluations (mean over seeds).
 per_task_table() {
-  local m sd f
+  local m sd
   for m in "${methods[@]}"; do
-    for sd in "$sdir/$m"/seed*; do
-      f=$(ls "$sd"/eval/step_*.json 2>/dev/null | tail -1 || true)
-      if [ -n "$f" ]; then printf '%s\t%s\n' "$m" "$f"; fi
-    done
+    for sd in "$sdir/$m"/seed*; do lfh_latest_eval "$m" "$sd"/eval/step_*.json; done
   done | lfh_task_table "at each seed's last evaluation (mean over seeds)"
 }
 
