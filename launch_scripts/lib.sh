@@ -26,20 +26,84 @@ lfh_setup() {
   trap lfh_stop_all EXIT
 }
 
+# lfh_need_config CONFIG: exits (2) naming CONFIG unless it is a readable file.
+lfh_need_config() {
+  [ -f "$1" ] && [ -r "$1" ] && return 0
+  echo "$(basename "$0" .sh): config '$1' is not a readable file" >&2
+  exit 2
+}
+
+# lfh_method METHOD: what a comparison method name means, or an exit (2) naming what is wrong
+# with it. Sets LEARNER_ARGS, RELABELER_ARGS (empty: no relabeler) and METHOD_SETTINGS
+# (learner KEY=VALUE settings for lfh_config_with). LfH variants chain options: lfh-lamX
+# (hindsight_lambda), lfh-dualX (dual_clip), lfh-autocap, -etaX / -all / -random (selection).
+lfh_method() {
+  LEARNER_ARGS=(--algorithm lfh)
+  RELABELER_ARGS=()
+  METHOD_SETTINGS=()
+  case "$1" in
+    grpo) LEARNER_ARGS=(--algorithm grpo); return 0 ;;
+    rephrase-only | reward-only | random-reward)
+      LEARNER_ARGS+=(--relabel-mode "$1"); RELABELER_ARGS=(--mode "$1"); return 0 ;;
+    lfh | lfh-*) ;;
+    *) echo "$(basename "$0" .sh): unknown method '$1' (grpo, lfh[-options], rephrase-only, reward-only, random-reward)" >&2
+       exit 2 ;;
+  esac
+  RELABELER_ARGS=(--mode lfh)
+  local opts opt
+  IFS=- read -ra opts <<< "${1#lfh}"
+  for opt in "${opts[@]}"; do
+    if [[ "$opt" =~ ^(eta|lam|dual) ]] && ! [[ "$opt" =~ ^(eta|lam|dual)[0-9]+(\.[0-9]+)?$ ]]; then
+      echo "$(basename "$0" .sh): '$opt' in method '$1' needs a number (e.g. lam0.5)" >&2
+      exit 2
+    fi
+    case "$opt" in
+      "") ;;
+      eta[0-9]*) RELABELER_ARGS+=(--selection threshold --eta "${opt#eta}") ;;
+      all | random) RELABELER_ARGS+=(--selection "$opt") ;;
+      lam[0-9]*) METHOD_SETTINGS+=("hindsight_lambda=${opt#lam}") ;;
+      dual[0-9]*) METHOD_SETTINGS+=("dual_clip=${opt#dual}") ;;
+      autocap) METHOD_SETTINGS+=("auto_cap=true") ;;
+      *) echo "$(basename "$0" .sh): unknown option '$opt' in method '$1'" >&2; exit 2 ;;
+    esac
+  done
+}
+
+# lfh_method_args METHOD CONFIG: lfh_method, and LEARNER_CONFIG: empty, or for a method with
+# learner settings of its own the config file made from CONFIG for it in $run_dir/configs/.
+lfh_method_args() {
+  lfh_method "$1"
+  LEARNER_CONFIG=""
+  [ "${#METHOD_SETTINGS[@]}" -gt 0 ] || return 0
+  mkdir -p "$run_dir/configs"
+  LEARNER_CONFIG="$run_dir/configs/$1.yaml"
+  lfh_config_with "$2" "$LEARNER_CONFIG" "${METHOD_SETTINGS[@]}"
+}
+
 # learner.steps of a config file (empty when it has none).
 lfh_config_steps() { sed -n 's/^  steps: *\([0-9]*\).*/\1/p' "$1" | head -1; }
 # actor.suite of a config file (empty when it has none).
 lfh_config_suite() { sed -n 's/^  suite: *\([A-Za-z0-9_./-]*\).*/\1/p' "$1" | head -1; }
 
+# lfh_once LOCK DONE DO ARGS...: runs `DO ARGS` unless `DONE ARGS` holds, holding LOCK while it
+# does and asking DONE again once it has it (another launcher may have done it meanwhile).
+lfh_once() {
+  local lock="$1" done_fn="$2" do_fn="$3"
+  shift 3
+  "$done_fn" "$@" && return 0
+  local fd
+  lfh_lock "$lock" fd
+  if ! "$done_fn" "$@"; then "$do_fn" "$@"; fi
+  exec {fd}>&-
+}
+
 # lfh_record_demos OUT SUITE GROUPS [ACTOR ARGS...]: scripted demonstrations (K = 1) of a suite
 # through lfh-record, unless OUT exists.
-lfh_record_demos() {
+lfh_record_demos() { lfh_once "$(dirname "$1")/.lock" lfh_demos_exist lfh_record_demos_now "$@"; }
+lfh_demos_exist() { [ -s "$1" ]; }
+lfh_record_demos_now() {
   local out="$1" suite="$2" groups="$3"
   shift 3
-  [ -s "$out" ] && return 0
-  local fd
-  lfh_lock "$(dirname "$out")/.lock" fd
-  if [ -s "$out" ]; then exec {fd}>&-; return 0; fi
   echo "$(basename "$0" .sh): recording $groups scripted demonstration group(s) on '$suite'"
   lfh_start record "$run_dir/logs/record.log" "$bin/lfh-record" "${common[@]}" --experiment "$experiment.demos" \
     -o "$out.part" --topics TrajectoryGroup --count "$groups"
@@ -49,20 +113,15 @@ lfh_record_demos() {
   pids=()
   names=()
   mv "$out.part" "$out"
-  exec {fd}>&-
 }
 
 # lfh_sft DEMOS OUT: behaviour cloning into the checkpoint OUT, unless it exists.
-lfh_sft() {
-  [ -f "$2/step_000000/meta.json" ] && return 0
-  local fd
-  lfh_lock "$(dirname "$2")/.lock" fd
-  if [ ! -f "$2/step_000000/meta.json" ]; then
-    echo "$(basename "$0" .sh): behaviour cloning (progress in $run_dir/logs/sft.log)"
-    LFH_TORCH_THREADS=2 "$bin/lfh-learner" "${common[@]}" --experiment "$experiment" sft --demos "$1" \
-      --out "$2" --log-file "$run_dir/logs/sft.log"
-  fi
-  exec {fd}>&-
+lfh_sft() { lfh_once "$(dirname "$2")/.lock" lfh_sft_exists lfh_sft_now "$@"; }
+lfh_sft_exists() { [ -f "$2/step_000000/meta.json" ]; }
+lfh_sft_now() {
+  echo "$(basename "$0" .sh): behaviour cloning (progress in $run_dir/logs/sft.log)"
+  LFH_TORCH_THREADS=2 "$bin/lfh-learner" "${common[@]}" --experiment "$experiment" sft --demos "$1" \
+    --out "$2" --log-file "$run_dir/logs/sft.log"
 }
 
 # lfh_eval_matches OUT SUITE: OUT exists and is an evaluation on SUITE (a name or a YAML path);
@@ -80,19 +139,17 @@ lfh_eval_matches() {
 # lfh_eval CHECKPOINT SUITE EPISODES OUT LOG [LFH-EVAL ARGS...]: one frozen-policy evaluation
 # (lfh-eval, mean action) into OUT, unless it exists; written whole or not at all.
 lfh_eval() {
+  mkdir -p "$(dirname "$4")"
+  lfh_once "$(dirname "$4")/.lock" lfh_eval_done lfh_eval_now "$@"
+}
+lfh_eval_done() { lfh_eval_matches "$4" "$2"; }
+lfh_eval_now() {
   local ck="$1" suite="$2" episodes="$3" out="$4" log="$5"
   shift 5
-  lfh_eval_matches "$out" "$suite" && return 0
-  mkdir -p "$(dirname "$out")"
-  local fd
-  lfh_lock "$(dirname "$out")/.lock" fd
-  if ! lfh_eval_matches "$out" "$suite"; then  # another launcher may have made it while this one waited
-    echo "$(basename "$0" .sh): evaluating $ck on '$suite' ($episodes episodes per task)"
-    "$bin/lfh-eval" --checkpoint "$ck" --suite "$suite" --episodes "$episodes" --out "$out.part" "$@" \
-      --log-file "$log" | sed "s/^/$(basename "$0" .sh):   /"
-    mv "$out.part" "$out"
-  fi
-  exec {fd}>&-
+  echo "$(basename "$0" .sh): evaluating $ck on '$suite' ($episodes episodes per task)"
+  "$bin/lfh-eval" --checkpoint "$ck" --suite "$suite" --episodes "$episodes" --out "$out.part" "$@" \
+    --log-file "$log" | sed "s/^/$(basename "$0" .sh):   /"
+  mv "$out.part" "$out"
 }
 
 lfh_stop_all() {

@@ -35,48 +35,13 @@ demo_groups="${LFH_DEMO_GROUPS:-600}"
 domain="${LFH_DOMAIN:-0}"
 
 source launch_scripts/lib.sh
-lfh_setup "$experiment" "$config" "$domain"
-trap lfh_interrupted INT TERM
+# Every name and the config checked before anything is installed, built or run.
+for m in $methods; do lfh_method "$m"; done
+lfh_need_config "$config"
 steps=$(lfh_config_steps "$config")
 [ -n "$steps" ] || { echo "run_comparison: $config has no learner.steps" >&2; exit 2; }
-
-# method_args METHOD: sets LEARNER_ARGS, RELABELER_ARGS and LEARNER_CONFIG for it (seed
-# arguments come later); a method with learner settings of its own gets a config file made
-# from the common one in $run_dir/configs/.
-method_args() {
-  LEARNER_ARGS=(--algorithm lfh)
-  LEARNER_CONFIG=""
-  case "$1" in
-    grpo) LEARNER_ARGS=(--algorithm grpo); RELABELER_ARGS=(); return ;;
-    rephrase-only | reward-only | random-reward)
-      LEARNER_ARGS+=(--relabel-mode "$1"); RELABELER_ARGS=(--mode "$1"); return ;;
-    lfh | lfh-*) ;;
-    *) echo "run_comparison: unknown method '$1'" >&2; exit 2 ;;
-  esac
-  RELABELER_ARGS=(--mode lfh)
-  local sets=() opts opt
-  IFS=- read -ra opts <<< "${1#lfh}"
-  for opt in "${opts[@]}"; do
-    if [[ "$opt" =~ ^(eta|lam|dual) ]] && ! [[ "$opt" =~ ^(eta|lam|dual)[0-9]+(\.[0-9]+)?$ ]]; then
-      echo "run_comparison: '$opt' in method '$1' needs a number (e.g. lam0.5)" >&2; exit 2
-    fi
-    case "$opt" in
-      "") ;;
-      eta[0-9]*) RELABELER_ARGS+=(--selection threshold --eta "${opt#eta}") ;;
-      all | random) RELABELER_ARGS+=(--selection "$opt") ;;
-      lam[0-9]*) sets+=("hindsight_lambda=${opt#lam}") ;;
-      dual[0-9]*) sets+=("dual_clip=${opt#dual}") ;;
-      autocap) sets+=("auto_cap=true") ;;
-      *) echo "run_comparison: unknown option '$opt' in method '$1'" >&2; exit 2 ;;
-    esac
-  done
-  if [ "${#sets[@]}" -gt 0 ]; then
-    mkdir -p "$run_dir/configs"
-    LEARNER_CONFIG="$run_dir/configs/$1.yaml"
-    lfh_config_with "$config" "$LEARNER_CONFIG" "${sets[@]}"
-  fi
-}
-for m in $methods; do method_args "$m"; done  # every name checked before hours are spent
+lfh_setup "$experiment" "$config" "$domain"
+trap lfh_interrupted INT TERM
 
 # init_for SEED: sets `init` to the initial checkpoint of that seed's runs (one SFT for all, or
 # one untrained network per seed), made when missing.
@@ -109,7 +74,7 @@ for seed in $seeds; do
       n=$((n + 1))
       rdir="$run_dir/$suite/$m/seed$seed"
       echo "run_comparison: [$n/$total] $suite / $m / seed $seed"
-      method_args "$m"
+      lfh_method_args "$m" "$config"
       LEARNER_ARGS+=(--seed "$seed")
       ACTOR_ARGS=(--suite "$suite" --seed "$seed")
       lfh_train_run "$suite/$m/seed$seed" "$rdir" "$experiment.$suite.$m.s$seed" "$init" "$steps" "$rdir/logs"

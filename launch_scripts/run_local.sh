@@ -12,7 +12,8 @@
 # checkpoints); running the script again resumes where it stopped.
 #
 # Usage: launch_scripts/run_local.sh [experiment] [config]
-#   LFH_DOMAIN (0), LFH_DEMO_GROUPS (600), LFH_EVAL_EPISODES (8 per task), LFH_METHODS ("grpo lfh"),
+#   LFH_DOMAIN (0), LFH_DEMO_GROUPS (600), LFH_EVAL_EPISODES (8 per task), LFH_METHODS ("grpo lfh";
+#   any of run_comparison.sh's method names),
 #   LFH_SKIP_INSTALL=1 to skip install_deps.sh.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -25,6 +26,12 @@ eval_episodes="${LFH_EVAL_EPISODES:-8}"
 methods="${LFH_METHODS:-grpo lfh}"
 
 source launch_scripts/lib.sh
+# The methods and the config checked before anything is installed, built or run.
+for method in $methods; do lfh_method "$method"; done
+lfh_need_config "$config"
+heldout=$(lfh_config_suite "$config")
+[ -n "$heldout" ] || { echo "run_local: $config has no actor.suite (the held-out suite to train on)" >&2; exit 2; }
+steps=$(lfh_config_steps "$config")
 lfh_setup "$experiment" "$config" "$domain"
 trap lfh_interrupted INT TERM
 
@@ -34,21 +41,14 @@ lfh_record_demos "$run_dir/demos.mcap" train "$demo_groups" --video-every 100 --
 # ---------------------------------------------------------------- 2. SFT
 sft="$run_dir/sft"
 lfh_sft "$run_dir/demos.mcap" "$sft"
-heldout=$(lfh_config_suite "$config")
-[ -n "$heldout" ] || { echo "run_local: $config has no actor.suite" >&2; exit 2; }
 for suite in train "$heldout"; do
   lfh_eval "$sft" "$suite" "$eval_episodes" "$run_dir/eval/sft_$suite.json" "$run_dir/logs/eval-sft-$suite.log" \
     --video-dir "$run_dir/videos/sft_$suite"
 done
 
 # ---------------------------------------------------------------- 3. RL, one method at a time
-steps=$(lfh_config_steps "$config")
 for method in $methods; do
-  algo=lfh
-  [ "$method" = grpo ] && algo=grpo
-  LEARNER_ARGS=(--algorithm "$algo")
-  RELABELER_ARGS=()
-  [ "$algo" = lfh ] && RELABELER_ARGS=(--mode lfh)
+  lfh_method_args "$method" "$config"
   ACTOR_ARGS=()
   lfh_train_run "$method" "$run_dir/$method" "$experiment.$method" "$sft" "${steps:-0}" "$run_dir/logs/$method"
 done

@@ -38,6 +38,20 @@ said="$( (lfh_eval ck other_suite 1 "$dir/eval/a.json" "$dir/eval.log") 2>&1)" &
 [[ "$said" == *"is an evaluation on 'suite', not on 'other_suite'"* ]] || fail "unclear refusal: '$said'"
 [ "$(wc -l < "$bin/calls")" -eq 1 ] || fail "lfh-eval ran for the refused evaluation"
 
+# SFT: made once, skipped when its checkpoint exists, and a failing lfh-learner stops the launcher.
+run_dir="$dir"; common=(--config c.yaml --domain 0); experiment=x
+printf '#!/usr/bin/env bash\nwhile [ $# -gt 0 ]; do [ "$1" = --out ] && out="$2"; shift; done\necho sft >> "$(dirname "$0")/sft_calls"\nmkdir -p "$out/step_000000"; echo {} > "$out/step_000000/meta.json"\n' > "$bin/lfh-learner"
+chmod +x "$bin/lfh-learner"
+lfh_sft demos "$dir/sft" > /dev/null
+lfh_sft demos "$dir/sft" > /dev/null
+[ "$(wc -l < "$bin/sft_calls")" -eq 1 ] || fail "SFT ran $(wc -l < "$bin/sft_calls") times"
+printf '#!/usr/bin/env bash\nexit 4\n' > "$bin/lfh-learner"
+# (A process of its own: errexit is off inside anything whose status this script tests.)
+bash -euo pipefail -c 'source "$1/launch_scripts/lib.sh"; bin="$2/bin" run_dir="$2" common=() experiment=x
+  lfh_sft demos "$2/sft2" > /dev/null; echo went-on > "$2/went_on"' _ "$1" "$dir" 2>/dev/null &&
+  fail "a failed SFT returned success"
+[ ! -e "$dir/went_on" ] || fail "the launcher went on after a failed SFT"
+
 # A run whose actor dies: the launcher stops, and leaves nothing behind that holds the run's lock.
 printf '#!/usr/bin/env bash\nexit 3\n' > "$bin/lfh-actor"
 # (A background job of a script starts with SIGINT ignored and a bash script cannot trap it, so
@@ -57,5 +71,44 @@ lfh_config_with "$dir/base.yaml" "$dir/variant.yaml" hindsight_lambda=0.5 dual_c
 expected=$'experiment: x\nlearner:\n  dual_clip: 3\n  lr: 3.0e-4\n  hindsight_lambda: 0.5\n  seed: 5\nactor:\n  k: 8\n  seed: 1'
 [ "$(cat "$dir/variant.yaml")" = "$expected" ] || fail "variant config: $(cat "$dir/variant.yaml")"
 grep -q "hindsight_lambda: 1.0" "$dir/base.yaml" || fail "the base config was changed"
+
+# Method names: options chain; a bad name, a bad option or an option without its number is
+# refused with the reason.
+lfh_method lfh-lam0.5-dual3-eta0.5
+[ "${LEARNER_ARGS[*]}" = "--algorithm lfh" ] || fail "learner args: ${LEARNER_ARGS[*]}"
+[ "${RELABELER_ARGS[*]}" = "--mode lfh --selection threshold --eta 0.5" ] || fail "relabeler args: ${RELABELER_ARGS[*]}"
+[ "${METHOD_SETTINGS[*]}" = "hindsight_lambda=0.5 dual_clip=3" ] || fail "settings: ${METHOD_SETTINGS[*]}"
+lfh_method reward-only
+[ "${LEARNER_ARGS[*]}" = "--algorithm lfh --relabel-mode reward-only" ] && [ "${RELABELER_ARGS[*]}" = "--mode reward-only" ] &&
+  [ "${#METHOD_SETTINGS[@]}" -eq 0 ] || fail "reward-only: ${LEARNER_ARGS[*]} / ${RELABELER_ARGS[*]}"
+lfh_method grpo
+[ "${LEARNER_ARGS[*]}" = "--algorithm grpo" ] && [ "${#RELABELER_ARGS[@]}" -eq 0 ] || fail "grpo: ${RELABELER_ARGS[*]}"
+for bad in "ppo:unknown method 'ppo'" "lfh-lamx:'lamx' in method 'lfh-lamx' needs a number" \
+           "lfh-eta:'eta' in method 'lfh-eta' needs a number" "lfh-fast:unknown option 'fast' in method 'lfh-fast'"; do
+  said="$( (lfh_method "${bad%%:*}") 2>&1)" && fail "method ${bad%%:*} accepted"
+  [[ "$said" == *"${bad#*:}"* ]] || fail "unclear refusal of ${bad%%:*}: '$said'"
+done
+
+# The launchers refuse a bad method or config before they install, build or make a run folder.
+src="$dir/src"
+mkdir -p "$src/launch_scripts/configs"
+cp "$1"/launch_scripts/*.sh "$src/launch_scripts/"
+printf '#!/usr/bin/env bash\ntouch "$(dirname "$0")/../built"\n' > "$src/launch_scripts/build.sh"
+cp "$src/launch_scripts/build.sh" "$src/launch_scripts/install_deps.sh"
+printf 'learner:\n  steps: 3\nactor:\n  k: 8\n' > "$src/nosuite.yaml"
+printf 'learner:\n  steps: 3\nactor:\n  suite: heldout_push\n' > "$src/ok.yaml"
+printf 'learner:\n  lr: 1.0e-3\nactor:\n  suite: heldout_push\n' > "$src/nosteps.yaml"
+refused() {  # refused MESSAGE ENV... -- LAUNCHER ARGS...
+  local want="$1"; shift
+  said="$(env "$@" 2>&1)" && fail "accepted: $*"
+  [[ "$said" == *"$want"* ]] || fail "unclear refusal of '$*': '$said'"
+  [ ! -e "$src/built" ] && [ ! -e "$src/runs" ] || fail "'$*' built or made runs/ before refusing"
+}
+refused "unknown option 'fast' in method 'lfh-fast'" LFH_METHODS="grpo lfh-fast" \
+  "$src/launch_scripts/run_comparison.sh" x "$src/ok.yaml"
+refused "unknown method 'ppo'" LFH_METHODS="ppo" "$src/launch_scripts/run_local.sh" x "$src/ok.yaml"
+refused "has no actor.suite" "$src/launch_scripts/run_local.sh" x "$src/nosuite.yaml"
+refused "config '$src/missing.yaml' is not a readable file" "$src/launch_scripts/run_local.sh" x "$src/missing.yaml"
+refused "has no learner.steps" "$src/launch_scripts/run_comparison.sh" x "$src/nosteps.yaml"
 
 echo "test_launch_lib: passed"
