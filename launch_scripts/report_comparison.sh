@@ -10,7 +10,8 @@
 #                    evaluations; mean ± sd over seeds), groups kept, the step at which the mean
 #                    curve first reaches GRPO's final success, the sample-efficiency ratio, and
 #                    the mean over all evaluations (area under the curve: robust where curves
-#                    are not monotone)
+#                    are not monotone), and how many of its hindsight relabels name a goal of
+#                    the suite (what hindsight can teach that the evaluation sees)
 # Needs jq, awk and gnuplot (install_deps.sh).
 set -euo pipefail
 run_dir="$1"
@@ -78,6 +79,19 @@ final_of() {
 seeds_of() { cut -f1 "$tmp/$1.raw.tsv" | sort -u | grep -c . || true; }
 first_reach() { awk -F'\t' -v t="$2" '$1 > 0 && $3 + 1e-9 >= t {print $1; exit}' "$tmp/$1.eval.tsv"; }
 curve_mean() { awk -F'\t' '$1 > 0 {s += $3; n++} END {if (n) printf "%.3f", s / n; else print "nan"}' "$tmp/$1.eval.tsv"; }
+# The suite's instructions, one per line (SUITE a name in tasks/suites or a YAML path).
+suite_file="$suite"
+[ -f "$suite_file" ] || suite_file="$(dirname "${BASH_SOURCE[0]}")/../tasks/suites/$suite.yaml"
+suite_goals="$(sed -n 's/.*instruction: *\([^}]*[^ }]\) *}.*/\1/p' "$suite_file" 2>/dev/null | tr 'A-Z' 'a-z')"
+# Of a method's hindsight relabels (metrics.jsonl `hindsight`, all seeds), how many name a goal
+# of the suite: "in/all (pct)", or "-" for a method without relabels.
+relabels_in_suite() {
+  local all inside
+  all=$(cat "$sdir/$1"/seed*/metrics.jsonl 2>/dev/null | jq -r '.hindsight[]?.hindsight' | tr 'A-Z' 'a-z')
+  [ -n "$all" ] || { echo "-"; return; }
+  inside=$(grep -cxF -f <(printf '%s\n' "$suite_goals") <<< "$all" || true)
+  awk -v i="$inside" -v n="$(wc -l <<< "$all")" 'BEGIN {printf "%d/%d (%.0f %%)", i, n, 100 * i / n}'
+}
 kept_mean() { awk -F'\t' '{s += $3; n++} END {if (n) printf "%.2f", s / n; else print "nan"}' "$tmp/$1.keptraw.tsv"; }
 
 # Per task, each method's success at its seeds' last evaluations (mean over seeds).
@@ -97,8 +111,8 @@ grpo_t=""
   echo
   echo "Initial policy on $suite: $init_mean (mean over its evaluations)."
   echo
-  echo "| method | seeds | last step (all seeds) | final success (last 2 evals), mean ± sd over seeds | mean success over all evals (area) | mean groups kept | first step the mean reaches GRPO's final | ratio t_GRPO / t |"
-  echo "|---|---|---|---|---|---|---|---|"
+  echo "| method | seeds | last step (all seeds) | final success (last 2 evals), mean ± sd over seeds | mean success over all evals (area) | mean groups kept | relabels naming a goal of the suite | first step the mean reaches GRPO's final | ratio t_GRPO / t |"
+  echo "|---|---|---|---|---|---|---|---|---|"
   for m in "${methods[@]}"; do
     [ -s "$tmp/$m.raw.tsv" ] || continue
     read -r step mean sd <<< "$(final_of "$m")"
@@ -107,7 +121,7 @@ grpo_t=""
     [ -n "$grpo_t" ] && t=$(first_reach "$m" "$grpo_final")
     ratio="-"
     [ -n "$grpo_t" ] && [ -n "$t" ] && ratio=$(awk -v a="$grpo_t" -v b="$t" 'BEGIN {printf "%.2f", a / b}')
-    echo "| $m | $(seeds_of "$m") | $step | $(printf '%.3f' "$mean") ± $sd | $(curve_mean "$m") | $(kept_mean "$m") | ${t:--} | $ratio |"
+    echo "| $m | $(seeds_of "$m") | $step | $(printf '%.3f' "$mean") ± $sd | $(curve_mean "$m") | $(kept_mean "$m") | $(relabels_in_suite "$m") | ${t:--} | $ratio |"
   done
   echo
   if [ -z "$grpo_final" ]; then

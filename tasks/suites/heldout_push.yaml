@@ -1,8 +1,8 @@
 suite: heldout_push
 description: >
-  Task perturbation aimed at what hindsight can name: the training scene and layout, and every
-  goal a push SFT never saw, in a direction it never pushed that object (SFT pushed only the
-  red cube forward and the green cube left) or of an object it only had as a distractor. The
+  Task perturbation aimed at what hindsight can name: the training scene and layout, and six
+  pushes SFT never saw, in a direction it never pushed that object (SFT pushed only the red cube
+  forward and the green cube left) or of a cube it only had as a distractor. The
   SFT policy's failed attempts push cubes in the wrong direction now and then, and those
   achievements are themselves goals of this suite, as the relabels of LIBERO's suites often are.
 max_steps: 40

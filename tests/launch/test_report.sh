@@ -1,0 +1,67 @@
+#!/usr/bin/env bash
+# launch_scripts/report_comparison.sh on a made-up comparison whose numbers are known: final
+# success per seed (mean of the last two evaluations), the spread over seeds, groups kept, the
+# share of relabels that name a goal of the suite, the step GRPO's final is reached, the ratio,
+# the per-task table, and the plots.
+# Usage: test_report.sh SOURCE_DIR
+set -euo pipefail
+src="$1"
+dir="$(mktemp -d)"
+trap 'rm -rf "$dir"' EXIT
+fail() { echo "FAILED: $*" >&2; exit 1; }
+
+# Two of heldout_push's tasks (the report reads the suite's instructions from tasks/suites/).
+suite=heldout_push
+a=push_red_left b=push_blue_fwd
+sdir="$dir/cmp/$suite"
+evaluation() {  # evaluation OUT RATE_A RATE_B
+  mkdir -p "$(dirname "$1")"
+  jq -n --argjson a "$2" --argjson b "$3" --arg ta "$a" --arg tb "$b" '{suite: "heldout_push",
+    result: {success_rate: (($a + $b) / 2), tasks: {($ta): {success_rate: $a}, ($tb): {success_rate: $b}}}}' > "$1"
+}
+metrics() {  # metrics OUT KEPT LABEL...: 10 steps of 32 rollouts, the labels on step 1
+  local out="$1" kept="$2"
+  shift 2
+  mkdir -p "$(dirname "$out")"
+  local labels
+  labels=$(printf '%s\n' "$@" | jq -R '{instruction: "x", hindsight: ., achieved: 1}' | jq -s -c .)
+  [ $# -gt 0 ] || labels='[]'
+  for s in $(seq 1 10); do
+    jq -n -c --argjson s "$s" --argjson k "$kept" --argjson h "$labels" \
+      '{step: $s, rollouts: (32 * $s), groups_kept: $k, hindsight: (if $s == 1 then $h else [] end)}'
+  done > "$out"
+}
+evaluation "$sdir/eval/init.json" 0 0.1
+# GRPO: seed 1's last two evaluations 0.2 and 0.2, seed 2's 0.1 and 0.5 -> final 0.25 +- 0.071;
+# the mean curve is 0.15 at step 5 and 0.35 at step 10 (area 0.25): GRPO reaches 0.25 at 10.
+metrics "$sdir/grpo/seed1/metrics.jsonl" 0.25
+metrics "$sdir/grpo/seed2/metrics.jsonl" 0.75
+evaluation "$sdir/grpo/seed1/eval/step_000005.json" 0.2 0.2
+evaluation "$sdir/grpo/seed1/eval/step_000010.json" 0.2 0.2
+evaluation "$sdir/grpo/seed2/eval/step_000005.json" 0.1 0.1
+evaluation "$sdir/grpo/seed2/eval/step_000010.json" 0.5 0.5
+# LfH: both seeds 0.4 at steps 5 and 10 -> final 0.4 +- 0, reaches 0.25 at step 5: ratio 2;
+# two of its four relabels name a goal of the suite (case and spacing aside).
+metrics "$sdir/lfh/seed1/metrics.jsonl" 0.5 "push the red cube left" "push the red cube forward" "PUSH THE BLUE CUBE FORWARD"
+metrics "$sdir/lfh/seed2/metrics.jsonl" 1.0 "pick up the bowl"
+for s in 1 2; do
+  evaluation "$sdir/lfh/seed$s/eval/step_000005.json" 0.8 0
+  evaluation "$sdir/lfh/seed$s/eval/step_000010.json" 0.6 0.2
+done
+
+"$src/launch_scripts/report_comparison.sh" "$dir/cmp" "$suite" grpo lfh > "$dir/out.md" 2> "$dir/err" ||
+  fail "report_comparison failed: $(cat "$dir/err")"
+[ "$(cat "$dir/out.md")" = "$(cat "$sdir/summary.md")" ] || fail "stdout is not summary.md"
+row() { grep -m1 "^| $1 |" "$dir/out.md" || fail "no row for $1 in: $(cat "$dir/out.md")"; }
+[ "$(row grpo)" = "| grpo | 2 | 10 | 0.250 ± 0.071 | 0.250 | 0.50 | - | 10 | 1.00 |" ] || fail "grpo row: $(row grpo)"
+[ "$(row lfh)" = "| lfh | 2 | 10 | 0.400 ± 0.000 | 0.400 | 0.75 | 2/4 (50 %) | 5 | 2.00 |" ] || fail "lfh row: $(row lfh)"
+grep -q "Initial policy on .*: 0.050" "$dir/out.md" || fail "initial level: $(head -3 "$dir/out.md")"
+# Per task at the last evaluation (columns in task-name order: push_blue_fwd, push_red_left):
+# GRPO (0.2 + 0.5) / 2 on both, LfH 0.2 and 0.6.
+grep -qx "| method | push_blue_fwd | push_red_left |" "$dir/out.md" || fail "per-task header: $(cat "$dir/out.md")"
+grep -qx "| grpo | 0.35 | 0.35 |" "$dir/out.md" || fail "grpo per task: $(grep '^| grpo |' "$dir/out.md" | tail -1)"
+grep -qx "| lfh | 0.2 | 0.6 |" "$dir/out.md" || fail "lfh per task: $(grep '^| lfh |' "$dir/out.md" | tail -1)"
+for png in success groups_kept; do
+  [ "$(head -c 4 "$sdir/$png.png" 2>/dev/null | tail -c 3)" = PNG ] || fail "no $png.png"
+done
+echo "test_report: passed"
