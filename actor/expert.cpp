@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "actor/env.hpp"
 #include "common/error.hpp"
 
 namespace lfh::actor {
@@ -16,6 +17,7 @@ constexpr double kCarry = 0.16;      // carrying height, m
 constexpr double kReached = 0.012;   // a waypoint counts as reached within this, m
 constexpr double kAligned = 0.006;   // horizontal error allowed before going down, m
 constexpr double kPushHeight = 0.022; // grip site height while pushing, m (fingertips ~1.7 cm up)
+constexpr double kPushClearance = 0.026; // fingers go down this far beyond the object's footprint, m
 constexpr int kGripSteps = 4;        // control steps to close or open the gripper
 // Drawers (this scene's open toward the robot, along -x): the closed fingers go down into the gap
 // between the bar handle and the panel and pull, or push the bar from the front.
@@ -138,7 +140,9 @@ std::array<float, sim::kActionDim> Expert::act(const Observation& o, const sim::
         u = {(y[0] - x[0]) / d, (y[1] - x[1]) / d, 0};
         travel = std::max(0.0, d - 0.075) + 0.03;  // stop with ~7.5 cm between centres, short of the target
       }
-      anchor_ = {x[0] - 0.055 * u[0], x[1] - 0.055 * u[1], x[2]};
+      // Down beside the footprint, not onto it: a bowl or a plate is wider than a cube.
+      const double standoff = Env::footprints().at(goal_.object) + kPushClearance;
+      anchor_ = {x[0] - standoff * u[0], x[1] - standoff * u[1], x[2]};
       push_dir_ = u;
       push_travel_ = travel;
       anchored_ = true;
