@@ -68,13 +68,13 @@ int body(int argc, char** argv) {
   CLI::App app{"lfh-eval: success rate of a frozen checkpoint on a task suite"};
   ProcessOptions po;
   add_process_options(app, po);
-  std::string checkpoint, baseline, suite_name = "heldout_task", out, video_dir;
+  std::string checkpoint, baseline, suite_name, out, video_dir;
   int episodes = 16;
   uint64_t seed = 1;
   bool explore = false;
   app.add_option("--checkpoint", checkpoint, "checkpoint to evaluate")->required();
   app.add_option("--baseline", baseline, "initial checkpoint: report Gain = SR / SR_0 - 1 against it");
-  app.add_option("--suite", suite_name, "task suite name or YAML path");
+  app.add_option("--suite", suite_name, "task suite: a name in tasks/suites or a YAML path")->required();
   app.add_option("--episodes", episodes, "episodes per task")->check(CLI::Range(1, 100000));
   app.add_option("--seed", seed, "noise seed (with --explore)");
   app.add_flag("--explore", explore, "sample actions as the actors do instead of the mean action");

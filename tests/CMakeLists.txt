@@ -78,3 +78,6 @@ set_tests_properties(test_launch_lib PROPERTIES LABELS quick TIMEOUT 60)
 # The comparison report's table, per-task table and plots, on made-up runs with known numbers.
 add_test(NAME test_report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/test_report.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_report PROPERTIES LABELS quick TIMEOUT 60)
+# lfh-eval on an untrained network: a result that adds up, reproducible, bad input refused.
+add_test(NAME test_eval COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_eval.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_eval PROPERTIES LABELS quick TIMEOUT 120)
