@@ -6,7 +6,8 @@
 #
 # It takes hours with the defaults. It resumes: a finished run is skipped, an interrupted one
 # continues from its newest checkpoint, an evaluation that exists is not redone. Ctrl-C stops
-# every process cleanly.
+# every process cleanly. Do not rebuild under it: a binary being relinked as the launcher starts
+# it fails to start (the launcher stops, naming it; run it again to resume).
 #
 # Usage: launch_scripts/run_comparison.sh [experiment] [config]
 #   LFH_METHODS  runs to make (default: grpo lfh rephrase-only reward-only random-reward
