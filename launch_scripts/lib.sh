@@ -36,25 +36,30 @@ lfh_need_config() {
 # lfh_method METHOD: what a comparison method name means, or an exit (2) naming what is wrong
 # with it. Sets LEARNER_ARGS, RELABELER_ARGS (empty: no relabeler) and METHOD_SETTINGS
 # (learner KEY=VALUE settings for lfh_config_with). LfH variants chain options: lfh-lamX
-# (hindsight_lambda), lfh-dualX (dual_clip), lfh-autocap, -etaX / -all / -random (selection).
+# (hindsight_lambda), lfh-dualX (dual_clip), lfh-autocap, -etaX / -all / -random (selection);
+# grpo and lfh both take -stdX (exploration noise std X from the initial checkpoint on).
 lfh_method() {
   LEARNER_ARGS=(--algorithm lfh)
   RELABELER_ARGS=()
   METHOD_SETTINGS=()
+  local base="${1%%-*}"
   case "$1" in
-    grpo) LEARNER_ARGS=(--algorithm grpo); return 0 ;;
     rephrase-only | reward-only | random-reward)
       LEARNER_ARGS+=(--relabel-mode "$1"); RELABELER_ARGS=(--mode "$1"); return 0 ;;
-    lfh | lfh-*) ;;
-    *) echo "$(basename "$0" .sh): unknown method '$1' (grpo, lfh[-options], rephrase-only, reward-only, random-reward)" >&2
+    grpo | grpo-*) LEARNER_ARGS=(--algorithm grpo) ;;
+    lfh | lfh-*) RELABELER_ARGS=(--mode lfh) ;;
+    *) echo "$(basename "$0" .sh): unknown method '$1' (grpo[-options], lfh[-options], rephrase-only, reward-only, random-reward)" >&2
        exit 2 ;;
   esac
-  RELABELER_ARGS=(--mode lfh)
   local opts opt
-  IFS=- read -ra opts <<< "${1#lfh}"
+  IFS=- read -ra opts <<< "${1#"$base"}"
   for opt in "${opts[@]}"; do
-    if [[ "$opt" =~ ^(eta|lam|dual) ]] && ! [[ "$opt" =~ ^(eta|lam|dual)[0-9]+(\.[0-9]+)?$ ]]; then
+    if [[ "$opt" =~ ^(eta|lam|dual|std) ]] && ! [[ "$opt" =~ ^(eta|lam|dual|std)[0-9]+(\.[0-9]+)?$ ]]; then
       echo "$(basename "$0" .sh): '$opt' in method '$1' needs a number (e.g. lam0.5)" >&2
+      exit 2
+    fi
+    if [ "$base" = grpo ] && [ -n "$opt" ] && [[ ! "$opt" =~ ^std ]]; then
+      echo "$(basename "$0" .sh): '$opt' in method '$1' is an LfH option (grpo takes only stdX)" >&2
       exit 2
     fi
     case "$opt" in
@@ -64,6 +69,7 @@ lfh_method() {
       lam[0-9]*) METHOD_SETTINGS+=("hindsight_lambda=${opt#lam}") ;;
       dual[0-9]*) METHOD_SETTINGS+=("dual_clip=${opt#dual}") ;;
       autocap) METHOD_SETTINGS+=("auto_cap=true") ;;
+      std[0-9]*) LEARNER_ARGS+=(--exploration-std "${opt#std}") ;;
       *) echo "$(basename "$0" .sh): unknown option '$opt' in method '$1'" >&2; exit 2 ;;
     esac
   done

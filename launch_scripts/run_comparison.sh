@@ -14,7 +14,8 @@
 #                lfh-eta0.5 lfh-all lfh-random). lfh-etaX: threshold selection at eta = X;
 #                lfh-all / lfh-random: those group selections. LfH variants chain options:
 #                lfh-lamX (hindsight_lambda X), lfh-dualX (dual_clip X), lfh-autocap, with
-#                -etaX / -all / -random, e.g. lfh-lam0.5-dual3.
+#                -etaX / -all / -random, e.g. lfh-lam0.5-dual3. grpo-stdX / lfh-stdX: exploration
+#                noise std X instead of the initial checkpoint's (the noise-level ablation).
 #   LFH_SEEDS    (default "1 2 3") actor and learner seed; with LFH_INIT=scratch also the init's
 #   LFH_SUITES   (default "heldout_push heldout_position"; heldout_task is the harder third)
 #   LFH_INIT     sft (demonstrations + behaviour cloning, cached) or scratch (lfh-learner init)

@@ -152,6 +152,9 @@ int body(int argc, char** argv) {
   train->add_option("--checkpoint-dir", to.checkpoint_dir, "where checkpoints go (default runs/<experiment>/checkpoints)");
   train->add_option("--metrics", to.metrics, "metrics JSONL (default runs/<experiment>/metrics.jsonl)");
   train->add_flag("--resume", to.resume, "continue from the newest checkpoint and republish its weights");
+  train->add_option("--exploration-std", to.exploration_std,
+                    "exploration noise std per action component (default: the initial checkpoint's)")
+      ->check(CLI::PositiveNumber);
   std::string algorithm, relabel_mode;
   int steps = -1;
   train->add_option("--algorithm", algorithm, "override learner.algorithm")->check(CLI::IsMember({"grpo", "lfh"}));

@@ -5,6 +5,7 @@
 #include <torch/torch.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -19,6 +20,7 @@
 #include "common/topics.hpp"
 #include "learner/batch.hpp"
 #include "learner/checkpoint.hpp"
+#include "learner/exploration.hpp"
 #include "learner/update.hpp"
 #include "policy/weights.hpp"
 
@@ -213,6 +215,24 @@ std::string rng_text(const std::mt19937_64& rng) {
   return s.str();
 }
 
+// --exploration-std: a run from the SFT checkpoint takes it; a resumed one already has it and
+// must not silently change noise halfway.
+policy::PolicyNet apply_exploration_std(policy::PolicyNet& net, double std, bool resumed) {
+  const double had = exploration_std(net);
+  if (std <= 0) {
+    spdlog::info("exploration std {:.3f} (the {} checkpoint's)", had, resumed ? "resumed" : "initial");
+    return net;
+  }
+  if (resumed) {
+    if (std::abs(std::log(std) - std::log(had)) > 1e-4)
+      throw Error("learner: --exploration-std " + std::to_string(std) + " differs from the resumed checkpoint's " +
+                  std::to_string(had) + ": a run keeps the noise it started with");
+    return net;
+  }
+  spdlog::info("exploration std {:.3f} (the initial checkpoint's was {:.3f})", std, had);
+  return with_exploration_std(net, std);
+}
+
 }  // namespace
 
 std::string config_hash(const LearnerConfig& c) {
@@ -250,6 +270,7 @@ int train(const Config& config, const TrainOptions& opt) {
                            : "learner: --init <SFT checkpoint> is required (or --resume)");
   CheckpointMeta init_meta;
   policy::PolicyNet net = load_policy(resume_from ? *resume_from : opt.init, &init_meta);
+  net = apply_exploration_std(net, opt.exploration_std, resume_from.has_value());
   std::optional<policy::PolicyNet> reference;
   if (lc.kl_beta > 0) reference.emplace(load_policy(opt.init.empty() ? *resume_from : opt.init));
   std::vector<torch::Tensor> params;

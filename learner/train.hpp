@@ -15,6 +15,9 @@ struct TrainOptions {
   std::string checkpoint_dir;   // default runs/<experiment>/checkpoints
   std::string metrics;          // default runs/<experiment>/metrics.jsonl
   bool resume = false;
+  // Exploration noise std for a run started from `init` (0: the init checkpoint's). A resumed
+  // run keeps its checkpoint's and refuses another value.
+  double exploration_std = 0;
   std::string learner_id = "learner0";
   // Frozen-policy evaluation through EVAL actors (`lfh-actor --eval --eval-every M`, mean
   // action): every version divisible by eval_every is written to eval_metrics once

@@ -14,6 +14,7 @@ add_library(lfh_policy SHARED
   ${PROJECT_SOURCE_DIR}/learner/update.cpp
   ${PROJECT_SOURCE_DIR}/learner/sft.cpp
   ${PROJECT_SOURCE_DIR}/learner/checkpoint.cpp
+  ${PROJECT_SOURCE_DIR}/learner/exploration.cpp
 )
 target_include_directories(lfh_policy PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lfh_policy PUBLIC lfh_common lfh_tasks ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)

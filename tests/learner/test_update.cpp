@@ -9,6 +9,7 @@
 #include "common/error.hpp"
 #include "learner/batch.hpp"
 #include "learner/checkpoint.hpp"
+#include "learner/exploration.hpp"
 #include "learner/update.hpp"
 #include "tests/learner/fixtures.hpp"
 #include "tests/support/process.hpp"
@@ -142,4 +143,34 @@ TEST_CASE("checkpoint then resume gives the same next update as an uninterrupted
   arch.hidden = 32;
   policy::PolicyNet bigger(arch);
   CHECK_THROWS_WITH(load_checkpoint(path, bigger, nullptr), Catch::Contains("architecture"));
+}
+
+TEST_CASE("a run's exploration noise replaces the initial one and nothing else", "[update][exploration]") {
+  torch::manual_seed(3);
+  policy::PolicyNet net(test::tiny_architecture());
+  const double before = exploration_std(net);
+  policy::PolicyNet wide = with_exploration_std(net, 0.5);
+  CHECK(exploration_std(wide) == Approx(0.5).epsilon(1e-6));
+  CHECK(exploration_std(net) == Approx(before));  // the original is untouched
+  CHECK(wide->architecture().log_std == Approx(std::log(0.5)));
+  CHECK(wide->architecture().hash() != net->architecture().hash());  // checkpoints and weights say which noise
+
+  // Same mean action, wider samples: every other parameter was copied.
+  auto a = net->named_parameters(), b = wide->named_parameters();
+  REQUIRE(a.size() == b.size());
+  for (const auto& p : a) {
+    if (p.key() == "log_std") continue;
+    INFO(p.key());
+    CHECK(torch::equal(p.value(), b[p.key()]));
+  }
+  // The recorded log-prob is that of the new distribution: at the mean, log N(m; m, s) is
+  // -log s - log sqrt(2 pi) per component, so the two differ by A (log s_before - log 0.5).
+  const int A = net->architecture().action_dim;
+  const auto m = torch::zeros({1, A});
+  const double gap = (wide->log_prob(m, m) - net->log_prob(m, m)).item<double>();
+  CHECK(gap == Approx(A * (std::log(before) - std::log(0.5))).epsilon(1e-5));
+
+  CHECK_THROWS_WITH(with_exploration_std(net, 0.0), Catch::Contains("positive"));
+  CHECK_THROWS_WITH(with_exploration_std(net, std::nan("")), Catch::Contains("positive"));
+  CHECK_THROWS_WITH(with_exploration_std(net, 1e-3), Catch::Contains("below the architecture's floor"));
 }
