@@ -272,7 +272,13 @@ int train(const Config& config, const TrainOptions& opt) {
   policy::PolicyNet net = load_policy(resume_from ? *resume_from : opt.init, &init_meta);
   net = apply_exploration_std(net, opt.exploration_std, resume_from.has_value());
   std::optional<policy::PolicyNet> reference;
-  if (lc.kl_beta > 0) reference.emplace(load_policy(opt.init.empty() ? *resume_from : opt.init));
+  if (lc.kl_beta > 0) {
+    // The reference samples with the run's noise too, or k3 would not be 0 at the reference.
+    policy::PolicyNet ref = load_policy(opt.init.empty() ? *resume_from : opt.init);
+    const double run_std = exploration_std(net);
+    if (std::abs(std::log(exploration_std(ref)) - std::log(run_std)) > 1e-6) ref = with_exploration_std(ref, run_std);
+    reference.emplace(ref);
+  }
   std::vector<torch::Tensor> params;
   for (const auto& p : net->parameters())
     if (p.requires_grad()) params.push_back(p);
