@@ -92,6 +92,8 @@ relabels_in_suite() {
   inside=$(grep -cxF -f <(printf '%s\n' "$suite_goals") <<< "$all" || true)
   awk -v i="$inside" -v n="$(wc -l <<< "$all")" 'BEGIN {printf "%d/%d (%.0f %%)", i, n, 100 * i / n}'
 }
+# Each method's last step (all seeds), one per line: more than one value means runs in progress.
+last_steps() { for m in "${methods[@]}"; do [ -s "$tmp/$m.raw.tsv" ] && final_of "$m" | awk '$1 > 0 {print $1}'; done; }
 kept_mean() { awk -F'\t' '{s += $3; n++} END {if (n) printf "%.2f", s / n; else print "nan"}' "$tmp/$1.keptraw.tsv"; }
 
 # Per task, each method's success at its seeds' last evaluations (mean over seeds).
@@ -129,9 +131,10 @@ grpo_t=""
   elif [ -z "$grpo_t" ]; then
     echo "GRPO's final mean success is $grpo_final: the step and ratio columns are undefined."
   else
-    echo "GRPO's final success $grpo_final, first reached by GRPO's mean curve at step $grpo_t. Runs still in"
-    echo "progress are listed at their last evaluated step."
+    echo "GRPO's final success $grpo_final, first reached by GRPO's mean curve at step $grpo_t."
   fi
+  [ "$(last_steps | sort -un | wc -l)" -le 1 ] ||
+    echo "Runs still in progress are listed at their last evaluated step (the third column)."
   echo
   per_task_table
   echo

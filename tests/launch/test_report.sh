@@ -64,4 +64,12 @@ grep -qx "| lfh | 0.2 | 0.6 |" "$dir/out.md" || fail "lfh per task: $(grep '^| l
 for png in success groups_kept; do
   [ "$(head -c 4 "$sdir/$png.png" 2>/dev/null | tail -c 3)" = PNG ] || fail "no $png.png"
 done
+# Finished runs only: no in-progress remark; a method whose runs stop at step 5 brings it.
+! grep -q "still in progress" "$dir/out.md" || fail "finished runs reported as in progress"
+metrics "$sdir/lfh-dual3/seed1/metrics.jsonl" 0.5
+evaluation "$sdir/lfh-dual3/seed1/eval/step_000005.json" 0.1 0.1
+"$src/launch_scripts/report_comparison.sh" "$dir/cmp" "$suite" grpo lfh lfh-dual3 > "$dir/out2.md" 2> "$dir/err"
+[ "$(grep -m1 '^| lfh-dual3 |' "$dir/out2.md" | cut -d'|' -f4 | tr -d ' ')" = 5 ] ||
+  fail "partial method: $(grep '^| lfh-dual3 |' "$dir/out2.md")"
+grep -q "Runs still in progress" "$dir/out2.md" || fail "runs in progress not said: $(cat "$dir/out2.md")"
 echo "test_report: passed"
