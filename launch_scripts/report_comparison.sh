@@ -92,8 +92,6 @@ relabels_in_suite() {
   inside=$(grep -cxF -f <(printf '%s\n' "$suite_goals") <<< "$all" || true)
   awk -v i="$inside" -v n="$(wc -l <<< "$all")" 'BEGIN {printf "%d/%d (%.0f %%)", i, n, 100 * i / n}'
 }
-# Each method's last step (all seeds), one per line: more than one value means runs in progress.
-last_steps() { for m in "${methods[@]}"; do [ -s "$tmp/$m.raw.tsv" ] && final_of "$m" | awk '$1 > 0 {print $1}'; done; }
 kept_mean() { awk -F'\t' '{s += $3; n++} END {if (n) printf "%.2f", s / n; else print "nan"}' "$tmp/$1.keptraw.tsv"; }
 
 # Per task, each method's success at its seeds' last evaluations (mean over seeds).
@@ -115,10 +113,12 @@ grpo_t=""
   echo
   echo "| method | seeds | last step (all seeds) | final success (last 2 evals), mean ± sd over seeds | mean success over all evals (area) | mean groups kept | relabels naming a goal of the suite | first step the mean reaches GRPO's final | ratio t_GRPO / t |"
   echo "|---|---|---|---|---|---|---|---|---|"
+  last_steps=""  # each row's last step: more than one value means runs in progress
   for m in "${methods[@]}"; do
     [ -s "$tmp/$m.raw.tsv" ] || continue
     read -r step mean sd <<< "$(final_of "$m")"
     [ "$step" -gt 0 ] || continue
+    last_steps+="$step"$'\n'
     t=""
     [ -n "$grpo_t" ] && t=$(first_reach "$m" "$grpo_final")
     ratio="-"
@@ -133,7 +133,7 @@ grpo_t=""
   else
     echo "GRPO's final success $grpo_final, first reached by GRPO's mean curve at step $grpo_t."
   fi
-  [ "$(last_steps | sort -un | wc -l)" -le 1 ] ||
+  [ "$(printf '%s' "$last_steps" | sort -un | wc -l)" -le 1 ] ||
     echo "Runs still in progress are listed at their last evaluated step (the third column)."
   echo
   per_task_table
