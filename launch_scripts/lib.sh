@@ -14,6 +14,9 @@ lfh_setup() {
   experiment="$1"
   [ "${LFH_SKIP_INSTALL:-0}" = 1 ] || launch_scripts/install_deps.sh
   launch_scripts/build.sh
+  # Held for the launcher's life (and its processes'): build.sh refuses to relink under it.
+  exec {lfh_in_use}>>build/.in-use
+  flock -s "$lfh_in_use"
   run_dir="runs/$experiment"
   mkdir -p "$run_dir/logs"
   cp "$2" "$run_dir/config.yaml"
@@ -36,8 +39,9 @@ lfh_need_config() {
 # lfh_method METHOD: what a comparison method name means, or an exit (2) naming what is wrong
 # with it. Sets LEARNER_ARGS, RELABELER_ARGS (empty: no relabeler) and METHOD_SETTINGS
 # (learner KEY=VALUE settings for lfh_config_with). LfH variants chain options: lfh-lamX
-# (hindsight_lambda), lfh-dualX (dual_clip), lfh-autocap, -etaX / -all / -random (selection);
-# grpo and lfh both take -stdX (exploration noise std X from the initial checkpoint on).
+# (hindsight_lambda), lfh-autocap, -etaX / -all / -random (selection); grpo and lfh both take
+# -dualX (dual_clip, on every term) and -stdX (exploration noise std X from the initial
+# checkpoint on).
 lfh_method() {
   LEARNER_ARGS=(--algorithm lfh)
   RELABELER_ARGS=()
@@ -58,8 +62,8 @@ lfh_method() {
       echo "$(basename "$0" .sh): '$opt' in method '$1' needs a number (e.g. lam0.5)" >&2
       exit 2
     fi
-    if [ "$base" = grpo ] && [ -n "$opt" ] && [[ ! "$opt" =~ ^std ]]; then
-      echo "$(basename "$0" .sh): '$opt' in method '$1' is an LfH option (grpo takes only stdX)" >&2
+    if [ "$base" = grpo ] && [ -n "$opt" ] && [[ ! "$opt" =~ ^(std|dual) ]]; then
+      echo "$(basename "$0" .sh): '$opt' in method '$1' is an LfH option (grpo takes only stdX and dualX)" >&2
       exit 2
     fi
     case "$opt" in

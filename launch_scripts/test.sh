@@ -6,5 +6,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
 launch_scripts/install_deps.sh
 launch_scripts/build.sh
+exec {in_use}>>build/.in-use   # the tests run build/bin: build.sh refuses to relink under them
+flock -s "$in_use"
 cd build
 ctest --output-on-failure -j "${LFH_TEST_JOBS:-2}" "$@"

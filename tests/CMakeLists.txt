@@ -75,6 +75,9 @@ target_link_libraries(test_cold_start PRIVATE lfh_sim lfh_relabel)
 # The launchers' shell library: locks shared by two launchers on one experiment folder.
 add_test(NAME test_launch_lib COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/test_launch_lib.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_launch_lib PROPERTIES LABELS quick TIMEOUT 60)
+# launch_scripts/build.sh refuses to relink binaries a running launcher uses.
+add_test(NAME test_build_guard COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/test_build_guard.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_build_guard PROPERTIES LABELS quick TIMEOUT 60)
 # The comparison report's table, per-task table and plots, on made-up runs with known numbers.
 add_test(NAME test_report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/test_report.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_report PROPERTIES LABELS quick TIMEOUT 60)

@@ -86,12 +86,16 @@ lfh_method grpo
 lfh_method grpo-std0.5
 [ "${LEARNER_ARGS[*]}" = "--algorithm grpo --exploration-std 0.5" ] && [ "${#RELABELER_ARGS[@]}" -eq 0 ] ||
   fail "grpo-std0.5: ${LEARNER_ARGS[*]} / ${RELABELER_ARGS[*]}"
+lfh_method grpo-dual3
+[ "${LEARNER_ARGS[*]}" = "--algorithm grpo" ] && [ "${METHOD_SETTINGS[*]}" = "dual_clip=3" ] &&
+  [ "${#RELABELER_ARGS[@]}" -eq 0 ] || fail "grpo-dual3: ${LEARNER_ARGS[*]} / ${METHOD_SETTINGS[*]}"
 lfh_method lfh-std0.5-all
 [ "${LEARNER_ARGS[*]}" = "--algorithm lfh --exploration-std 0.5" ] && [ "${RELABELER_ARGS[*]}" = "--mode lfh --selection all" ] ||
   fail "lfh-std0.5-all: ${LEARNER_ARGS[*]} / ${RELABELER_ARGS[*]}"
 for bad in "ppo:unknown method 'ppo'" "lfh-lamx:'lamx' in method 'lfh-lamx' needs a number" \
            "lfh-eta:'eta' in method 'lfh-eta' needs a number" "lfh-fast:unknown option 'fast' in method 'lfh-fast'" \
            "grpo-lam0.5:'lam0.5' in method 'grpo-lam0.5' is an LfH option" "grpo-std:'std' in method 'grpo-std' needs a number" \
+           "grpo-autocap:'autocap' in method 'grpo-autocap' is an LfH option" \
            "grpox:unknown method 'grpox'"; do
   said="$( (lfh_method "${bad%%:*}") 2>&1)" && fail "method ${bad%%:*} accepted"
   [[ "$said" == *"${bad#*:}"* ]] || fail "unclear refusal of ${bad%%:*}: '$said'"
