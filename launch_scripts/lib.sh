@@ -117,9 +117,21 @@ lfh_record_demos_now() {
   echo "$(basename "$0" .sh): recording $groups scripted demonstration group(s) on '$suite'"
   lfh_start record "$run_dir/logs/record.log" "$bin/lfh-record" "${common[@]}" --experiment "$experiment.demos" \
     -o "$out.part" --topics TrajectoryGroup --count "$groups"
+  # A line per group would flood the terminal: the log takes them, the terminal a count.
+  local log="$run_dir/logs/demos-actor.log"
+  touch "$log"
+  # From the log's current end (an earlier attempt's lines stay out of the count), whenever
+  # tail starts.
+  tail -c "+$(($(stat -c %s "$log") + 1))" -F "$log" 2>/dev/null > >(grep --line-buffered -E "\] group [0-9]+ " |
+    awk -v n="$groups" -v me="$(basename "$0" .sh)" \
+      '{ c++; if (c % 100 == 0 || c == n) { printf "%s:   demonstrations %d/%d\n", me, c, n; fflush() } }') &
+  progress_pid=$!
   "$bin/lfh-actor" "${common[@]}" --experiment "$experiment.demos" --demos --suite "$suite" --k 1 \
-    --groups "$groups" --seed 7 "$@" --log-file "$run_dir/logs/demos-actor.log"
+    --groups "$groups" --seed 7 "$@" 2>>"$log"
   wait "${pids[0]}"
+  sleep 0.5  # the count's last line
+  kill "$progress_pid" 2>/dev/null || true
+  progress_pid=""
   pids=()
   names=()
   mv "$out.part" "$out"

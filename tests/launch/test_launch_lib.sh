@@ -52,6 +52,19 @@ bash -euo pipefail -c 'source "$1/launch_scripts/lib.sh"; bin="$2/bin" run_dir="
   fail "a failed SFT returned success"
 [ ! -e "$dir/went_on" ] || fail "the launcher went on after a failed SFT"
 
+# Demonstrations: the terminal gets a count per hundred groups, the log every group line.
+printf '#!/usr/bin/env bash\nwhile [ $# -gt 0 ]; do [ "$1" = -o ] && out="$2"; shift; done\nsleep 0.3; echo mcap > "$out"\n' > "$bin/lfh-record"
+printf '#!/usr/bin/env bash\nfor i in $(seq 0 249); do echo "[actor:0] group $i train/x (policy v0): 1/1 succeeded" >&2; done\n' > "$bin/lfh-actor"
+chmod +x "$bin/lfh-record" "$bin/lfh-actor"
+mkdir -p "$dir/logs"
+said="$(lfh_record_demos "$dir/demos.mcap" train 250)"
+[ -s "$dir/demos.mcap" ] && [ ! -e "$dir/demos.mcap.part" ] || fail "demonstrations not moved into place"
+[ "$(grep -c '] group ' "$dir/logs/demos-actor.log")" -eq 250 ] || fail "the demos log lacks group lines"
+[[ "$said" != *"] group "* ]] || fail "group lines reached the terminal: '$said'"
+[ "$(grep -o 'demonstrations [0-9]*/250' <<< "$said" | tr '\n' ' ')" = "demonstrations 100/250 demonstrations 200/250 demonstrations 250/250 " ] ||
+  fail "demonstration counts: '$said'"
+[ -z "$progress_pid" ] || fail "the count's filter was left running"
+
 # A run whose actor dies: the launcher stops, and leaves nothing behind that holds the run's lock.
 printf '#!/usr/bin/env bash\nexit 3\n' > "$bin/lfh-actor"
 # (A background job of a script starts with SIGINT ignored and a bash script cannot trap it, so
