@@ -8,10 +8,14 @@
 #   groups_kept.png  mean fraction of groups with gradient per learner step
 #   summary.md       per method: seeds, final success (per seed the mean of its last two
 #                    evaluations; mean ± sd over seeds), groups kept, the step at which the mean
-#                    curve first reaches GRPO's final success, the sample-efficiency ratio, and
-#                    the mean over all evaluations (area under the curve: robust where curves
-#                    are not monotone), and how many of its hindsight relabels name a goal of
-#                    the suite (what hindsight can teach that the evaluation sees)
+#                    curve first reaches its GRPO reference's final success, the
+#                    sample-efficiency ratio, and the mean over all evaluations (area under the
+#                    curve: robust where curves are not monotone), how many of its hindsight
+#                    relabels name a goal of the suite (what hindsight can teach that the
+#                    evaluation sees), and the hindsight ratio r~'s quantiles (how much of the
+#                    hindsight term the clip leaves)
+# A method's GRPO reference is GRPO with the same dual clip and noise options when that is in
+# the report (lfh-dual3-std0.5 against grpo-dual3-std0.5: like for like), else plain grpo.
 # Needs jq, awk and gnuplot (install_deps.sh).
 set -euo pipefail
 run_dir="$1"
@@ -76,7 +80,8 @@ final_of() {
     END { if (seed != "") emit(); if (!n) { print "0 nan -"; exit }
           m = s / n; sd = n > 1 ? sprintf("%.3f", sqrt((q - s * s / n) / (n - 1))) : "-"; printf "%d %.4f %s\n", minlast, m, sd }'
 }
-seeds_of() { cut -f1 "$tmp/$1.raw.tsv" | sort -u | grep -c . || true; }
+# Seeds with an evaluation after step 0 (a run just started has none: not counted yet).
+seeds_of() { awk -F'\t' '$2 > 0 {print $1}' "$tmp/$1.raw.tsv" | sort -u | grep -c . || true; }
 first_reach() { awk -F'\t' -v t="$2" '$1 > 0 && $3 + 1e-9 >= t {print $1; exit}' "$tmp/$1.eval.tsv"; }
 curve_mean() { awk -F'\t' '$1 > 0 {s += $3; n++} END {if (n) printf "%.3f", s / n; else print "nan"}' "$tmp/$1.eval.tsv"; }
 # The suite's instructions, one per line (SUITE a name in tasks/suites or a YAML path).
@@ -92,6 +97,31 @@ relabels_in_suite() {
   inside=$(grep -cxF -f <(printf '%s\n' "$suite_goals") <<< "$all" || true)
   awk -v i="$inside" -v n="$(wc -l <<< "$all")" 'BEGIN {printf "%d/%d (%.0f %%)", i, n, 100 * i / n}'
 }
+# The hindsight ratio's quantiles (metrics.jsonl ratio_hindsight_q), each the median over the
+# steps with hindsight groups of all seeds: "q10 / q50 / q90", or "-" without such steps.
+ratio_quantiles() {
+  cat "$sdir/$1"/seed*/metrics.jsonl 2>/dev/null | jq -s -r '
+    [.[] | select((.groups_hindsight // 0) > 0 and .ratio_hindsight_q != null) | .ratio_hindsight_q] as $q
+    | def med(i): ($q | map(.[i]) | sort) as $v | $v[($v | length) / 2 | floor];
+      if ($q | length) == 0 then "-" else "\(med(0)) \(med(1)) \(med(2))" end' |
+    awk '$1 == "-" {print "-"; next} {printf "%.2f / %.2f / %.2f\n", $1, $2, $3}'
+}
+# A method's GRPO reference: "grpo" plus the method's dual-clip and noise options, when that
+# method is in the report, else "grpo".
+ref_of() {
+  local base="${1%%-*}" opts opt cand="grpo"
+  [ "$base" = grpo ] && { echo "$1"; return; }
+  IFS=- read -ra opts <<< "${1#"$base"}"
+  for opt in "${opts[@]}"; do [[ "$opt" =~ ^(dual|std)[0-9.]+$ ]] && cand+="-$opt"; done
+  in_report "$cand" && echo "$cand" || echo grpo
+}
+# in_report METHOD: METHOD is one of the report's methods and has runs (plots/ may hold files
+# of methods an earlier report had).
+in_report() {
+  local m
+  for m in "${methods[@]}"; do [ "$m" = "$1" ] && [ -s "$tmp/$m.raw.tsv" ] && return 0; done
+  return 1
+}
 kept_mean() { awk -F'\t' '{s += $3; n++} END {if (n) printf "%.2f", s / n; else print "nan"}' "$tmp/$1.keptraw.tsv"; }
 
 # Per task, each method's success at its seeds' last evaluations (mean over seeds).
@@ -102,37 +132,49 @@ per_task_table() {
   done | lfh_task_table "at each seed's last evaluation (mean over seeds)"
 }
 
-grpo_final=""
-[ -s "$tmp/grpo.raw.tsv" ] && grpo_final=$(final_of grpo | awk '$1 > 0 {print $2}')
-grpo_t=""
-[ -n "$grpo_final" ] && awk -v s="$grpo_final" 'BEGIN {exit !(s > 0)}' && grpo_t=$(first_reach grpo "$grpo_final")
+# Each reference's final success and the first step its own mean curve reaches it ("" when it
+# has no runs, or a final of 0, where neither is defined).
+declare -A ref_final ref_t
+for m in "${methods[@]}"; do
+  r=$(ref_of "$m")
+  [ -n "${ref_final[$r]+set}" ] && continue
+  ref_final[$r]=""
+  ref_t[$r]=""
+  in_report "$r" && ref_final[$r]=$(final_of "$r" | awk '$1 > 0 {print $2}')
+  if [ -n "${ref_final[$r]}" ] && awk -v s="${ref_final[$r]}" 'BEGIN {exit !(s > 0)}'; then
+    ref_t[$r]=$(first_reach "$r" "${ref_final[$r]}")
+  fi
+done
 {
   echo "# $(basename "$run_dir") / $suite"
   echo
   echo "Initial policy on $suite: $init_mean (mean over its evaluations)."
   echo
-  echo "| method | seeds | last step (all seeds) | final success (last 2 evals), mean ± sd over seeds | mean success over all evals (area) | mean groups kept | relabels naming a goal of the suite | first step the mean reaches GRPO's final | ratio t_GRPO / t |"
-  echo "|---|---|---|---|---|---|---|---|---|"
+  echo "| method | seeds | last step (all seeds) | final success (last 2 evals), mean ± sd over seeds | mean success over all evals (area) | mean groups kept | relabels naming a goal of the suite | hindsight r~ q10 / q50 / q90 | GRPO reference | first step the mean reaches the reference's final | ratio t_ref / t |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|"
   last_steps=""  # each row's last step: more than one value means runs in progress
   for m in "${methods[@]}"; do
     [ -s "$tmp/$m.raw.tsv" ] || continue
     read -r step mean sd <<< "$(final_of "$m")"
     [ "$step" -gt 0 ] || continue
     last_steps+="$step"$'\n'
+    r=$(ref_of "$m")
     t=""
-    [ -n "$grpo_t" ] && t=$(first_reach "$m" "$grpo_final")
+    [ -n "${ref_t[$r]}" ] && t=$(first_reach "$m" "${ref_final[$r]}")
     ratio="-"
-    [ -n "$grpo_t" ] && [ -n "$t" ] && ratio=$(awk -v a="$grpo_t" -v b="$t" 'BEGIN {printf "%.2f", a / b}')
-    echo "| $m | $(seeds_of "$m") | $step | $(printf '%.3f' "$mean") ± $sd | $(curve_mean "$m") | $(kept_mean "$m") | $(relabels_in_suite "$m") | ${t:--} | $ratio |"
+    [ -n "${ref_t[$r]}" ] && [ -n "$t" ] && ratio=$(awk -v a="${ref_t[$r]}" -v b="$t" 'BEGIN {printf "%.2f", a / b}')
+    echo "| $m | $(seeds_of "$m") | $step | $(printf '%.3f' "$mean") ± $sd | $(curve_mean "$m") | $(kept_mean "$m") | $(relabels_in_suite "$m") | $(ratio_quantiles "$m") | $r | ${t:--} | $ratio |"
   done
   echo
-  if [ -z "$grpo_final" ]; then
-    echo "No GRPO run yet: no reference for the step and ratio columns."
-  elif [ -z "$grpo_t" ]; then
-    echo "GRPO's final mean success is $grpo_final: the step and ratio columns are undefined."
-  else
-    echo "GRPO's final success $grpo_final, first reached by GRPO's mean curve at step $grpo_t."
-  fi
+  for r in $(printf '%s\n' "${!ref_final[@]}" | sort); do
+    if ! in_report "$r"; then
+      echo "No $r run yet: no reference for the step and ratio columns of the methods against it."
+    elif [ -z "${ref_t[$r]}" ]; then
+      echo "$r's final mean success is ${ref_final[$r]:-0}: the step and ratio columns against it are undefined."
+    else
+      echo "$r's final success ${ref_final[$r]}, first reached by its mean curve at step ${ref_t[$r]}."
+    fi
+  done
   [ "$(printf '%s' "$last_steps" | sort -un | wc -l)" -le 1 ] ||
     echo "Runs still in progress are listed at their last evaluated step (the third column)."
   echo
