@@ -169,8 +169,15 @@ lfh_eval_now() {
   local ck="$1" suite="$2" episodes="$3" out="$4" log="$5"
   shift 5
   echo "$(basename "$0" .sh): evaluating $ck on '$suite' ($episodes episodes per task)"
+  # The terminal gets the result line; the per-task progress goes to the log.
+  local rc=0
   "$bin/lfh-eval" --checkpoint "$ck" --suite "$suite" --episodes "$episodes" --out "$out.part" "$@" \
-    --log-file "$log" | sed "s/^/$(basename "$0" .sh):   /"
+    2>>"$log" | sed "s/^/$(basename "$0" .sh):   /" || rc=$?
+  if [ "$rc" -ne 0 ]; then
+    echo "$(basename "$0" .sh): lfh-eval of $ck exited with code $rc; the end of $log:" >&2
+    tail -n 5 "$log" >&2
+    exit 1
+  fi
   mv "$out.part" "$out"
 }
 

@@ -23,7 +23,9 @@ cat > "$bin/lfh-eval" <<'FAKE'
 #!/usr/bin/env bash
 while [ $# -gt 0 ]; do [ "$1" = --out ] && out="$2"; shift; done
 echo run >> "$(dirname "$0")/calls"
+echo "[eval:0] task_a: 1/1 (100 %)" >&2
 sleep 1
+echo "success 0.500 (1/2) on suite"
 echo '{"suite": "suite", "result": {"success_rate": 0.5}}' > "$out"
 FAKE
 chmod +x "$bin/lfh-eval"
@@ -37,6 +39,20 @@ wait
 said="$( (lfh_eval ck other_suite 1 "$dir/eval/a.json" "$dir/eval.log") 2>&1)" && fail "another suite's result was reused"
 [[ "$said" == *"is an evaluation on 'suite', not on 'other_suite'"* ]] || fail "unclear refusal: '$said'"
 [ "$(wc -l < "$bin/calls")" -eq 1 ] || fail "lfh-eval ran for the refused evaluation"
+# The terminal gets the result, the log the per-task progress; a failing lfh-eval stops the
+# launcher with the log's end and leaves no result.
+said="$(lfh_eval ck suite 1 "$dir/eval/b.json" "$dir/evalb.log" 2>&1)"
+[[ "$said" == *"success 0.500 (1/2) on suite"* ]] || fail "no result line: '$said'"
+[[ "$said" != *"task_a"* ]] && grep -q "task_a: 1/1" "$dir/evalb.log" || fail "progress not in the log only: '$said'"
+mkdir -p "$dir/bad"
+printf '#!/usr/bin/env bash\necho "[eval:0] no checkpoint at ck" >&2\nexit 5\n' > "$dir/bad/lfh-eval"
+chmod +x "$dir/bad/lfh-eval"
+said="$(bash -euo pipefail -c 'source "$1/launch_scripts/lib.sh"; bin="$2/bad"
+  lfh_eval ck suite 1 "$2/eval/c.json" "$2/evalc.log"; echo went-on' _ "$1" "$dir" 2>&1)" &&
+  fail "a failed evaluation returned success: '$said'"
+[[ "$said" == *"exited with code 5"*"no checkpoint at ck"* && "$said" != *went-on* ]] ||
+  fail "unclear failed evaluation: '$said'"
+[ ! -e "$dir/eval/c.json" ] || fail "a failed evaluation left a result"
 
 # SFT: made once, skipped when its checkpoint exists, and a failing lfh-learner stops the launcher.
 run_dir="$dir"; common=(--config c.yaml --domain 0); experiment=x
