@@ -9,18 +9,24 @@ learner_pid=""
 progress_pid=""
 
 # lfh_setup EXPERIMENT CONFIG DOMAIN: installs what is missing (unless LFH_SKIP_INSTALL=1),
-# builds, and makes runs/EXPERIMENT/ with the config used in it.
+# builds, and makes runs/EXPERIMENT/ with the config used in it. LFH_BIN=DIR runs the binaries
+# in DIR instead and builds nothing; LFH_RUNS=DIR puts the run folder in DIR instead of runs/.
 lfh_setup() {
   experiment="$1"
   [ "${LFH_SKIP_INSTALL:-0}" = 1 ] || launch_scripts/install_deps.sh
-  launch_scripts/build.sh
+  if [ -n "${LFH_BIN:-}" ]; then
+    bin="$LFH_BIN"
+    [ -x "$bin/lfh-learner" ] || { echo "$(basename "$0" .sh): LFH_BIN=$bin has no lfh-learner" >&2; exit 2; }
+  else
+    launch_scripts/build.sh
+    bin=build/bin
+  fi
   # Held for the launcher's life (and its processes'): build.sh refuses to relink under it.
-  exec {lfh_in_use}>>build/.in-use
+  exec {lfh_in_use}>>"$bin/../.in-use"
   flock -s "$lfh_in_use"
-  run_dir="runs/$experiment"
+  run_dir="${LFH_RUNS:-runs}/$experiment"
   mkdir -p "$run_dir/logs"
   cp "$2" "$run_dir/config.yaml"
-  bin=build/bin
   common=(--config "$2" --domain "$3")
   # Threads: three libtorch processes and llvmpipe must not oversubscribe two cores.
   export OMP_NUM_THREADS=1 LP_NUM_THREADS=1

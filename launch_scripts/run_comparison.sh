@@ -6,8 +6,8 @@
 #
 # It takes hours with the defaults. It resumes: a finished run is skipped, an interrupted one
 # continues from its newest checkpoint, an evaluation that exists is not redone. Ctrl-C stops
-# every process cleanly. Do not rebuild under it: a binary being relinked as the launcher starts
-# it fails to start (the launcher stops, naming it; run it again to resume).
+# every process cleanly. build.sh refuses to relink build/ while it runs (a binary relinked as
+# the launcher starts it fails to start).
 #
 # Usage: launch_scripts/run_comparison.sh [experiment] [config]
 #   LFH_METHODS  runs to make (default: grpo lfh rephrase-only reward-only random-reward
@@ -15,11 +15,13 @@
 #                lfh-all / lfh-random: those group selections. LfH variants chain options:
 #                lfh-lamX (hindsight_lambda X), lfh-dualX (dual_clip X), lfh-autocap, with
 #                -etaX / -all / -random, e.g. lfh-lam0.5-dual3. grpo-stdX / lfh-stdX: exploration
-#                noise std X instead of the initial checkpoint's (the noise-level ablation).
+#                noise std X instead of the initial checkpoint's (the noise-level ablation);
+#                grpo-dualX: GRPO with the same dual clip (like for like with lfh-dualX).
 #   LFH_SEEDS    (default "1 2 3") actor and learner seed; with LFH_INIT=scratch also the init's
 #   LFH_SUITES   (default "heldout_push heldout_position"; heldout_task is the harder third)
 #   LFH_INIT     sft (demonstrations + behaviour cloning, cached) or scratch (lfh-learner init)
-#   LFH_EVAL_EPISODES (8 per task), LFH_DEMO_GROUPS (600), LFH_DOMAIN (0), LFH_SKIP_INSTALL=1
+#   LFH_EVAL_EPISODES (8 per task), LFH_DEMO_GROUPS (600), LFH_DOMAIN (0), LFH_SKIP_INSTALL=1,
+#   LFH_BIN (prebuilt binaries; nothing built), LFH_RUNS (the folder of run folders, runs/)
 # The whole body is one compound command, read before it runs: editing this file during an
 # hours-long run cannot change what the run does.
 {

@@ -14,7 +14,8 @@
 # Usage: launch_scripts/run_local.sh [experiment] [config]
 #   LFH_DOMAIN (0), LFH_DEMO_GROUPS (600), LFH_EVAL_EPISODES (8 per task), LFH_METHODS ("grpo lfh";
 #   any of run_comparison.sh's method names),
-#   LFH_SKIP_INSTALL=1 to skip install_deps.sh.
+#   LFH_SKIP_INSTALL=1 to skip install_deps.sh, LFH_BIN (prebuilt binaries; nothing built),
+#   LFH_RUNS (the folder of run folders, runs/).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"

@@ -75,6 +75,9 @@ target_link_libraries(test_cold_start PRIVATE lfh_sim lfh_relabel)
 # The launchers' shell library: locks shared by two launchers on one experiment folder.
 add_test(NAME test_launch_lib COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/test_launch_lib.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_launch_lib PROPERTIES LABELS quick TIMEOUT 60)
+# The README's main command (run_local.sh) end to end on a tiny config, and its resume.
+add_test(NAME test_run_local COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/test_run_local.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_run_local PROPERTIES LABELS slow TIMEOUT 400)
 # launch_scripts/build.sh refuses to relink binaries a running launcher uses.
 add_test(NAME test_build_guard COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/test_build_guard.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_build_guard PROPERTIES LABELS quick TIMEOUT 60)

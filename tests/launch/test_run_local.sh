@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# The README's main command end to end on a tiny config (tests/launch/tiny_local.yaml): every
+# stage of run_local.sh — demonstrations, SFT, its evaluations, GRPO and LfH over DDS, frozen
+# evaluations of every checkpoint, the report — with the binaries of this build. Checks the
+# run folder a user looks at, the terminal's progress (counts and step lines, no log flood),
+# that nothing it started is left running, and that a second run resumes instead of redoing.
+# Usage: test_run_local.sh BIN_DIR SOURCE_DIR
+set -euo pipefail
+bin="$(cd "$1" && pwd)" src="$2"
+dir="$(mktemp -d)"
+trap 'rm -rf "$dir"' EXIT
+fail() { echo "FAILED: $*" >&2; exit 1; }
+run() {
+  LFH_SKIP_INSTALL=1 LFH_BIN="$bin" LFH_RUNS="$dir/runs" LFH_DOMAIN=57 LFH_DEMO_GROUPS=12 LFH_EVAL_EPISODES=1 \
+    "$src/launch_scripts/run_local.sh" t "$src/tests/launch/tiny_local.yaml" > "$dir/out$1.txt" 2>&1 ||
+    fail "run_local.sh (run $1) failed: $(tail -n 20 "$dir/out$1.txt")"
+}
+run 1
+out="$dir/out1.txt" rd="$dir/runs/t"
+
+# The run folder.
+for f in config.yaml demos.mcap sft/step_000000/meta.json eval/sft_train.json eval/sft_heldout_push.json summary.md; do
+  [ -s "$rd/$f" ] || fail "no $f in the run folder: $(ls -R "$rd" | head -40)"
+done
+for m in grpo lfh; do
+  [ "$(wc -l < "$rd/$m/metrics.jsonl")" -eq 2 ] || fail "$m: $(wc -l < "$rd/$m/metrics.jsonl") metrics lines, not 2"
+  [ -f "$rd/$m/checkpoints/step_000002/meta.json" ] || fail "$m: no step-2 checkpoint"
+  ls "$rd/eval/${m}_step_"*.json > /dev/null 2>&1 || fail "$m: no frozen evaluation of its checkpoints"
+  grep -q "^| $m |" "$rd/summary.md" || fail "summary.md has no $m row: $(cat "$rd/summary.md")"
+done
+for png in success groups_kept train_success; do
+  [ "$(head -c 4 "$rd/$png.png" 2>/dev/null | tail -c 3)" = PNG ] || fail "no $png.png"
+done
+find "$rd/videos" -name '*.mp4' -size +1k | grep -q . || fail "no rollout video"
+
+# The terminal: each stage says what it does, a line per learner step, counts not log lines.
+grep -q "demonstrations 12/12" "$out" || fail "no demonstration count: $(head -20 "$out")"
+for m in grpo lfh; do
+  grep -q "training $m (partition t.$m); progress:" "$out" || fail "no training line for $m"
+done
+[ "$(grep -c ' step [12]/2 | rollouts ' "$out")" -eq 4 ] || fail "progress lines: $(grep ' step ' "$out")"
+! grep -q "\] group [0-9]" "$out" || fail "actor log lines reached the terminal: $(grep -m3 '] group' "$out")"
+lines=$(wc -l < "$out")
+[ "$lines" -lt 150 ] || fail "$lines terminal lines for a two-step job (a log flood)"
+grep -q "run_local: done; see $rd/summary.md" "$out" || fail "no final line: $(tail -3 "$out")"
+
+# Nothing it started outlives it.
+! pgrep -f -- "--domain 57" > /dev/null || fail "processes left running: $(pgrep -af -- '--domain 57')"
+
+# Again: everything is there, so nothing is recorded, cloned, trained or evaluated twice.
+run 2
+grep -q "recording\|behaviour cloning\|evaluating" "$dir/out2.txt" && fail "the second run redid work: $(cat "$dir/out2.txt")"
+for m in grpo lfh; do
+  grep -q "$m already has 2 steps" "$dir/out2.txt" || fail "the second run did not skip $m: $(cat "$dir/out2.txt")"
+done
+echo "test_run_local: passed ($lines terminal lines)"
