@@ -53,4 +53,27 @@ grep -q "recording\|behaviour cloning\|evaluating" "$dir/out2.txt" && fail "the 
 for m in grpo lfh; do
   grep -q "$m already has 2 steps" "$dir/out2.txt" || fail "the second run did not skip $m: $(cat "$dir/out2.txt")"
 done
-echo "test_run_local: passed ($lines terminal lines)"
+# Interrupted during training (SIGTERM, as Ctrl-C reaches a foreground job as SIGINT): every
+# process stops, the learner leaves a checkpoint, and the next run resumes from it to the end
+# with one metrics line per step.
+sed 's/^  steps: 2/  steps: 6/' "$src/tests/launch/tiny_local.yaml" > "$dir/six.yaml"
+LFH_SKIP_INSTALL=1 LFH_BIN="$bin" LFH_RUNS="$dir/runs" LFH_DOMAIN=57 LFH_DEMO_GROUPS=12 LFH_EVAL_EPISODES=1 \
+  LFH_METHODS=grpo "$src/launch_scripts/run_local.sh" u "$dir/six.yaml" > "$dir/out3.txt" 2>&1 &
+launcher=$!
+for _ in $(seq 600); do grep -q " step 2/6 " "$dir/out3.txt" && break; sleep 0.2; done
+grep -q " step 2/6 " "$dir/out3.txt" || fail "no second step to interrupt after: $(tail -5 "$dir/out3.txt")"
+kill -TERM "$launcher"
+rc=0; wait "$launcher" || rc=$?
+[ "$rc" -eq 130 ] || fail "interrupted launcher exited $rc: $(tail -5 "$dir/out3.txt")"
+grep -q "interrupted, stopping every process" "$dir/out3.txt" || fail "no interruption message"
+! pgrep -f -- "--domain 57" > /dev/null || fail "processes left after the interrupt: $(pgrep -af -- '--domain 57')"
+ls "$dir/runs/u/grpo/checkpoints" | grep -q step_ || fail "no checkpoint after the interrupt"
+had=$(wc -l < "$dir/runs/u/grpo/metrics.jsonl")
+[ "$had" -ge 2 ] && [ "$had" -lt 6 ] || fail "$had steps when interrupted"
+LFH_SKIP_INSTALL=1 LFH_BIN="$bin" LFH_RUNS="$dir/runs" LFH_DOMAIN=57 LFH_DEMO_GROUPS=12 LFH_EVAL_EPISODES=1 \
+  LFH_METHODS=grpo "$src/launch_scripts/run_local.sh" u "$dir/six.yaml" > "$dir/out4.txt" 2>&1 ||
+  fail "the resumed run failed: $(tail -n 20 "$dir/out4.txt")"
+grep -q "resumed" "$dir/out4.txt" || fail "the second run did not resume: $(grep -m5 'step\|train' "$dir/out4.txt")"
+[ "$(jq -s -c 'map(.step)' "$dir/runs/u/grpo/metrics.jsonl")" = "[1,2,3,4,5,6]" ] ||
+  fail "steps after the resume: $(jq -s -c 'map(.step)' "$dir/runs/u/grpo/metrics.jsonl")"
+echo "test_run_local: passed ($lines terminal lines; interrupted at step $had and resumed)"
