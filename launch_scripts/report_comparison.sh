@@ -25,6 +25,9 @@ methods=("$@")
 sdir="$run_dir/$suite"
 tmp="$sdir/plots"
 mkdir -p "$tmp"
+# Two launchers finishing together report on the same folder: one at a time (plots/ is shared).
+exec {report_lock}>>"$sdir/.report.lock"
+flock "$report_lock"
 
 # Success of the initial policy: one file (SFT) or one per seed (scratch).
 init_sr() {  # init_sr SEED

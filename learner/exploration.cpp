@@ -30,4 +30,6 @@ double exploration_std(const policy::PolicyNet& net) {
   return std::exp(net->log_std()[0].item<double>());
 }
 
+bool same_exploration_std(double a, double b) { return std::abs(std::log(a) - std::log(b)) <= 1e-4; }
+
 }  // namespace lfh::learner

@@ -17,4 +17,8 @@ policy::PolicyNet with_exploration_std(policy::PolicyNet& net, double std);
 // unless learnt).
 double exploration_std(const policy::PolicyNet& net);
 
+// Whether two exploration stds are the same noise, to the precision a checkpoint keeps it (a
+// float log-std): what a resume and the KL reference compare with.
+bool same_exploration_std(double a, double b);
+
 }  // namespace lfh::learner

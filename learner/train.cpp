@@ -224,7 +224,7 @@ policy::PolicyNet apply_exploration_std(policy::PolicyNet& net, double std, bool
     return net;
   }
   if (resumed) {
-    if (std::abs(std::log(std) - std::log(had)) > 1e-4)
+    if (!same_exploration_std(std, had))
       throw Error("learner: --exploration-std " + std::to_string(std) + " differs from the resumed checkpoint's " +
                   std::to_string(had) + ": a run keeps the noise it started with");
     return net;
@@ -276,7 +276,7 @@ int train(const Config& config, const TrainOptions& opt) {
     // The reference samples with the run's noise too, or k3 would not be 0 at the reference.
     policy::PolicyNet ref = load_policy(opt.init.empty() ? *resume_from : opt.init);
     const double run_std = exploration_std(net);
-    if (std::abs(std::log(exploration_std(ref)) - std::log(run_std)) > 1e-6) ref = with_exploration_std(ref, run_std);
+    if (!same_exploration_std(exploration_std(ref), run_std)) ref = with_exploration_std(ref, run_std);
     reference.emplace(ref);
   }
   std::vector<torch::Tensor> params;

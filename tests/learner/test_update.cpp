@@ -152,6 +152,9 @@ TEST_CASE("a run's exploration noise replaces the initial one and nothing else",
   policy::PolicyNet wide = with_exploration_std(net, 0.5);
   CHECK(exploration_std(wide) == Approx(0.5).epsilon(1e-6));
   CHECK(exploration_std(net) == Approx(before));  // the original is untouched
+  // What a checkpoint keeps (a float log-std) is the same noise; one percent more is not.
+  CHECK(same_exploration_std(0.5, exploration_std(wide)));
+  CHECK_FALSE(same_exploration_std(0.5, 0.505));
   CHECK(wide->architecture().log_std == Approx(std::log(0.5)));
   CHECK(wide->architecture().hash() != net->architecture().hash());  // checkpoints and weights say which noise
 
