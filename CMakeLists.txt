@@ -16,11 +16,13 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_BUILD_RPATH ${CMAKE_BINARY_DIR}/lib)
 
 # Two cores: ccache makes a re-configure, a branch switch or a fresh clone cheap. The base dir
-# makes a clone elsewhere hit the same entries; the sloppiness (and -fpch-preprocess) lets the
-# translation units that include the precompiled torch header be cached at all.
+# and NOHASHDIR (with -g ccache otherwise hashes the build directory) make a clone elsewhere hit
+# the same entries — its debug info then names the first build's directory; the sloppiness (and
+# -fpch-preprocess) lets the translation units that include the precompiled torch header be
+# cached at all.
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
-  set(LFH_CCACHE ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR}
+  set(LFH_CCACHE ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} CCACHE_NOHASHDIR=1
       CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
       ${CCACHE_PROGRAM})
   set(CMAKE_C_COMPILER_LAUNCHER ${LFH_CCACHE})

@@ -17,7 +17,7 @@ set output '$out'
 set title '$title'
 set xlabel '$xl'
 set ylabel '$yl'
-set yrange [0:1.05]
+set yrange [0:0.1<*<1.05]   # rates: the data's own top (at least 0.1), so small rates stay readable
 set grid
 set key outside right top
 $extra
