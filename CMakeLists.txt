@@ -15,11 +15,12 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_BUILD_RPATH ${CMAKE_BINARY_DIR}/lib)
 
-# Two cores: ccache makes a re-configure, a branch switch or a fresh clone cheap. The base dir
-# and NOHASHDIR (with -g ccache otherwise hashes the build directory) make a clone elsewhere hit
-# the same entries — its debug info then names the first build's directory; the sloppiness (and
-# -fpch-preprocess) lets the translation units that include the precompiled torch header be
-# cached at all.
+# Two cores: ccache makes a re-configure or a branch switch cheap. The base dir and NOHASHDIR
+# (with -g ccache otherwise hashes the build directory) let a fresh clone elsewhere hit the
+# entries of the translation units without torch (its debug info then names the first build's
+# directory); the ones with the precompiled torch header still miss there, as the .gch differs
+# per directory (docs/PERFORMANCE.md, Build). The sloppiness and -fpch-preprocess let those be
+# cached at all, for rebuilds in one checkout.
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(LFH_CCACHE ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_SOURCE_DIR} CCACHE_NOHASHDIR=1
