@@ -125,13 +125,7 @@ lfh_record_demos_now() {
     -o "$out.part" --topics TrajectoryGroup --count "$groups"
   # A line per group would flood the terminal: the log takes them, the terminal a count.
   local log="$run_dir/logs/demos-actor.log"
-  touch "$log"
-  # From the log's current end (an earlier attempt's lines stay out of the count), whenever
-  # tail starts.
-  tail -c "+$(($(stat -c %s "$log") + 1))" -F "$log" 2>/dev/null > >(grep --line-buffered -E "\] group [0-9]+ " |
-    awk -v n="$groups" -v me="$(basename "$0" .sh)" \
-      '{ c++; if (c % 100 == 0 || c == n) { printf "%s:   demonstrations %d/%d\n", me, c, n; fflush() } }') &
-  progress_pid=$!
+  lfh_follow "$log" lfh_count_demos "$groups"
   "$bin/lfh-actor" "${common[@]}" --experiment "$experiment.demos" --demos --suite "$suite" --k 1 \
     --groups "$groups" --seed 7 "$@" 2>>"$log"
   wait "${pids[0]}"
@@ -141,6 +135,25 @@ lfh_record_demos_now() {
   pids=()
   names=()
   mv "$out.part" "$out"
+}
+
+# lfh_follow LOG FILTER ARGS...: FILTER ARGS reads what is appended to LOG from now on (an
+# earlier attempt's lines stay out; whenever tail gets going, nothing written after this call is
+# missed), in the background; progress_pid is tail's own pid, so stopping it ends the filter
+# too (no tail left following the file).
+lfh_follow() {
+  local log="$1"
+  shift
+  touch "$log"
+  tail -c "+$(($(stat -c %s "$log") + 1))" -F "$log" 2>/dev/null > >("$@") &
+  progress_pid=$!
+}
+lfh_count_demos() {  # lfh_count_demos N: "demonstrations c/N" per hundred group lines and at N
+  grep --line-buffered -E "\] group [0-9]+ " | awk -v n="$1" -v me="$(basename "$0" .sh)" \
+    '{ c++; if (c % 100 == 0 || c == n) { printf "%s:   demonstrations %d/%d\n", me, c, n; fflush() } }'
+}
+lfh_learner_progress() {  # the learner's step lines (and its auto-cap / resume lines), prefixed
+  grep --line-buffered -E " step [0-9]+/| auto cap| resumed " | sed -u "s/^.*\] /$(basename "$0" .sh):   /"
 }
 
 # lfh_sft DEMOS OUT: behaviour cloning into the checkpoint OUT, unless it exists.
@@ -298,16 +311,13 @@ lfh_train_run_unlocked() {
     --video-every 10 --video-dir "$rdir/videos" "${ACTOR_ARGS[@]}"
   local llog="$logs/learner.log"
   touch "$llog"  # a resumed run appends: its earlier log stays
+  lfh_follow "$llog" lfh_learner_progress
   local lcommon=("${common[@]}")
   [ -n "${LEARNER_CONFIG:-}" ] && lcommon[1]="$LEARNER_CONFIG"  # a method's own learner settings
   LFH_TORCH_THREADS=2 "$bin/lfh-learner" "${lcommon[@]}" --experiment "$part" train --init "$init" \
     --checkpoint-dir "$rdir/checkpoints" --metrics "$rdir/metrics.jsonl" --steps "$steps" "${resume[@]}" \
     "${LEARNER_ARGS[@]}" 2>>"$llog" &
   learner_pid=$!
-  # $! is tail's own pid, so stopping it ends the filter too (no tail left following the file).
-  tail -n 0 -F "$llog" 2>/dev/null > >(grep --line-buffered -E " step [0-9]+/| auto cap| resumed " |
-    sed -u "s/^.*\] /$(basename "$0" .sh):   /") &
-  progress_pid=$!
   while kill -0 "$learner_pid" 2>/dev/null; do
     lfh_check_alive "$logs"
     sleep 2

@@ -4,20 +4,26 @@
 #   `using USING with STYLE`; EXTRA: more gnuplot commands before the plot (arrows, labels).
 lfh_plot() {
   local out="$1" title="$2" xl="$3" yl="$4" suffix="$5" using="$6" style="$7" extra="${8:-}"
-  local cmd="" sep=""
+  local cmd="" sep="" files=() top
   for m in "${methods[@]}"; do
     [ -s "$tmp/$m.$suffix" ] || continue
+    files+=("$tmp/$m.$suffix")
     cmd+="$sep'$tmp/$m.$suffix' using $using with $style lw 2 title '$m'"
     sep=", "
   done
   [ -n "$cmd" ] || return 0
+  # Rates: the data's own top (at least 0.1, at most 1.05), so rates of a few percent stay
+  # readable; from the files (gnuplot's own bounded autoscale warns on all-zero data).
+  top=$(awk -F'\t' -v cols="$(cut -d: -f2- <<< "$using" | tr : ' ')" \
+    'BEGIN { n = split(cols, c, " ") } { for (i = 1; i <= n; i++) if ($c[i] + 0 > m) m = $c[i] + 0 }
+     END { t = 1.1 * m; if (t < 0.1) t = 0.1; if (t > 1.05) t = 1.05; printf "%.4f", t }' "${files[@]}")
   gnuplot <<GP
 set terminal pngcairo size 1000,600 font "DejaVu Sans,11" noenhanced
 set output '$out'
 set title '$title'
 set xlabel '$xl'
 set ylabel '$yl'
-set yrange [0:0.1<*<1.05]   # rates: the data's own top (at least 0.1), so small rates stay readable
+set yrange [0:$top]
 set grid
 set key outside right top
 $extra
