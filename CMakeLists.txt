@@ -4,7 +4,10 @@ project(lfh VERSION 0.1.0 LANGUAGES C CXX)
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# Every object is compiled with -fPIC, executables' too: then all targets that include torch
+# share one set of flags and can reuse one precompiled torch header (policy/CMakeLists.txt);
+# -fPIE for executables would make gcc refuse the header built with -fPIC.
+add_compile_options(-fPIC)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
 endif()
@@ -31,7 +34,7 @@ if(CCACHE_PROGRAM)
   add_compile_options(-fpch-preprocess)
 endif()
 
-add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -Winvalid-pch)
 
 find_package(CycloneDDS REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -42,8 +45,10 @@ find_package(Catch2 2 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 find_package(Threads REQUIRED)
-# Imported torch targets are visible in the directory that finds them and below: find it here.
+# Imported targets (torch, OpenCV) are visible in the directory that finds them and below:
+# find them here.
 find_package(Torch REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 
 enable_testing()
 
@@ -51,6 +56,7 @@ add_subdirectory(idl)
 add_subdirectory(common)
 add_subdirectory(tasks)
 add_subdirectory(policy)
+add_subdirectory(actor/sim)
 add_subdirectory(actor)
 add_subdirectory(learner)
 add_subdirectory(relabeler)

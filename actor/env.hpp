@@ -19,7 +19,6 @@
 namespace lfh::actor {
 
 struct EnvSpec {
-  std::string scene = std::string(LFH_SIM_ASSETS) + "/tabletop.xml";
   std::string camera = "agentview";
   int image_size = 64;          // policy frames, square
   int max_steps = 40;           // control steps per episode
@@ -66,7 +65,6 @@ class Env {
 
   tasks::WorldState world() const;
   int object_body(size_t k) const;  // body id of objects()[k]
-  const tasks::WorldState& initial_world() const { return initial_; }
   void render(int size, uint8_t* rgb);  // any size up to the scene's offscreen buffer
   sim::Sim& sim() { return sim_; }
   const sim::Controller& controller() const { return controller_; }

@@ -11,7 +11,7 @@
 
 #include "actor/network_policy.hpp"
 #include "actor/rollout.hpp"
-#include "actor/video.hpp"
+#include "common/video.hpp"
 #include "common/error.hpp"
 #include "common/process.hpp"
 #include "common/shutdown.hpp"
@@ -37,15 +37,17 @@ EvalResult evaluate(const std::string& checkpoint, const tasks::Suite& suite, ac
     for (int e = 0; e < episodes && !shutdown::requested(); ++e) {
       TrajectoryGroup g;
       const int init = e % suite.initial_states;
+      // No relabeler frames: nobody relabels an evaluation (the video is of the policy frames).
       pool.rollout(task, suite.initial_state(task, init),
-                   actor::network_policy(*inference, task.instruction, seed + 1000003ull * e, explore), {}, g);
+                   actor::network_policy(*inference, task.instruction, seed + 1000003ull * e, explore),
+                   actor::RolloutOptions{.relabel_every = 0}, g);
       const bool success = g.trajectories[0].success;
       ok += success;
       ++n;
       r.successes += success;
       ++r.episodes;
       if (!video_dir.empty() && e == 0)
-        actor::write_video(video_dir + "/" + task.id + ".mp4", g.trajectories[0],
+        video::write_video(video_dir + "/" + task.id + ".mp4", g.trajectories[0],
                            {task.instruction, g.trajectories[0].termination});
     }
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -10,7 +10,7 @@
 
 #include "actor/network_policy.hpp"
 #include "actor/rollout.hpp"
-#include "actor/video.hpp"
+#include "common/video.hpp"
 #include "common/dds.hpp"
 #include "common/error.hpp"
 #include "common/heartbeat.hpp"
@@ -23,18 +23,20 @@ namespace {
 using namespace lfh;
 using namespace std::chrono_literals;
 
+// The command line's own options, and (from the config, never defaulted here) the settings the
+// loop reads often.
 struct ActorOptions {
-  std::string suite = "train";
-  int k = 8;
+  std::string suite;       // actor.suite
+  int k = 0;               // actor.k
   int groups = 0;  // 0: until interrupted
   bool demos = false;
   double demo_noise = 0;
   bool eval = false;
   std::string checkpoint;
-  int groups_per_version = 0;
+  int groups_per_version = 0;  // actor.groups_per_version
   int eval_every = 0;  // with --eval and the learner's weights: evaluate every M-th version only
-  uint64_t seed = 1;
-  int image_size = 64;
+  uint64_t seed = 0;       // actor.seed
+  int image_size = 0;      // policy.image_size
   int video_every = 0;  // groups between videos (0: none)
   std::string video_dir;
   int wait_readers = 1;
@@ -123,8 +125,8 @@ int body(int argc, char** argv) {
   ProcessOptions po;
   add_process_options(app, po);
   ActorOptions o;
-  app.add_option("--suite", o.suite, "task suite: a name in tasks/suites or a YAML path");
-  app.add_option("--k", o.k, "rollouts per group (one initial state, one instruction)")->check(CLI::Range(1, 64));
+  add_config_flag(app, po, "--suite", "actor.suite", "task suite: a name in tasks/suites or a YAML path");
+  add_config_flag(app, po, "--k", "actor.k", "rollouts per group (one initial state, one instruction)");
   app.add_option("--groups", o.groups, "stop after this many groups (0: until SIGINT/SIGTERM)");
   app.add_flag("--demos", o.demos, "run the scripted experts and publish DEMO groups");
   app.add_option("--demo-noise", o.demo_noise,
@@ -136,21 +138,21 @@ int body(int argc, char** argv) {
                  "with --eval: evaluate every M-th policy version, the same episodes each time (task i mod tasks, "
                  "initial state i / tasks), groups-per-version groups of it")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--groups-per-version", o.groups_per_version,
-                 "groups rolled per policy version before waiting for the next (default: actor.groups_per_version)");
-  app.add_option("--seed", o.seed, "seeds task, initial-state and exploration-noise choice");
-  app.add_option("--image-size", o.image_size, "policy frame size (default: policy.image_size)")->check(CLI::Range(16, 256));
+  add_config_flag(app, po, "--groups-per-version", "actor.groups_per_version",
+                  "groups rolled per policy version before waiting for the next");
+  add_config_flag(app, po, "--seed", "actor.seed", "seeds task, initial-state and exploration-noise choice");
+  add_config_flag(app, po, "--image-size", "policy.image_size", "policy frame size");
   app.add_option("--video-every", o.video_every, "write an mp4 of trajectory 0 every N groups");
   app.add_option("--video-dir", o.video_dir, "where the videos go (default runs/<experiment>/videos)");
   app.add_option("--wait-readers", o.wait_readers, "TrajectoryGroup readers to wait for before the first group");
   CLI11_PARSE(app, argc, argv);
 
   const Config config = start_process("actor", po);
-  if (!app.count("--suite")) o.suite = config.actor.suite;
-  if (!app.count("--k")) o.k = config.actor.k;
-  if (!app.count("--seed")) o.seed = config.actor.seed;
-  if (!app.count("--image-size")) o.image_size = config.policy.image_size;
-  if (o.groups_per_version == 0) o.groups_per_version = config.actor.groups_per_version;
+  o.suite = config.actor.suite;
+  o.k = config.actor.k;
+  o.seed = config.actor.seed;
+  o.image_size = config.policy.image_size;
+  o.groups_per_version = config.actor.groups_per_version;
   if (o.demos && (o.eval || !o.checkpoint.empty()))
     throw Error("lfh-actor: --demos runs the scripted experts; it takes neither --eval nor --checkpoint");
   if (o.eval_every > 0 && (!o.eval || !o.checkpoint.empty()))
@@ -164,6 +166,9 @@ int body(int argc, char** argv) {
   actor::EnvPool pool(model, spec, thresholds, o.k);
   tasks::Suite suite = tasks::load_suite(tasks::suite_path(o.suite), pool.env(0).vocabulary());
   tasks::check_layout(suite, actor::Env::footprints());
+  // Relabeler frames only where a relabeler may read them: EVAL groups are never relabeled.
+  actor::RolloutOptions rollout_options;
+  rollout_options.relabel_every = o.eval ? 0 : config.actor.relabel_every;
   // The cap is a rollout budget for the policy. Demonstrations always run the suite's length: a
   // plan cut short (a placement needs ~55 steps) would teach SFT to stop halfway.
   if (config.actor.max_steps > 0 && !o.demos)
@@ -219,7 +224,7 @@ int body(int argc, char** argv) {
     const actor::BatchPolicy policy =
         source ? actor::network_policy(source->inference(), task->instruction, noise_seed, !o.eval)
                : actor::expert_policy(o.k, spec.controller, o.demo_noise, noise_seed);
-    pool.rollout(*task, suite.initial_state(*task, init), policy, {}, group);
+    pool.rollout(*task, suite.initial_state(*task, init), policy, rollout_options, group);
     group.created_ns = dds_time();
     writer.write(group);
     if (source) source->used_once();
@@ -240,11 +245,11 @@ int body(int argc, char** argv) {
     if (o.video_every > 0 && g % o.video_every == 0) {
       const std::string path = o.video_dir + "/" + group.group_id + ".mp4";
       const auto& t = group.trajectories[0];
-      actor::write_video(path, t, {task->instruction, t.termination});
+      video::write_video(path, t, {task->instruction, t.termination});
     }
   }
   heartbeat.set_state(ProcessState::Stopping);
-  dds_wait_for_acks(writer.handle(), DDS_SECS(30));
+  writer.flush(30s);
   spdlog::info("done: {} episodes, {} succeeded", episodes, successes);
   return 0;
 }

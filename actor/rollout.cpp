@@ -78,7 +78,7 @@ void EnvPool::rollout(const tasks::Task& task, const InitialState& init, const B
       const int i = ids[b];
       Env& env = *envs_[i];
       Trajectory& t = group.trajectories[i];
-      if (step % o.relabel_every == 0) {
+      if (o.relabel_every > 0 && step % o.relabel_every == 0) {
         t.relabel_frames.push_back(jpeg_frame(env, o.relabel_size, o.jpeg_quality));
         t.relabel_frame_steps.push_back(static_cast<uint32_t>(step));
       }
@@ -97,8 +97,10 @@ void EnvPool::rollout(const tasks::Task& task, const InitialState& init, const B
         t.termination = r.termination;
         t.final_state = privileged(env, obs[i].world);
         // The final frame, so the relabeler sees how the episode ended.
-        t.relabel_frames.push_back(jpeg_frame(env, o.relabel_size, o.jpeg_quality));
-        t.relabel_frame_steps.push_back(static_cast<uint32_t>(step + 1));
+        if (o.relabel_every > 0) {
+          t.relabel_frames.push_back(jpeg_frame(env, o.relabel_size, o.jpeg_quality));
+          t.relabel_frame_steps.push_back(static_cast<uint32_t>(step + 1));
+        }
       }
     }
     ++step;

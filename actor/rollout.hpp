@@ -31,7 +31,9 @@ using BatchPolicy = std::function<void(const PolicyInput& in, std::vector<std::a
 
 struct RolloutOptions {
   int relabel_size = 128;   // relabeler frames, square
-  int relabel_every = 5;    // control steps between relabeler frames (10 Hz -> 2 fps)
+  // Control steps between relabeler frames (10 Hz -> 2 fps), the last frame always added; 0: no
+  // relabeler frames at all (evaluation: nobody relabels EVAL groups).
+  int relabel_every = 5;
   int jpeg_quality = 90;
 };
 

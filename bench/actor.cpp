@@ -161,13 +161,14 @@ int run_actor(const ActorOptions& o) {
   return 0;
 }
 
-int run_experts(int states) {
+int run_experts(int states, const std::vector<std::string>& suites) {
   log::init({"bench", "0", "warn", ""});
   auto model = std::make_shared<const sim::Model>(std::string(LFH_SIM_ASSETS) + "/tabletop.xml");
   const auto thresholds = tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml");
   int all_ok = 0, all_n = 0;
   std::printf("%-18s %-18s %10s\n", "suite", "task", "success");
-  for (const char* name : {"train", "heldout_task", "heldout_push", "heldout_position", "close_start", "drawer"}) {
+  for (const auto& suite_name : suites) {
+    const char* name = suite_name.c_str();
     actor::EnvSpec spec;
     actor::Env env(model, spec, thresholds);
     const auto suite = tasks::load_suite(std::string(LFH_TASKS_DIR) + "/suites/" + name + ".yaml", env.vocabulary());
@@ -205,7 +206,11 @@ void add_actor(CLI::App& app) {
   auto states = std::make_shared<int>(0);
   auto* e = app.add_subcommand("experts", "scripted experts over every task and initial state of the suites");
   e->add_option("--states", *states, "initial states per task (0: all the suite has)");
-  e->callback([states] { run_experts(*states); });
+  auto suites = std::make_shared<std::vector<std::string>>(std::vector<std::string>{
+      "train", "heldout_task", "heldout_push", "heldout_push_wide", "heldout_position", "close_start", "drawer",
+      "pretrain", "heldout_compose"});
+  e->add_option("--suites", *suites, "the suites to sweep (default: every suite with experts)")->delimiter(',');
+  e->callback([states, suites] { run_experts(*states, *suites); });
 }
 
 }  // namespace lfh::bench

@@ -23,3 +23,8 @@ target_include_directories(lfh_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lfh_common
   PUBLIC CycloneDDS::ddsc spdlog::spdlog yaml-cpp CLI11::CLI11 Threads::Threads
   PRIVATE lfh_idl PkgConfig::ZSTD lfh_idl_text_iface)
+
+# lfh_video: captioned mp4s and JPEG frames (OpenCV), for the actor and the relabeler alike.
+add_library(lfh_video SHARED video.cpp)
+target_include_directories(lfh_video PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lfh_video PUBLIC lfh_common PRIVATE ${OpenCV_LIBS})

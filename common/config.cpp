@@ -1,6 +1,9 @@
 #include "common/config.hpp"
 
+#include <charconv>
 #include <cstdint>
+
+#include <yaml-cpp/yaml.h>
 
 #include "common/config_node.hpp"
 
@@ -43,6 +46,7 @@ PolicyConfig parse_policy(config::Node n) {
   p.lang_dim = static_cast<int>(n.get_int("lang_dim", p.lang_dim, 1, 1024));
   p.hidden = static_cast<int>(n.get_int("hidden", p.hidden, 1, 4096));
   p.max_words = static_cast<int>(n.get_int("max_words", p.max_words, 1, 64));
+  p.encoder = n.get_enum("encoder", p.encoder, {"gru", "bag"});
   p.log_std = n.get_double("log_std", p.log_std, -10, 2);
   p.log_std_min = n.get_double("log_std_min", p.log_std_min, -10, 2);
   p.learn_log_std = n.get_bool("learn_log_std", p.learn_log_std);
@@ -71,7 +75,6 @@ SftConfig parse_sft(config::Node n) {
 LearnerConfig parse_learner(config::Node n) {
   LearnerConfig l;
   l.algorithm = n.get_enum("algorithm", l.algorithm, {"grpo", "lfh"});
-  l.relabel_mode = n.get_enum("relabel_mode", l.relabel_mode, {"lfh", "rephrase-only", "reward-only", "random-reward"});
   l.groups_per_step = static_cast<int>(n.get_int("groups_per_step", l.groups_per_step, 1, 4096));
   l.max_version_lag = static_cast<int>(n.get_int("max_version_lag", l.max_version_lag, 0, 1000));
   l.hindsight_timeout_s = n.get_double("hindsight_timeout_s", l.hindsight_timeout_s, 0.1, 86400);
@@ -94,6 +97,7 @@ LearnerConfig parse_learner(config::Node n) {
   l.auto_cap = n.get_bool("auto_cap", l.auto_cap);
   l.auto_cap_steps = static_cast<int>(n.get_int("auto_cap_steps", l.auto_cap_steps, 1, 1000));
   l.auto_cap_quantile = n.get_double("auto_cap_quantile", l.auto_cap_quantile, 0, 1);
+  l.exploration_std = n.get_double("exploration_std", l.exploration_std, 0, 10);
   l.steps = static_cast<int>(n.get_int("steps", l.steps, 0, 1 << 30));
   l.checkpoint_every = static_cast<int>(n.get_int("checkpoint_every", l.checkpoint_every, 1, 1 << 30));
   l.seed = static_cast<uint64_t>(n.get_int("seed", static_cast<int64_t>(l.seed), 0, INT64_MAX));
@@ -110,6 +114,7 @@ ActorConfig parse_actor(config::Node n) {
   a.k = static_cast<int>(n.get_int("k", a.k, 1, 64));
   a.groups_per_version = static_cast<int>(n.get_int("groups_per_version", a.groups_per_version, 1, 1 << 20));
   a.max_steps = static_cast<int>(n.get_int("max_steps", a.max_steps, 0, 10000));
+  a.relabel_every = static_cast<int>(n.get_int("relabel_every", a.relabel_every, 0, 10000));
   a.seed = static_cast<uint64_t>(n.get_int("seed", static_cast<int64_t>(a.seed), 0, INT64_MAX));
   n.finish();
   return a;
@@ -173,15 +178,141 @@ Config parse(config::Node root) {
   c.actor = parse_actor(root.section("actor"));
   c.relabeler = parse_relabeler(root.section("relabeler"));
   root.finish();
+  if (c.relabeler.openai.max_words > c.policy.max_words)
+    throw config::ConfigError(root.file() + ": 'relabeler.openai.max_words' (" + std::to_string(c.relabeler.openai.max_words) +
+                              ") is above 'policy.max_words' (" + std::to_string(c.policy.max_words) +
+                              "): the learner could not train on a relabel that long");
   return c;
 }
 
 }  // namespace
 
-Config load_config(const std::string& path) { return parse(config::Node::load_file(path)); }
+Config load_config(const std::string& path, const std::vector<std::string>& sets) {
+  config::Node root = config::Node::load_file(path);
+  for (const auto& s : sets) root.set(s);
+  return parse(root);
+}
 
-Config parse_config(const std::string& text, const std::string& name) {
-  return parse(config::Node::parse(text, name));
+Config parse_config(const std::string& text, const std::string& name, const std::vector<std::string>& sets) {
+  config::Node root = config::Node::parse(text, name);
+  for (const auto& s : sets) root.set(s);
+  return parse(root);
+}
+
+namespace {
+
+// One YAML mapping being written: key, value pairs in the order parse() reads them.
+class Out {
+ public:
+  explicit Out(YAML::Emitter& e) : e_(e) { e_ << YAML::BeginMap; }
+  ~Out() { e_ << YAML::EndMap; }
+  template <class T>
+  Out& operator()(const char* key, const T& v) {
+    e_ << YAML::Key << key << YAML::Value << v;
+    return *this;
+  }
+  // The shortest text that reads back as the same double (0.0003, not 0.00029999999999999997),
+  // plain decimals while they stay short.
+  Out& operator()(const char* key, double v) {
+    char buf[400];
+    auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed);
+    if (r.ec != std::errc() || r.ptr - buf > 12) r = std::to_chars(buf, buf + sizeof buf, v);  // 1e-08, not 0.00000001
+    e_ << YAML::Key << key << YAML::Value << std::string(buf, r.ptr);
+    return *this;
+  }
+  Out& list(const char* key, const auto& v) {
+    e_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
+    for (const auto& x : v) e_ << x;
+    e_ << YAML::EndSeq;
+    return *this;
+  }
+  YAML::Emitter& key(const char* k) { return e_ << YAML::Key << k << YAML::Value; }
+
+ private:
+  YAML::Emitter& e_;
+};
+
+void dump(YAML::Emitter& e, const TransportConfig& t) {
+  Out{e}("domain_id", t.domain_id)("cyclone_config", t.cyclone_config)("interface", t.interface)
+      .list("peers", t.peers)("max_participant_index", t.max_participant_index)("max_message_size", t.max_message_size)(
+          "fragment_size", t.fragment_size)("whc_high", t.whc_high)("socket_receive_buffer", t.socket_receive_buffer);
+}
+
+void dump(YAML::Emitter& e, const PolicyConfig& p) {
+  Out{e}("image_size", p.image_size)
+      .list("stem_channels", p.stem_channels)("film_blocks", p.film_blocks)("word_dim", p.word_dim)(
+          "lang_dim", p.lang_dim)("hidden", p.hidden)("max_words", p.max_words)("encoder", p.encoder)(
+          "log_std", p.log_std)("log_std_min", p.log_std_min)("learn_log_std", p.learn_log_std);
+}
+
+void dump(YAML::Emitter& e, const LearnerConfig& l) {
+  Out o(e);
+  o("algorithm", l.algorithm)("groups_per_step", l.groups_per_step)(
+      "max_version_lag", l.max_version_lag)("hindsight_timeout_s", l.hindsight_timeout_s)("epochs", l.epochs)(
+      "micro_batch", l.micro_batch)("global_batch", l.global_batch)("lr", l.lr)("adam_beta1", l.adam_beta1)(
+      "adam_beta2", l.adam_beta2)("adam_eps", l.adam_eps)("weight_decay", l.weight_decay)("grad_clip", l.grad_clip)(
+      "clip_low", l.clip_low)("clip_high", l.clip_high)("dual_clip", l.dual_clip)("log_ratio_limit", l.log_ratio_limit)(
+      "kl_beta", l.kl_beta)("hindsight_lambda", l.hindsight_lambda)("hindsight_cap", l.hindsight_cap)(
+      "auto_cap", l.auto_cap)("auto_cap_steps", l.auto_cap_steps)("auto_cap_quantile", l.auto_cap_quantile)(
+      "exploration_std", l.exploration_std)("steps", l.steps)("checkpoint_every", l.checkpoint_every)("seed", l.seed);
+  Out{o.key("sft")}("epochs", l.sft.epochs)("batch", l.sft.batch)("lr", l.sft.lr)("val_fraction", l.sft.val_fraction)(
+      "augment_shift", l.sft.augment_shift);
+}
+
+void dump(YAML::Emitter& e, const ActorConfig& a) {
+  Out{e}("suite", a.suite)("k", a.k)("groups_per_version", a.groups_per_version)("max_steps", a.max_steps)(
+      "relabel_every", a.relabel_every)("seed", a.seed);
+}
+
+void dump(YAML::Emitter& e, const RelabelerConfig& r) {
+  Out o(e);
+  o("mode", r.mode)("selection", r.selection)("eta", r.eta)("fraction", r.fraction)("backend", r.backend)(
+      "seed", r.seed)("concurrency", r.concurrency)("queue", r.queue);
+  Out{o.key("oracle")}("unsure_band", r.oracle.unsure_band)("wrong_rate", r.oracle.wrong_rate)(
+      "flip_rate", r.oracle.flip_rate);
+  const auto& a = r.openai;
+  Out{o.key("openai")}("base_url", a.base_url)("model", a.model)("api_key_env", a.api_key_env)(
+      "temperature", a.temperature)("max_tokens", a.max_tokens)("timeout_s", a.timeout_s)("retries", a.retries)(
+      "backoff_s", a.backoff_s)("max_frames", a.max_frames)("media", a.media)("video_fps", a.video_fps)(
+      "propose_prompt", a.propose_prompt)("score_prompt", a.score_prompt)("check_words", a.check_words)(
+      "max_words", a.max_words)("cassette", a.cassette)("cassette_path", a.cassette_path);
+}
+
+}  // namespace
+
+std::string dump_config(const Config& c) {
+  YAML::Emitter e;
+  {
+    Out o(e);
+    o("experiment", c.experiment);
+    dump(o.key("transport"), c.transport);
+    Out{o.key("logging")}("level", c.logging.level)("dir", c.logging.dir);
+    dump(o.key("policy"), c.policy);
+    dump(o.key("learner"), c.learner);
+    dump(o.key("actor"), c.actor);
+    dump(o.key("relabeler"), c.relabeler);
+  }
+  return std::string(e.c_str()) + "\n";
+}
+
+std::string config_value(const Config& c, const std::string& key) {
+  YAML::Node cur = YAML::Load(dump_config(c));
+  std::string walked;
+  for (size_t start = 0;;) {
+    const size_t dot = key.find('.', start);
+    const std::string part = key.substr(start, dot - start);
+    walked += (walked.empty() ? "" : ".") + part;
+    if (!cur.IsMap() || !cur[part].IsDefined()) throw config::ConfigError("config: no setting '" + walked + "'");
+    YAML::Node next;
+    next.reset(cur[part]);
+    cur.reset(next);
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  if (cur.IsScalar()) return cur.Scalar();
+  YAML::Emitter e;
+  e << YAML::Flow << cur;
+  return e.c_str();
 }
 
 void check_experiment_id(const std::string& id) {

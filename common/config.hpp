@@ -38,6 +38,7 @@ struct PolicyConfig {
   int lang_dim = 64;
   int hidden = 128;
   int max_words = 12;
+  std::string encoder = "gru";  // instruction encoder: "gru" (word order kept) or "bag" (legacy)
   double log_std = -1.2;      // per action component, in the [-1, 1] action units
   double log_std_min = -3.0;
   bool learn_log_std = false;
@@ -52,10 +53,9 @@ struct SftConfig {
   int augment_shift = 0;      // random image shift of up to this many pixels per sample (0 = off)
 };
 
-// The RL update (lfh-learner train): design brief section 3.
+// The RL update (lfh-learner train); docs/ARCHITECTURE.md states its rules.
 struct LearnerConfig {
   std::string algorithm = "lfh";        // grpo | lfh
-  std::string relabel_mode = "lfh";     // lfh | rephrase-only | reward-only | random-reward
   int groups_per_step = 4;              // B: groups of the current policy version per update
   int max_version_lag = 0;              // accept groups this many versions old
   double hindsight_timeout_s = 120;     // wait for the relabeler's answer to each group
@@ -75,6 +75,9 @@ struct LearnerConfig {
   bool auto_cap = false;                // c := quantile of the first auto_cap_steps' hindsight losses
   int auto_cap_steps = 3;
   double auto_cap_quantile = 0.85;
+  // Exploration noise std per action component for a run started from its initial checkpoint
+  // (0: the checkpoint's). A resumed run keeps its checkpoint's and refuses another value.
+  double exploration_std = 0;
   int steps = 0;                        // 0: until interrupted
   int checkpoint_every = 5;
   uint64_t seed = 1;
@@ -86,6 +89,7 @@ struct ActorConfig {
   int k = 8;
   int groups_per_version = 4;  // with lag 0: groups rolled per policy version, then wait
   int max_steps = 0;           // caps every task's episode length in policy rollouts (not demos); 0: the suite's
+  int relabel_every = 5;       // control steps between relabeler frames of TRAIN groups (0: none)
   uint64_t seed = 1;
 };
 
@@ -112,12 +116,12 @@ struct OpenAiConfig {
   std::string propose_prompt;       // "" : relabeler/prompts/propose.txt
   std::string score_prompt;         // "" : relabeler/prompts/score.txt
   bool check_words = true;          // refuse a g' with a word outside the scene's grammar vocabulary
-  int max_words = 20;
+  int max_words = 12;               // at most policy.max_words: a longer g' could not be trained on
   std::string cassette = "off";     // off | record | replay
   std::string cassette_path;        // JSONL of request key -> response body
 };
 
-// lfh-relabeler: which groups it takes and how it answers (design brief sections 3 and 5).
+// lfh-relabeler: which groups it takes and how it answers (docs/ARCHITECTURE.md, relabeler).
 struct RelabelerConfig {
   std::string mode = "lfh";          // lfh | rephrase-only | reward-only | random-reward
   std::string selection = "threshold";  // threshold (mean R < eta) | all | random
@@ -142,10 +146,18 @@ struct Config {
   std::string source;  // the file it came from, or "<defaults>"
 };
 
-// Loads and validates `path`; throws config::ConfigError.
-Config load_config(const std::string& path);
+// Loads and validates `path` with the command line's `--set key.path=value` assignments applied
+// on top (errors about a set key name the --set); throws config::ConfigError.
+Config load_config(const std::string& path, const std::vector<std::string>& sets = {});
 // Validates YAML text (`name` stands for the file in messages).
-Config parse_config(const std::string& text, const std::string& name);
+Config parse_config(const std::string& text, const std::string& name, const std::vector<std::string>& sets = {});
+
+// Every setting of `c`, defaults included, as YAML that parse_config reads back to the same
+// Config: what `lfh-config dump` prints.
+std::string dump_config(const Config& c);
+// One setting by its key path ("learner.steps", "transport.peers"), as dump_config writes it
+// (a list as a YAML flow list). Throws config::ConfigError naming an unknown key.
+std::string config_value(const Config& c, const std::string& key);
 
 // An experiment id becomes a DDS partition: letters, digits, '_', '-', '.' only.
 void check_experiment_id(const std::string& id);

@@ -22,9 +22,9 @@ std::string join(const std::vector<std::string>& v) {
 
 }  // namespace
 
-Node::Node(YAML::Node node, std::string file, std::string path)
+Node::Node(YAML::Node node, std::string file, std::string path, std::shared_ptr<Sets> sets)
     : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)),
-      asked_(std::make_shared<std::set<std::string>>()) {}
+      asked_(std::make_shared<std::set<std::string>>()), sets_(std::move(sets)) {}
 
 Node Node::load_file(const std::string& path) {
   std::ifstream in(path);
@@ -44,19 +44,67 @@ Node Node::parse(const std::string& text, const std::string& name) {
   }
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) throw ConfigError(name + ": the top level must be a mapping of keys to values");
-  return Node(root, name, "");
+  return Node(root, name, "", std::make_shared<Sets>());
+}
+
+void Node::set(const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  const std::string key = assignment.substr(0, eq);
+  if (eq == std::string::npos || key.empty())
+    throw ConfigError("--set " + assignment + ": expected key.path=value (e.g. learner.lr=1e-4)");
+  std::vector<std::string> parts;
+  for (size_t start = 0;;) {
+    const size_t dot = key.find('.', start);
+    parts.push_back(key.substr(start, dot - start));
+    if (parts.back().empty()) throw ConfigError("--set " + assignment + ": '" + key + "' has an empty key part");
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  const std::string text = assignment.substr(eq + 1);
+  YAML::Node value;
+  try {
+    value = text.empty() ? YAML::Node(std::string()) : YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError("--set " + assignment + ": the value is not YAML: " + e.msg);
+  }
+  YAML::Node cur;
+  cur.reset(node_);
+  std::string walked;
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    walked += (walked.empty() ? "" : ".") + parts[i];
+    // reset() rebinds a handle; operator= would write into the tree through it.
+    YAML::Node next;
+    next.reset(cur[parts[i]]);
+    if (!next.IsDefined() || next.IsNull()) {
+      cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
+      next.reset(cur[parts[i]]);
+    } else if (!next.IsMap()) {
+      throw ConfigError("--set " + assignment + ": '" + walked + "' is not a mapping in " + file_);
+    }
+    cur.reset(next);
+  }
+  cur[parts.back()] = value;
+  (*sets_)[key] = assignment;
 }
 
 std::string Node::key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
-std::string Node::where(const YAML::Node& n) const {
+std::string Node::where(const std::string& key, const YAML::Node& n) const {
+  // The longest --set that wrote this key or a mapping above it.
+  for (std::string k = key_path(key);;) {
+    const auto it = sets_->find(k);
+    if (it != sets_->end()) return "--set " + it->second;
+    const auto dot = k.rfind('.');
+    if (dot == std::string::npos) break;
+    k.resize(dot);
+  }
   const auto m = n.Mark();
   if (m.line < 0) return file_;
   return file_ + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
 }
 
 void Node::fail(const std::string& key, const YAML::Node& at, const std::string& expected) const {
-  throw ConfigError(where(at) + ": '" + key_path(key) + "': expected " + expected + ", got " + scalar_text(at));
+  throw ConfigError(where(key, at) + ": '" + key_path(key) + "': expected " + expected + ", got " + scalar_text(at));
 }
 
 YAML::Node Node::lookup(const std::string& key) {
@@ -69,9 +117,9 @@ bool Node::has(const std::string& key) const { return node_.IsMap() && node_[key
 
 Node Node::section(const std::string& key) {
   YAML::Node n = lookup(key);
-  if (!n.IsDefined() || n.IsNull()) return Node(YAML::Node(YAML::NodeType::Map), file_, key_path(key));
+  if (!n.IsDefined() || n.IsNull()) return Node(YAML::Node(YAML::NodeType::Map), file_, key_path(key), sets_);
   if (!n.IsMap()) fail(key, n, "a mapping");
-  return Node(n, file_, key_path(key));
+  return Node(n, file_, key_path(key), sets_);
 }
 
 int64_t Node::get_int(const std::string& key, int64_t def, int64_t min, int64_t max) {
@@ -162,7 +210,7 @@ void Node::finish() const {
     const std::string k = kv.first.Scalar();
     if (asked_->count(k)) continue;
     std::vector<std::string> known(asked_->begin(), asked_->end());
-    throw ConfigError(where(kv.first) + ": unknown key '" + key_path(k) + "'" +
+    throw ConfigError(where(k, kv.first) + ": unknown key '" + key_path(k) + "'" +
                       (path_.empty() ? " at the top level" : " in '" + path_ + "'") + " (known: " + join(known) + ")");
   }
 }

@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
@@ -26,6 +27,12 @@ class Node {
   static Node load_file(const std::string& path);
   // Parses text; `name` stands for the file in messages.
   static Node parse(const std::string& text, const std::string& name);
+
+  // Applies one command-line `--set key.path=value` on top of this (top-level) mapping. The
+  // value is YAML: a scalar, a list `[a, b]` or a mapping `{k: v}`; an empty value is the empty
+  // string. Every later error about that key (type, range, unknown key) names the --set
+  // instead of the file. Throws ConfigError for a malformed assignment.
+  void set(const std::string& assignment);
 
   // A nested mapping; a missing key gives an empty mapping (all defaults).
   Node section(const std::string& key);
@@ -50,9 +57,12 @@ class Node {
   const std::string& file() const { return file_; }
 
  private:
-  Node(YAML::Node node, std::string file, std::string path);
+  using Sets = std::map<std::string, std::string>;  // key path -> the --set that wrote it
+  Node(YAML::Node node, std::string file, std::string path, std::shared_ptr<Sets> sets);
   std::string key_path(const std::string& key) const;
-  std::string where(const YAML::Node& n) const;
+  // Where a key's value came from: "--set k=v" when a --set wrote it (or a mapping above
+  // it), else file:line:column of `n`.
+  std::string where(const std::string& key, const YAML::Node& n) const;
   [[noreturn]] void fail(const std::string& key, const YAML::Node& at, const std::string& expected) const;
   YAML::Node lookup(const std::string& key);
 
@@ -60,6 +70,7 @@ class Node {
   std::string file_;
   std::string path_;
   std::shared_ptr<std::set<std::string>> asked_;  // keys asked for in this mapping
+  std::shared_ptr<Sets> sets_;                    // shared by the whole tree
 };
 
 }  // namespace lfh::config

@@ -47,17 +47,10 @@ void Heartbeat::set_counter(const std::string& name, double value) {
   counters_[name] = value;
 }
 
-void Heartbeat::add_counter(const std::string& name, double delta) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  counters_[name] += delta;
-}
-
 void Heartbeat::set_error(const std::string& message) {
   std::lock_guard<std::mutex> lock(mutex_);
   status_.last_error = message;
 }
-
-void Heartbeat::publish_now() { wake_.notify_all(); }
 
 Status Heartbeat::snapshot() {
   std::lock_guard<std::mutex> lock(mutex_);

@@ -23,9 +23,7 @@ class Heartbeat {
 
   void set_state(ProcessState s);
   void set_counter(const std::string& name, double value);
-  void add_counter(const std::string& name, double delta);
   void set_error(const std::string& message);  // last_error; does not change the state
-  void publish_now();
 
  private:
   void run();

@@ -18,10 +18,26 @@ void add_process_options(CLI::App& app, ProcessOptions& o) {
   app.add_option("--id", o.id, "this process's id within its role");
   app.add_option("--log-level", o.log_level, "trace, debug, info, warn, error");
   app.add_option("--log-file", o.log_file, "also append the log to this file");
+  // Triggered as parsed, so --set and the flags that are shorthands for one apply in the order
+  // they stand on the command line: the later of two wins.
+  app.add_option_function<std::string>(
+         "--set", [&o](const std::string& v) { o.sets.push_back(v); },
+         "key.path=value on top of the config (repeatable; the later wins), e.g. --set learner.lr=1e-4")
+      ->trigger_on_parse()
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+}
+
+CLI::Option* add_config_flag(CLI::App& app, ProcessOptions& o, const std::string& flag, const std::string& key,
+                             const std::string& help) {
+  return app
+      .add_option_function<std::string>(
+          flag, [&o, key](const std::string& v) { o.sets.push_back(key + "=" + v); }, help + " (--set " + key + "=...)")
+      ->trigger_on_parse()
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
 }
 
 Config start_process(const std::string& role, const ProcessOptions& o) {
-  Config c = o.config_path.empty() ? parse_config("", "<defaults>") : load_config(o.config_path);
+  Config c = o.config_path.empty() ? parse_config("", "<defaults>", o.sets) : load_config(o.config_path, o.sets);
   if (!o.experiment.empty()) {
     check_experiment_id(o.experiment);
     c.experiment = o.experiment;

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <string>
+#include <vector>
 
 #include "common/config.hpp"
 
@@ -17,9 +18,16 @@ struct ProcessOptions {
   std::string id = "0";     // --id: this process's id within its role
   std::string log_level;    // --log-level: overrides logging.level
   std::string log_file;     // --log-file: also log here
+  std::vector<std::string> sets;  // --set key.path=value, applied on top of the config file
 };
 
 void add_process_options(CLI::App& app, ProcessOptions& o);
+
+// A flag that is shorthand for `--set KEY=VALUE` (lfh-actor --suite S is --set actor.suite=S):
+// its value goes through the config code like any --set, so a setting has one way in and one
+// validation. `app` may be a subcommand of the one given to add_process_options.
+CLI::Option* add_config_flag(CLI::App& app, ProcessOptions& o, const std::string& flag, const std::string& key,
+                             const std::string& help);
 
 // Loads the config, applies the overrides, starts logging as `role` and installs the
 // shutdown handlers. Throws lfh::Error (config errors name file, line and key).

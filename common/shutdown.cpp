@@ -4,17 +4,13 @@
 #include <unistd.h>
 
 #include <atomic>
-#include <thread>
 
 namespace lfh::shutdown {
 namespace {
 // Signal handlers can only reach process-wide state; this flag is the one such state lfh has.
 std::atomic<bool> g_requested{false};
-std::atomic<int> g_signal{0};
-
-void on_signal(int sig) {
+void on_signal(int) {
   if (g_requested.exchange(true)) _exit(130);  // second Ctrl-C: the user means it
-  g_signal = sig;
 }
 }  // namespace
 
@@ -28,13 +24,5 @@ void install_handlers() {
 
 bool requested() { return g_requested.load(); }
 void request() { g_requested = true; }
-int signal_number() { return g_signal.load(); }
-
-bool wait_for(std::chrono::milliseconds d) {
-  const auto deadline = std::chrono::steady_clock::now() + d;
-  while (!requested() && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::min<std::chrono::milliseconds>(d, std::chrono::milliseconds(20)));
-  return requested();
-}
 
 }  // namespace lfh::shutdown

@@ -2,7 +2,6 @@
 // and every loop polls it at its timeouts.
 #pragma once
 
-#include <chrono>
 
 namespace lfh::shutdown {
 
@@ -10,9 +9,5 @@ namespace lfh::shutdown {
 void install_handlers();
 bool requested();
 void request();
-// Sleeps up to `d`, waking early when shutdown is requested; returns requested().
-bool wait_for(std::chrono::milliseconds d);
-// The signal that asked for shutdown (0 if none or request() was called).
-int signal_number();
 
 }  // namespace lfh::shutdown

@@ -156,6 +156,15 @@ void Writer<Msg>::write(const Msg& m) {
 }
 
 template <class Msg>
+bool Writer<Msg>::flush(std::chrono::milliseconds timeout) const {
+  const dds_return_t rc = dds_wait_for_acks(writer_.get(), DDS_MSECS(timeout.count()));
+  if (rc == DDS_RETCODE_OK) return true;
+  spdlog::warn("{}: not every reader acknowledged the last samples within {} ms ({})",
+               topic_info(topic_of<Msg>()).name, timeout.count(), dds_strretcode(rc));
+  return false;
+}
+
+template <class Msg>
 Reader<Msg>::Reader(Participant& p) : Reader(p, qos::reader_for(topic_of<Msg>())) {}
 
 template <class Msg>

@@ -69,7 +69,10 @@ class Writer {
   // DdsError saying so. Stream samples are unregistered after writing (each group is a new
   // instance that is never updated), so instance state does not grow.
   void write(const Msg& m);
-  size_t matched_readers() const { return matched_count(writer_.get()); }
+  // Waits until every matched reader has acknowledged what was written, so that a process
+  // leaving the domain does not take its last samples with it. False, with a warning naming the
+  // topic and Cyclone's return code, when some reader had not within `timeout`.
+  bool flush(std::chrono::milliseconds timeout) const;
   bool wait_for_readers(size_t n, std::chrono::milliseconds timeout) const {
     return wait_for_matches(writer_.get(), n, timeout);
   }

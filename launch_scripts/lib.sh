@@ -9,8 +9,10 @@ learner_pid=""
 progress_pid=""
 
 # lfh_setup EXPERIMENT CONFIG DOMAIN: installs what is missing (unless LFH_SKIP_INSTALL=1),
-# builds, and makes runs/EXPERIMENT/ with the config used in it. LFH_BIN=DIR runs the binaries
-# in DIR instead and builds nothing; LFH_RUNS=DIR puts the run folder in DIR instead of runs/.
+# builds, validates CONFIG (lfh-config check, then the launcher's own lfh_check_config CONFIG
+# when it defines one; a bad config exits 2 before any run folder exists) and makes
+# runs/EXPERIMENT/ with the config used in it. LFH_BIN=DIR runs the binaries in DIR
+# instead and builds nothing; LFH_RUNS=DIR puts the run folder in DIR instead of runs/.
 lfh_setup() {
   experiment="$1"
   [ "${LFH_SKIP_INSTALL:-0}" = 1 ] || launch_scripts/install_deps.sh
@@ -24,6 +26,8 @@ lfh_setup() {
   # Held for the launcher's life (and its processes'): build.sh refuses to relink under it.
   exec {lfh_in_use}>>"$bin/../.in-use"
   flock -s "$lfh_in_use"
+  "$bin/lfh-config" --config "$2" check || exit 2
+  if declare -F lfh_check_config > /dev/null; then lfh_check_config "$2"; fi
   run_dir="${LFH_RUNS:-runs}/$experiment"
   mkdir -p "$run_dir/logs"
   cp "$2" "$run_dir/config.yaml"
@@ -43,21 +47,20 @@ lfh_need_config() {
 }
 
 # lfh_method METHOD: what a comparison method name means, or an exit (2) naming what is wrong
-# with it. Sets LEARNER_ARGS, RELABELER_ARGS (empty: no relabeler) and METHOD_SETTINGS
-# (learner KEY=VALUE settings for lfh_config_with). LfH variants chain options: lfh-lamX
-# (hindsight_lambda), lfh-autocap, -etaX / -all / -random (selection); grpo and lfh both take
-# -dualX (dual_clip, on every term) and -stdX (exploration noise std X from the initial
-# checkpoint on).
+# with it. Sets METHOD_SETS (--set KEY=VALUE pairs that every process of the method's runs
+# takes; each reads its own section) and RELABELER (1: the method runs a relabeler). LfH
+# variants chain options: lfh-lamX (hindsight_lambda), lfh-autocap, -etaX / -all / -random
+# (selection); grpo and lfh both take -dualX (dual_clip, on every term) and -stdX (exploration
+# noise std X from the initial checkpoint on).
 lfh_method() {
-  LEARNER_ARGS=(--algorithm lfh)
-  RELABELER_ARGS=()
-  METHOD_SETTINGS=()
+  METHOD_SETS=(--set learner.algorithm=lfh)
+  RELABELER=1
   local base="${1%%-*}"
   case "$1" in
     rephrase-only | reward-only | random-reward)
-      LEARNER_ARGS+=(--relabel-mode "$1"); RELABELER_ARGS=(--mode "$1"); return 0 ;;
-    grpo | grpo-*) LEARNER_ARGS=(--algorithm grpo) ;;
-    lfh | lfh-*) RELABELER_ARGS=(--mode lfh) ;;
+      METHOD_SETS+=(--set "relabeler.mode=$1"); return 0 ;;
+    grpo | grpo-*) METHOD_SETS=(--set learner.algorithm=grpo); RELABELER=0 ;;
+    lfh | lfh-*) METHOD_SETS+=(--set relabeler.mode=lfh) ;;
     *) echo "$(basename "$0" .sh): unknown method '$1' (grpo[-options], lfh[-options], rephrase-only, reward-only, random-reward)" >&2
        exit 2 ;;
   esac
@@ -74,32 +77,24 @@ lfh_method() {
     fi
     case "$opt" in
       "") ;;
-      eta[0-9]*) RELABELER_ARGS+=(--selection threshold --eta "${opt#eta}") ;;
-      all | random) RELABELER_ARGS+=(--selection "$opt") ;;
-      lam[0-9]*) METHOD_SETTINGS+=("hindsight_lambda=${opt#lam}") ;;
-      dual[0-9]*) METHOD_SETTINGS+=("dual_clip=${opt#dual}") ;;
-      autocap) METHOD_SETTINGS+=("auto_cap=true") ;;
-      std[0-9]*) LEARNER_ARGS+=(--exploration-std "${opt#std}") ;;
+      eta[0-9]*) METHOD_SETS+=(--set relabeler.selection=threshold --set "relabeler.eta=${opt#eta}") ;;
+      all | random) METHOD_SETS+=(--set "relabeler.selection=$opt") ;;
+      lam[0-9]*) METHOD_SETS+=(--set "learner.hindsight_lambda=${opt#lam}") ;;
+      dual[0-9]*) METHOD_SETS+=(--set "learner.dual_clip=${opt#dual}") ;;
+      autocap) METHOD_SETS+=(--set learner.auto_cap=true) ;;
+      std[0-9]*) METHOD_SETS+=(--set "learner.exploration_std=${opt#std}") ;;
       *) echo "$(basename "$0" .sh): unknown option '$opt' in method '$1'" >&2; exit 2 ;;
     esac
   done
 }
 
-# lfh_method_args METHOD CONFIG: lfh_method, and LEARNER_CONFIG: empty, or for a method with
-# learner settings of its own the config file made from CONFIG for it in $run_dir/configs/.
-lfh_method_args() {
-  lfh_method "$1"
-  LEARNER_CONFIG=""
-  [ "${#METHOD_SETTINGS[@]}" -gt 0 ] || return 0
-  mkdir -p "$run_dir/configs"
-  LEARNER_CONFIG="$run_dir/configs/$1.yaml"
-  lfh_config_with "$2" "$LEARNER_CONFIG" "${METHOD_SETTINGS[@]}"
+# lfh_config_get CONFIG KEY [--set K=V ...]: one setting of CONFIG as every process reads it
+# (defaults included), through lfh-config; exits 2 with its error for a bad config or key.
+lfh_config_get() {
+  local cfg="$1" key="$2"
+  shift 2
+  "$bin/lfh-config" --config "$cfg" "$@" get "$key" || exit 2
 }
-
-# learner.steps of a config file (empty when it has none).
-lfh_config_steps() { sed -n 's/^  steps: *\([0-9]*\).*/\1/p' "$1" | head -1; }
-# actor.suite of a config file (empty when it has none).
-lfh_config_suite() { sed -n 's/^  suite: *\([A-Za-z0-9_./-]*\).*/\1/p' "$1" | head -1; }
 
 # lfh_once LOCK DONE DO ARGS...: runs `DO ARGS` unless `DONE ARGS` holds, holding LOCK while it
 # does and asking DONE again once it has it (another launcher may have done it meanwhile).
@@ -218,25 +213,6 @@ lfh_interrupted() {
   exit 130
 }
 
-# lfh_config_with CONFIG OUT KEY=VALUE...: writes CONFIG with the given keys of its learner
-# section set (replaced where the file has them, added after "learner:" where it does not).
-lfh_config_with() {
-  local src="$1" out="$2"
-  shift 2
-  cp "$src" "$out.part"
-  local kv key value
-  for kv in "$@"; do
-    key="${kv%%=*}" value="${kv#*=}"
-    # Only inside the learner section: other sections have keys of the same name (seed, k).
-    if [ -n "$(sed -n "/^learner:/,/^[^ #]/{/^  $key:/p}" "$out.part")" ]; then
-      sed -i "/^learner:/,/^[^ #]/ s|^  $key:.*|  $key: $value|" "$out.part"
-    else
-      sed -i "s|^learner:.*|&\n  $key: $value|" "$out.part"
-    fi
-  done
-  mv "$out.part" "$out"
-}
-
 # lfh_lock FILE VAR: opens FILE on a new descriptor (its number in VAR; close it to release) and
 # holds an exclusive lock on it, waiting while another launcher does: two launchers sharing an
 # experiment folder take turns on a run or an evaluation instead of writing the same files.
@@ -276,13 +252,13 @@ lfh_check_alive() {
 lfh_steps_done() { [ -s "$1" ] && wc -l < "$1" || echo 0; }
 
 # lfh_train_run LABEL RUN_DIR PARTITION INIT STEPS LOG_DIR
-# One training run in RUN_DIR (metrics.jsonl, checkpoints/, videos/, hindsight_videos/): the
-# relabeler (when RELABELER_ARGS is set), the actor and the learner as separate processes in
-# DDS partition PARTITION, a progress line per learner step, resumed from RUN_DIR's newest
-# checkpoint when there is one. LEARNER_CONFIG, when set, is the learner's config file instead
-# of the common one. Extra arguments come from the arrays LEARNER_ARGS,
-# RELABELER_ARGS (empty: no relabeler) and ACTOR_ARGS. Returns at once when the run has
-# STEPS steps already.
+# One training run in RUN_DIR (config.yaml, metrics.jsonl, checkpoints/, videos/,
+# hindsight_videos/): the relabeler (when RELABELER is 1), the actor and the learner as separate
+# processes in DDS partition PARTITION, a progress line per learner step, resumed from RUN_DIR's
+# newest checkpoint when there is one. Every process takes the common options, METHOD_SETS (from
+# lfh_method) and RUN_SETS (the run's own --set pairs, e.g. its suite and seeds); RUN_DIR's
+# config.yaml is what they read (lfh-config dump). Returns at once when the run has STEPS steps
+# already.
 lfh_train_run() {
   mkdir -p "$2"
   local fd
@@ -302,21 +278,19 @@ lfh_train_run_unlocked() {
   fi
   local resume=()
   [ -d "$rdir/checkpoints" ] && ls "$rdir/checkpoints" | grep -q step_ && resume=(--resume)
+  local run=("${common[@]}" --experiment "$part" "${METHOD_SETS[@]}" "${RUN_SETS[@]}" --set "learner.steps=$steps")
+  "$bin/lfh-config" "${run[@]}" dump > "$rdir/config.yaml" || exit 2
   echo "$(basename "$0" .sh): training $label (partition $part); progress:"
-  if [ "${#RELABELER_ARGS[@]}" -gt 0 ]; then
-    lfh_start relabeler "$logs/relabeler.log" "$bin/lfh-relabeler" "${common[@]}" --experiment "$part" \
-      --video-every 10 --video-dir "$rdir/hindsight_videos" "${RELABELER_ARGS[@]}"
+  if [ "${RELABELER:-0}" = 1 ]; then
+    lfh_start relabeler "$logs/relabeler.log" "$bin/lfh-relabeler" "${run[@]}" \
+      --video-every 10 --video-dir "$rdir/hindsight_videos"
   fi
-  lfh_start actor "$logs/actor.log" "$bin/lfh-actor" "${common[@]}" --experiment "$part" \
-    --video-every 10 --video-dir "$rdir/videos" "${ACTOR_ARGS[@]}"
+  lfh_start actor "$logs/actor.log" "$bin/lfh-actor" "${run[@]}" --video-every 10 --video-dir "$rdir/videos"
   local llog="$logs/learner.log"
   touch "$llog"  # a resumed run appends: its earlier log stays
   lfh_follow "$llog" lfh_learner_progress
-  local lcommon=("${common[@]}")
-  [ -n "${LEARNER_CONFIG:-}" ] && lcommon[1]="$LEARNER_CONFIG"  # a method's own learner settings
-  LFH_TORCH_THREADS=2 "$bin/lfh-learner" "${lcommon[@]}" --experiment "$part" train --init "$init" \
-    --checkpoint-dir "$rdir/checkpoints" --metrics "$rdir/metrics.jsonl" --steps "$steps" "${resume[@]}" \
-    "${LEARNER_ARGS[@]}" 2>>"$llog" &
+  LFH_TORCH_THREADS=2 "$bin/lfh-learner" "${run[@]}" train --init "$init" \
+    --checkpoint-dir "$rdir/checkpoints" --metrics "$rdir/metrics.jsonl" "${resume[@]}" 2>>"$llog" &
   learner_pid=$!
   while kill -0 "$learner_pid" 2>/dev/null; do
     lfh_check_alive "$logs"

@@ -5,7 +5,7 @@
 #   groups_kept.png   fraction of groups that gave gradient (GRPO or hindsight term) per step
 #   train_success.png success of the training rollouts (exploration noise on) per step
 #   summary.md        final success, steps for LfH to reach GRPO's final success, the ratio
-# Needs jq and gnuplot (install_deps.sh).
+# Needs jq, gnuplot (install_deps.sh) and lfh-config (build/bin, or LFH_BIN).
 set -euo pipefail
 run_dir="$1"
 shift
@@ -14,7 +14,8 @@ tmp="$run_dir/plots"
 mkdir -p "$tmp"
 
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
-suite=$(lfh_config_suite "$run_dir/config.yaml")  # the held-out suite the run was evaluated on
+bin="${LFH_BIN:-$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/build/bin}"
+suite=$(lfh_config_get "$run_dir/config.yaml" actor.suite)  # the held-out suite the run was evaluated on
 sft_json="$run_dir/eval/sft_${suite:-heldout_task}.json"
 sft_sr=$(jq '.result.success_rate' "$sft_json" 2>/dev/null || echo 0)
 

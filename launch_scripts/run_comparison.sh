@@ -39,11 +39,17 @@ demo_groups="${LFH_DEMO_GROUPS:-600}"
 domain="${LFH_DOMAIN:-0}"
 
 source launch_scripts/lib.sh
-# Every name and the config checked before anything is installed, built or run.
+# Every method name checked before anything is installed, built or run; the config's contents
+# (lfh-config, once built) before a run folder is made.
 for m in $methods; do lfh_method "$m"; done
 lfh_need_config "$config"
-steps=$(lfh_config_steps "$config")
-[ -n "$steps" ] || { echo "run_comparison: $config has no learner.steps" >&2; exit 2; }
+lfh_check_config() {
+  steps=$(lfh_config_get "$1" learner.steps)
+  if [ "$steps" -eq 0 ]; then
+    echo "run_comparison: $1: learner.steps is 0 (until interrupted); a comparison needs a rollout budget" >&2
+    exit 2
+  fi
+}
 lfh_setup "$experiment" "$config" "$domain"
 trap lfh_interrupted INT TERM
 
@@ -78,9 +84,8 @@ for seed in $seeds; do
       n=$((n + 1))
       rdir="$run_dir/$suite/$m/seed$seed"
       echo "run_comparison: [$n/$total] $suite / $m / seed $seed"
-      lfh_method_args "$m" "$config"
-      LEARNER_ARGS+=(--seed "$seed")
-      ACTOR_ARGS=(--suite "$suite" --seed "$seed")
+      lfh_method "$m"
+      RUN_SETS=(--set "actor.suite=$suite" --set "actor.seed=$seed" --set "learner.seed=$seed")
       lfh_train_run "$suite/$m/seed$seed" "$rdir" "$experiment.$suite.$m.s$seed" "$init" "$steps" "$rdir/logs"
       lfh_eval_checkpoints "$rdir" "$suite" "$eval_episodes" "$rdir/eval" "" "$rdir/logs/eval.log"
     done

@@ -27,12 +27,18 @@ eval_episodes="${LFH_EVAL_EPISODES:-8}"
 methods="${LFH_METHODS:-grpo lfh}"
 
 source launch_scripts/lib.sh
-# The methods and the config checked before anything is installed, built or run.
+# The method names checked before anything is installed, built or run; the config's contents
+# (lfh-config, once built) before a run folder is made.
 for method in $methods; do lfh_method "$method"; done
 lfh_need_config "$config"
-heldout=$(lfh_config_suite "$config")
-[ -n "$heldout" ] || { echo "run_local: $config has no actor.suite (the held-out suite to train on)" >&2; exit 2; }
-steps=$(lfh_config_steps "$config")
+lfh_check_config() {
+  heldout=$(lfh_config_get "$1" actor.suite)
+  if [ "$heldout" = train ]; then
+    echo "run_local: $1: actor.suite is 'train', the demonstrations' suite; the main job trains on a held-out suite" >&2
+    exit 2
+  fi
+  steps=$(lfh_config_get "$1" learner.steps)
+}
 lfh_setup "$experiment" "$config" "$domain"
 trap lfh_interrupted INT TERM
 
@@ -49,9 +55,9 @@ done
 
 # ---------------------------------------------------------------- 3. RL, one method at a time
 for method in $methods; do
-  lfh_method_args "$method" "$config"
-  ACTOR_ARGS=()
-  lfh_train_run "$method" "$run_dir/$method" "$experiment.$method" "$sft" "${steps:-0}" "$run_dir/logs/$method"
+  lfh_method "$method"
+  RUN_SETS=()
+  lfh_train_run "$method" "$run_dir/$method" "$experiment.$method" "$sft" "$steps" "$run_dir/logs/$method"
 done
 
 # ---------------------------------------------------------------- 4. frozen evaluations

@@ -1,5 +1,11 @@
-# lfh-learner. Its math (loss, batch, update, SFT, checkpoints) is compiled into lfh_policy,
-# the one torch library; the executable holds the DDS loop and the subcommands.
-add_executable(lfh-learner main.cpp train.cpp)
-target_link_libraries(lfh-learner PRIVATE lfh_policy nlohmann_json::nlohmann_json)
+# lfh_learner: the learner's math and loop (loss terms, batches, the update, SFT, exploration
+# noise, the DDS training loop) on top of lfh_policy; lfh-learner is its command line.
+add_library(lfh_learner SHARED loss.cpp pack.cpp batch.cpp update.cpp sft.cpp exploration.cpp
+  eval_book.cpp inbox.cpp run_state.cpp step_record.cpp train.cpp)
+target_include_directories(lfh_learner PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(lfh_learner PUBLIC lfh_policy PRIVATE nlohmann_json::nlohmann_json)
+lfh_use_torch_pch(lfh_learner)
+
+add_executable(lfh-learner main.cpp)
+target_link_libraries(lfh-learner PRIVATE lfh_learner nlohmann_json::nlohmann_json)
 lfh_use_torch_pch(lfh-learner)

@@ -42,7 +42,7 @@ struct StepBatch {
 
 // Throws lfh::Error naming the group for a frame that is not raw RGB of the policy's size or a
 // step without an action of the policy's dimension. `hindsight` may be empty (GRPO).
-StepBatch build_batch(std::vector<TrajectoryGroup> groups, const std::map<std::string, HindsightGroup>& hindsight,
+StepBatch build_batch(const std::vector<TrajectoryGroup>& groups, const std::map<std::string, HindsightGroup>& hindsight,
                       const policy::Tokenizer& tokenizer, const policy::Architecture& arch);
 
 }  // namespace lfh::learner

@@ -1,4 +1,4 @@
-// The loss terms of GRPO and hindsight GRPO, as the design brief (section 3) states them.
+// The loss terms of GRPO and hindsight GRPO (docs/ARCHITECTURE.md, learner, states them).
 // Every loss is a quantity to minimise. Pure functions of tensors: the update, `lfh-learner
 // loss` and the tests all call these, so there is one place where the math lives.
 #pragma once

@@ -17,7 +17,7 @@
 #include "common/recorded.hpp"
 #include "common/shutdown.hpp"
 #include "learner/batch.hpp"
-#include "learner/checkpoint.hpp"
+#include "policy/checkpoint.hpp"
 #include "learner/sft.hpp"
 #include "learner/train.hpp"
 #include "learner/update.hpp"
@@ -48,10 +48,10 @@ policy::PolicyNet fresh_policy(const Config& config, const TrajectoryGroup& scen
 
 // Saves a network that has no optimizer state yet, as a checkpoint of `kind` ("sft", "init").
 std::string save_initial(const std::string& dir, const char* kind, policy::PolicyNet& net) {
-  learner::CheckpointMeta m;
+  policy::CheckpointMeta m;
   m.kind = kind;
   m.architecture = net->architecture().to_json();
-  return learner::save_checkpoint(dir, m, net, nullptr);
+  return policy::save_checkpoint(dir, m, net, nullptr);
 }
 
 int run_sft(const Config& config, const std::string& demos_path, std::string out, uint64_t seed) {
@@ -94,8 +94,8 @@ int run_init(const Config& config, const std::string& scene_recording, std::stri
 }
 
 int run_loss(const Config& config, const std::string& batch_path, const std::string& ckpt, bool json) {
-  learner::CheckpointMeta meta;
-  policy::PolicyNet net = learner::load_policy(ckpt, &meta);
+  policy::CheckpointMeta meta;
+  policy::PolicyNet net = policy::load_policy(ckpt, &meta);
   ReadFilter f;
   f.kind = GroupKind::Train;
   Recorded r = read_recording(batch_path, f);
@@ -152,15 +152,10 @@ int body(int argc, char** argv) {
   train->add_option("--checkpoint-dir", to.checkpoint_dir, "where checkpoints go (default runs/<experiment>/checkpoints)");
   train->add_option("--metrics", to.metrics, "metrics JSONL (default runs/<experiment>/metrics.jsonl)");
   train->add_flag("--resume", to.resume, "continue from the newest checkpoint and republish its weights");
-  train->add_option("--exploration-std", to.exploration_std,
-                    "exploration noise std per action component (default: the initial checkpoint's)")
-      ->check(CLI::PositiveNumber);
-  std::string algorithm, relabel_mode;
-  int steps = -1;
-  train->add_option("--algorithm", algorithm, "override learner.algorithm")->check(CLI::IsMember({"grpo", "lfh"}));
-  train->add_option("--relabel-mode", relabel_mode, "override learner.relabel_mode")
-      ->check(CLI::IsMember({"lfh", "rephrase-only", "reward-only", "random-reward"}));
-  train->add_option("--steps", steps, "override learner.steps")->check(CLI::NonNegativeNumber);
+  add_config_flag(*train, po, "--exploration-std", "learner.exploration_std",
+                  "exploration noise std per action component (0: the initial checkpoint's)");
+  add_config_flag(*train, po, "--algorithm", "learner.algorithm", "grpo or lfh");
+  add_config_flag(*train, po, "--steps", "learner.steps", "learner steps to run (0: until interrupted)");
   std::string demos, out, batch, ckpt;
   bool json = false;
   uint64_t seed = 1;
@@ -178,8 +173,7 @@ int body(int argc, char** argv) {
   train->add_option("--eval-episodes", to.eval_episodes, "EVAL trajectories per evaluated version")
       ->check(CLI::NonNegativeNumber);
   train->add_option("--eval-metrics", to.eval_metrics, "evaluation JSONL (default eval.jsonl beside the metrics)");
-  int64_t train_seed = -1;
-  train->add_option("--seed", train_seed, "override learner.seed (shuffling)")->check(CLI::NonNegativeNumber);
+  add_config_flag(*train, po, "--seed", "learner.seed", "the learner's shuffling seed");
   auto* loss = app.add_subcommand("loss", "print the loss terms of a recorded batch");
   loss->add_option("--batch", batch, "MCAP recording of TrajectoryGroups (and HindsightGroups)")->required();
   loss->add_option("--checkpoint", ckpt, "checkpoint whose policy is pi_theta")->required();
@@ -187,11 +181,7 @@ int body(int argc, char** argv) {
   app.require_subcommand(0, 1);
   CLI11_PARSE(app, argc, argv);
 
-  Config config = start_process("learner", po);
-  if (!algorithm.empty()) config.learner.algorithm = algorithm;
-  if (!relabel_mode.empty()) config.learner.relabel_mode = relabel_mode;
-  if (steps >= 0) config.learner.steps = steps;
-  if (train_seed >= 0) config.learner.seed = static_cast<uint64_t>(train_seed);
+  const Config config = start_process("learner", po);
   if (to.eval_every > 0 && to.eval_episodes <= 0)
     throw Error("lfh-learner train: --eval-every needs --eval-episodes (the EVAL actors' K x groups per version)");
   torch::set_num_threads(std::max(1, std::atoi(std::getenv("LFH_TORCH_THREADS") ? std::getenv("LFH_TORCH_THREADS") : "2")));

@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "common/error.hpp"
+#include "learner/pack.hpp"
 #include "tasks/grammar.hpp"
 
 namespace lfh::learner {
@@ -27,42 +28,29 @@ Samples to_samples(const std::vector<const TrajectoryGroup*>& groups, const poli
     for (const auto& t : g->trajectories)
       if (t.success) n += static_cast<int64_t>(t.steps.size());
       else ++failed;
-  const int64_t side = arch.image_size;
   Samples s;
   s.n = n;
   s.failed = failed;
-  s.frames = torch::empty({n, side, side, 3}, torch::kUInt8);
-  s.proprio = torch::empty({n, arch.proprio_dim});
-  s.actions = torch::empty({n, arch.action_dim});
+  StepTensors rows = StepTensors::allocate(n, arch);
   s.tokens = torch::empty({n, arch.max_words}, torch::kInt64);
-  uint8_t* f = s.frames.data_ptr<uint8_t>();
-  float* p = s.proprio.data_ptr<float>();
-  float* a = s.actions.data_ptr<float>();
   int64_t* k = s.tokens.data_ptr<int64_t>();
-  const size_t fb = size_t(side) * side * 3;
   int64_t row = 0;
   for (const auto* g : groups) {
     const auto ids = tok.encode(g->instruction);
     for (size_t ti = 0; ti < g->trajectories.size(); ++ti) {
       if (!g->trajectories[ti].success) continue;
       for (size_t si = 0; si < g->trajectories[ti].steps.size(); ++si) {
-        const Step& st = g->trajectories[ti].steps[si];
-        const auto where = [&] {
-          return "demo group " + g->group_id + " trajectory " + std::to_string(ti) + " step " + std::to_string(si);
-        };
-        if (st.frame.encoding != ImageEncoding::RawRgb8 || st.frame.data.size() != fb)
-          throw Error(where() + ": frame is not raw RGB " + std::to_string(side) + "x" + std::to_string(side) +
-                      " (record the demos with --image-size " + std::to_string(side) + ")");
-        if (st.action.size() != size_t(arch.action_dim) || st.proprio.size() != size_t(arch.proprio_dim))
-          throw Error(where() + ": action or proprio of the wrong size");
-        std::memcpy(f + row * fb, st.frame.data.data(), fb);
-        std::copy(st.proprio.begin(), st.proprio.end(), p + row * arch.proprio_dim);
-        for (int c = 0; c < arch.action_dim; ++c) a[row * arch.action_dim + c] = std::clamp(st.action[c], -1.f, 1.f);
+        rows.put(row, g->trajectories[ti].steps[si], arch,
+                 "demo group " + g->group_id + " trajectory " + std::to_string(ti) + " step " + std::to_string(si));
         std::copy(ids.begin(), ids.end(), k + row * arch.max_words);
         ++row;
       }
     }
   }
+  s.frames = rows.frames;
+  s.proprio = rows.proprio;
+  // The clone's target is the action the controller executes: the env clips to [-1, 1].
+  s.actions = rows.actions.clamp(-1.0, 1.0);
   return s;
 }
 
@@ -108,6 +96,7 @@ policy::Architecture architecture_for(const PolicyConfig& c, const std::vector<s
   a.lang_dim = c.lang_dim;
   a.hidden = c.hidden;
   a.max_words = c.max_words;
+  a.encoder = c.encoder;
   a.log_std = c.log_std;
   a.log_std_min = c.log_std_min;
   a.learn_log_std = c.learn_log_std;

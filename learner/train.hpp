@@ -15,9 +15,6 @@ struct TrainOptions {
   std::string checkpoint_dir;   // default runs/<experiment>/checkpoints
   std::string metrics;          // default runs/<experiment>/metrics.jsonl
   bool resume = false;
-  // Exploration noise std for a run started from `init` (0: the init checkpoint's). A resumed
-  // run keeps its checkpoint's and refuses another value.
-  double exploration_std = 0;
   std::string learner_id = "learner0";
   // Frozen-policy evaluation through EVAL actors (`lfh-actor --eval --eval-every M`, mean
   // action): every version divisible by eval_every is written to eval_metrics once
@@ -29,8 +26,9 @@ struct TrainOptions {
   double eval_timeout_s = 300;   // after the last step, how long to wait for its evaluation
 };
 
-// Hash of the learner settings that shape the update (not steps, checkpoint period, timeouts).
-std::string config_hash(const LearnerConfig& c);
+// Hash of the settings that shape the update: the learner's (not steps, checkpoint period,
+// timeouts) and the relabel mode its hindsight answers are made in.
+std::string config_hash(const Config& c);
 
 int train(const Config& config, const TrainOptions& options);
 

@@ -1,29 +1,27 @@
-# lfh_policy: the one shared library that owns torch code: the policy network, its weights
-# codec and PolicyWeights conversion, the torch-free Inference facade the actor uses, and the
-# learner's math (loss terms, batches, the update, SFT, checkpoints; sources in learner/).
-# Actor, learner, tests and tools link it; no other library includes a torch header.
-# torch/torch.h is precompiled for it.
+# lfh_policy: the policy network, its weights codec and PolicyWeights conversion, checkpoints
+# (read by actors and evaluation, written by the learner) and the torch-free Inference facade
+# the actor uses. The learner's math is lfh_learner (learner/), on top of this.
+#
+# torch/torch.h is precompiled once, in lfh_torch_pch, and every target that includes a torch
+# header reuses that one .gch (lfh_use_torch_pch): one ~80 s header build per fresh build
+# instead of one per target.
+add_library(lfh_torch_pch OBJECT torch_pch.cpp)
+target_link_libraries(lfh_torch_pch PUBLIC ${TORCH_LIBRARIES})
+target_compile_options(lfh_torch_pch PUBLIC ${TORCH_CXX_FLAGS})
+target_precompile_headers(lfh_torch_pch PRIVATE <torch/torch.h>)
+
+function(lfh_use_torch_pch target)
+  target_precompile_headers(${target} REUSE_FROM lfh_torch_pch)
+endfunction()
 
 add_library(lfh_policy SHARED
   network.cpp
   weights_codec.cpp
   weights.cpp
+  checkpoint.cpp
   inference.cpp
-  ${PROJECT_SOURCE_DIR}/learner/loss.cpp
-  ${PROJECT_SOURCE_DIR}/learner/batch.cpp
-  ${PROJECT_SOURCE_DIR}/learner/update.cpp
-  ${PROJECT_SOURCE_DIR}/learner/sft.cpp
-  ${PROJECT_SOURCE_DIR}/learner/checkpoint.cpp
-  ${PROJECT_SOURCE_DIR}/learner/exploration.cpp
 )
 target_include_directories(lfh_policy PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lfh_policy PUBLIC lfh_common lfh_tasks ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(lfh_policy PUBLIC ${TORCH_CXX_FLAGS})
-target_precompile_headers(lfh_policy PRIVATE <torch/torch.h>)
-# Torch's headers are full of warnings under -Wextra; they are not ours to fix.
-target_compile_options(lfh_policy PRIVATE -Wno-unused-variable)
-
-# Targets that use torch headers themselves (tests, tools) get the same precompiled header.
-function(lfh_use_torch_pch target)
-  target_precompile_headers(${target} PRIVATE <torch/torch.h>)
-endfunction()
+lfh_use_torch_pch(lfh_policy)

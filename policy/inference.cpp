@@ -5,7 +5,7 @@
 #include <cstring>
 
 #include "common/error.hpp"
-#include "learner/checkpoint.hpp"
+#include "policy/checkpoint.hpp"
 #include "policy/network.hpp"
 #include "policy/weights.hpp"
 
@@ -28,8 +28,8 @@ std::unique_ptr<Inference> Inference::from_weights(const PolicyWeights& w) {
 }
 
 std::unique_ptr<Inference> Inference::from_checkpoint(const std::string& path) {
-  learner::CheckpointMeta meta;
-  PolicyNet net = learner::load_policy(path, &meta);
+  policy::CheckpointMeta meta;
+  PolicyNet net = policy::load_policy(path, &meta);
   return std::unique_ptr<Inference>(new Inference(std::make_unique<Impl>(std::move(net)), meta.version));
 }
 

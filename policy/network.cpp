@@ -45,6 +45,7 @@ std::string Architecture::to_json() const {
   j["lang_dim"] = lang_dim;
   j["hidden"] = hidden;
   j["max_words"] = max_words;
+  j["encoder"] = encoder;
   j["proprio_dim"] = proprio_dim;
   j["action_dim"] = action_dim;
   j["log_std"] = log_std;
@@ -69,6 +70,8 @@ Architecture Architecture::from_json(const std::string& text) {
   a.lang_dim = field<int>(j, "lang_dim");
   a.hidden = field<int>(j, "hidden");
   a.max_words = field<int>(j, "max_words");
+  // Architectures written before the ordered encoder have no "encoder" field: they are bags.
+  a.encoder = j.contains("encoder") ? field<std::string>(j, "encoder") : "bag";
   a.proprio_dim = field<int>(j, "proprio_dim");
   a.action_dim = field<int>(j, "action_dim");
   a.log_std = field<double>(j, "log_std");
@@ -99,6 +102,7 @@ void Architecture::validate() const {
   if (film_blocks < 1) bad("film_blocks must be >= 1 (language enters through FiLM)");
   if (word_dim < 1 || lang_dim < 1 || hidden < 1) bad("word_dim, lang_dim and hidden must be >= 1");
   if (max_words < 1) bad("max_words must be >= 1");
+  if (encoder != "gru" && encoder != "bag") bad("encoder '" + encoder + "' is not gru or bag");
   if (proprio_dim != 4) bad("proprio_dim must be 4 (grip x, y, z, opening), not " + std::to_string(proprio_dim));
   if (action_dim < 1) bad("action_dim must be >= 1");
   if (!(log_std >= log_std_min)) bad("log_std " + std::to_string(log_std) + " is below its floor log_std_min " +
@@ -158,10 +162,17 @@ PolicyNetImpl::PolicyNetImpl(const Architecture& arch) : arch_(arch) {
   register_module("film_params", film_params_);
   const int64_t vocab = 2 + static_cast<int64_t>(arch_.vocabulary.size());
   words_ = register_module("words", nn::Embedding(nn::EmbeddingOptions(vocab, arch_.word_dim).padding_idx(0)));
-  positions_ = register_parameter("positions", 0.1 * torch::randn({arch_.max_words, arch_.word_dim}));
-  lang_fc_ = register_module("lang_fc", nn::Linear(arch_.word_dim, arch_.lang_dim));
+  if (arch_.encoder == "gru") {
+    gru_ = register_module("gru", nn::GRU(nn::GRUOptions(arch_.word_dim, arch_.lang_dim).batch_first(true)));
+    lang_fc_ = register_module("lang_fc", nn::Linear(arch_.lang_dim, arch_.lang_dim));
+  } else {
+    positions_ = register_parameter("positions", 0.1 * torch::randn({arch_.max_words, arch_.word_dim}));
+    lang_fc_ = register_module("lang_fc", nn::Linear(arch_.word_dim, arch_.lang_dim));
+  }
   visual_fc_ = register_module("visual_fc", nn::Linear(arch_.features_dim(), arch_.hidden));
-  fuse_fc_ = register_module("fuse_fc", nn::Linear(arch_.hidden + arch_.proprio_dim, arch_.hidden));
+  // The ordered encoder's code also enters the action MLP directly, not only through FiLM: two
+  // goals in one scene can need different actions from the same visual features.
+  fuse_fc_ = register_module("fuse_fc", nn::Linear(arch_.hidden + arch_.proprio_dim + lang_to_head(), arch_.hidden));
   mean_fc_ = register_module("mean_fc", nn::Linear(arch_.hidden, arch_.action_dim));
   // Start every FiLM at identity (gamma = 1 + 0, beta = 0): SFT begins from plain vision.
   for (const auto& m : *film_params_) {
@@ -183,9 +194,17 @@ torch::Tensor PolicyNetImpl::stem(const torch::Tensor& frames) {
 
 torch::Tensor PolicyNetImpl::encode_instruction(const torch::Tensor& tokens) {
   const auto mask = tokens.ne(0).to(torch::kFloat32).unsqueeze(-1);  // [B, L, 1]
-  const auto e = (words_->forward(tokens) + positions_.unsqueeze(0)) * mask;
-  const auto pooled = e.sum(1) / mask.sum(1).clamp_min(1.0);
-  return torch::relu(lang_fc_->forward(pooled));
+  if (arch_.encoder == "bag") {
+    const auto e = (words_->forward(tokens) + positions_.unsqueeze(0)) * mask;
+    const auto pooled = e.sum(1) / mask.sum(1).clamp_min(1.0);
+    return torch::relu(lang_fc_->forward(pooled));
+  }
+  // Words are packed at the front and padding follows, so the GRU's output at the last word has
+  // read exactly the instruction, in order; the padding after it cannot reach it.
+  const auto out = std::get<0>(gru_->forward(words_->forward(tokens)));        // [B, L, lang]
+  const auto last = (mask.squeeze(-1).sum(1).to(torch::kInt64) - 1).clamp_min(0);  // [B]
+  const auto idx = last.view({-1, 1, 1}).expand({-1, 1, out.size(2)});
+  return torch::relu(lang_fc_->forward(out.gather(1, idx).squeeze(1)));
 }
 
 torch::Tensor PolicyNetImpl::head(const torch::Tensor& features, const torch::Tensor& lang, const torch::Tensor& proprio) {
@@ -197,7 +216,9 @@ torch::Tensor PolicyNetImpl::head(const torch::Tensor& features, const torch::Te
     x = x + torch::relu(gamma * film_convs_[b]->as<torch::nn::Conv2d>()->forward(x) + beta);
   }
   const auto v = torch::relu(visual_fc_->forward(x.flatten(1)));
-  const auto h = torch::relu(fuse_fc_->forward(torch::cat({v, proprio * proprio_scale_}, 1)));
+  const auto in = arch_.encoder == "gru" ? torch::cat({v, proprio * proprio_scale_, lang}, 1)
+                                         : torch::cat({v, proprio * proprio_scale_}, 1);
+  const auto h = torch::relu(fuse_fc_->forward(in));
   return mean_fc_->forward(h);
 }
 

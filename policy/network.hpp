@@ -3,6 +3,12 @@
 // blocks through which the instruction modulates the visual features, and a Gaussian action head
 // with a state-independent, floored log-std.
 //
+// The instruction encoder is a GRU over the words in order ("gru"): "put the bowl on the plate"
+// and "put the plate on the bowl" are different goals and must get different codes, and one
+// shared recurrent map from words to a code is what lets a word learnt in one composition carry
+// over to another. "bag" is the earlier mean of word + position embeddings, order-blind (the sum
+// of the position embeddings depends on the length alone), kept so that its checkpoints load.
+//
 // The policy is always evaluated at an (observation, instruction) pair given from outside: the
 // hindsight ratio needs pi(a | o, g') for actions that were sampled under g. Actor and learner
 // run this same code.
@@ -13,6 +19,7 @@
 #include <torch/nn/modules/conv.h>
 #include <torch/nn/modules/embedding.h>
 #include <torch/nn/modules/linear.h>
+#include <torch/nn/modules/rnn.h>
 
 #include <cstdint>
 #include <string>
@@ -30,6 +37,7 @@ struct Architecture {
   int lang_dim = 64;
   int hidden = 128;
   int max_words = 12;
+  std::string encoder = "gru";                  // "gru" (ordered) or "bag" (order-blind, legacy)
   int proprio_dim = 4;                          // grip x, y, z (m); gripper opening (m)
   int action_dim = 4;                           // dx, dy, dz, gripper in [-1, 1]
   double log_std = -1.2;                        // exploration noise, per action component
@@ -80,12 +88,14 @@ class PolicyNetImpl : public torch::nn::Module {
   const Architecture& architecture() const { return arch_; }
 
  private:
+  int64_t lang_to_head() const { return arch_.encoder == "gru" ? arch_.lang_dim : 0; }
   Architecture arch_;
   torch::nn::ModuleList stem_convs_;
   torch::nn::ModuleList film_convs_;
   torch::nn::ModuleList film_params_;  // lang -> (gamma, beta) per block
   torch::nn::Embedding words_{nullptr};
-  torch::Tensor positions_;
+  torch::Tensor positions_;                  // bag only
+  torch::nn::GRU gru_{nullptr};              // gru only
   torch::nn::Linear lang_fc_{nullptr};
   torch::nn::Linear visual_fc_{nullptr};
   torch::nn::Linear fuse_fc_{nullptr};

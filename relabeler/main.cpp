@@ -12,7 +12,7 @@
 #include <iostream>
 #include <memory>
 
-#include "actor/video.hpp"
+#include "common/video.hpp"
 #include "common/dds.hpp"
 #include "common/error.hpp"
 #include "common/heartbeat.hpp"
@@ -64,7 +64,7 @@ void write_hindsight_video(const std::string& dir, const HindsightGroup& h, cons
   char r[64];
   std::snprintf(r, sizeof r, "R = %.0f, hindsight R = %.1f", t.reward, h.rewards.at(h.anchor_index));
   try {
-    actor::write_video(dir + "/" + g.group_id + ".mp4", t, {"g:  " + g.instruction, "g': " + h.instruction, r});
+    video::write_video(dir + "/" + g.group_id + ".mp4", t, {"g:  " + g.instruction, "g': " + h.instruction, r});
   } catch (const std::exception& e) {
     spdlog::warn("hindsight video for {}: {}", g.group_id, e.what());
   }
@@ -106,7 +106,7 @@ int serve(const Config& config, const std::string& id, int video_every, const st
   heartbeat.set_state(ProcessState::Stopping);
   service.stop();
   log_stats(service.stats(), heartbeat);
-  dds_wait_for_acks(answers.handle(), DDS_SECS(10));
+  answers.flush(std::chrono::seconds(10));
   return 0;
 }
 
@@ -120,21 +120,16 @@ int body(int argc, char** argv) {
   std::string recording, out;
   ev->add_option("--recording", recording, "MCAP recording of sim TrajectoryGroups")->required();
   ev->add_option("--out", out, "also write the report as JSON here");
-  std::string mode, selection, video_dir;
+  std::string video_dir;
   int video_every = 0;
   app.add_option("--video-every", video_every, "write the anchor's rollout, captioned with g and g', every N relabeled groups");
   app.add_option("--video-dir", video_dir, "where the hindsight videos go (default runs/<experiment>/hindsight_videos)");
-  double eta = -1;
-  app.add_option("--mode", mode, "override relabeler.mode")
-      ->check(CLI::IsMember({"lfh", "rephrase-only", "reward-only", "random-reward"}));
-  app.add_option("--selection", selection, "override relabeler.selection")->check(CLI::IsMember({"threshold", "all", "random"}));
-  app.add_option("--eta", eta, "override relabeler.eta")->check(CLI::Range(0.0, 1.01));
+  add_config_flag(app, po, "--mode", "relabeler.mode", "lfh, rephrase-only, reward-only or random-reward");
+  add_config_flag(app, po, "--selection", "relabeler.selection", "threshold, all or random");
+  add_config_flag(app, po, "--eta", "relabeler.eta", "threshold selection: groups with mean reward below eta");
   app.require_subcommand(0, 1);
   CLI11_PARSE(app, argc, argv);
-  Config config = start_process("relabeler", po);
-  if (!mode.empty()) config.relabeler.mode = mode;
-  if (!selection.empty()) config.relabeler.selection = selection;
-  if (eta >= 0) config.relabeler.eta = eta;
+  const Config config = start_process("relabeler", po);
   if (*ev) {
     auto backend = make_backend(config);
     relabeler::OracleBackend truth(tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml"),

@@ -11,7 +11,7 @@
 #include <fstream>
 #include <thread>
 
-#include "actor/video.hpp"
+#include "common/video.hpp"
 #include "common/error.hpp"
 #include "relabeler/rules.hpp"
 #include "relabeler/vlm_answer.hpp"
@@ -173,7 +173,7 @@ bool OpenAiBackend::chat(const std::string& body, std::string* response, std::st
 }
 
 std::string OpenAiBackend::video_request_body(const std::string& prompt, const std::vector<Image>& frames) const {
-  const auto mp4 = actor::encode_mp4(frames, config_.video_fps, std::filesystem::temp_directory_path().string());
+  const auto mp4 = video::encode_mp4(frames, config_.video_fps, std::filesystem::temp_directory_path().string());
   return chat_body(prompt, {{"video_url", "data:video/mp4;base64," + base64(mp4.data(), mp4.size())}});
 }
 
@@ -182,7 +182,9 @@ Proposal OpenAiBackend::propose(const TrajectoryGroup& g, int anchor) {
   std::vector<const Image*> pick;
   const size_t n = frames.size(), m = std::min<size_t>(n, static_cast<size_t>(config_.max_frames));
   for (size_t i = 0; i < m; ++i) pick.push_back(&frames[m == 1 ? 0 : i * (n - 1) / (m - 1)]);
-  const std::string prompt = fill(propose_template_, {{"instruction", g.instruction}, {"objects", object_list(g)}});
+  const std::string prompt = fill(propose_template_, {{"instruction", g.instruction},
+                                                      {"objects", object_list(g)},
+                                                      {"max_words", std::to_string(config_.max_words)}});
   Proposal p;
   std::string body, err, request;
   try {

@@ -34,46 +34,52 @@ lfh_add_test(test_transport slow SOURCES common/test_transport.cpp DEPENDS lfh-t
 lfh_add_test(test_record_replay slow SOURCES tools/test_record_replay.cpp
   DEPENDS lfh-record lfh-replay lfh-status)
 
-# Tests of torch code link lfh_policy and reuse its precompiled torch header.
+# Tests that include torch headers reuse the one precompiled torch header (policy/).
 function(lfh_add_torch_test name label)
   lfh_add_test(${name} ${label} ${ARGN})
   target_link_libraries(${name} PRIVATE lfh_policy)
   lfh_use_torch_pch(${name})
 endfunction()
 
+lfh_add_test(test_grammar quick SOURCES tasks/test_grammar.cpp)
+target_link_libraries(test_grammar PRIVATE lfh_tasks)
+lfh_add_test(test_suites quick SOURCES tasks/test_suites.cpp)
+target_link_libraries(test_suites PRIVATE lfh_tasks)
+
 lfh_add_torch_test(test_weights_codec quick SOURCES policy/test_weights_codec.cpp)
 lfh_add_torch_test(test_policy quick SOURCES policy/test_policy.cpp)
 lfh_add_torch_test(test_loss quick SOURCES learner/test_loss.cpp)
+target_link_libraries(test_loss PRIVATE lfh_learner)
 lfh_add_torch_test(test_update quick SOURCES learner/test_update.cpp)
+target_link_libraries(test_update PRIVATE lfh_learner)
 
 lfh_add_test(test_sim quick SOURCES actor/test_sim.cpp)
 target_link_libraries(test_sim PRIVATE lfh_sim)
-lfh_add_test(test_grammar quick SOURCES actor/test_grammar.cpp)
-target_link_libraries(test_grammar PRIVATE lfh_sim)
 lfh_add_test(test_expert slow SOURCES actor/test_expert.cpp)
-target_link_libraries(test_expert PRIVATE lfh_sim)
+target_link_libraries(test_expert PRIVATE lfh_actor)
 lfh_add_torch_test(test_actor slow SOURCES actor/test_actor.cpp DEPENDS lfh-actor)
+target_link_libraries(test_actor PRIVATE lfh_learner)
 
 lfh_add_test(test_rules quick SOURCES relabeler/test_rules.cpp)
 target_link_libraries(test_rules PRIVATE lfh_relabel)
 
 lfh_add_torch_test(test_e2e slow SOURCES system/test_e2e.cpp DEPENDS lfh-actor lfh-learner lfh-relabeler lfh-record)
-target_link_libraries(test_e2e PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(test_e2e PRIVATE lfh_learner nlohmann_json::nlohmann_json)
 
 lfh_add_torch_test(test_sft slow SOURCES learner/test_sft.cpp)
-target_link_libraries(test_sft PRIVATE lfh_sim)
+target_link_libraries(test_sft PRIVATE lfh_learner lfh_actor)
 
 lfh_add_test(test_openai slow SOURCES relabeler/test_openai.cpp DEPENDS lfh-vlm-stub)
-target_link_libraries(test_openai PRIVATE lfh_relabel lfh_video nlohmann_json::nlohmann_json)
+target_link_libraries(test_openai PRIVATE lfh_relabel lfh_video ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 
 lfh_add_test(test_fixture slow SOURCES relabeler/test_fixture.cpp DEPENDS lfh-relabeler)
 target_link_libraries(test_fixture PRIVATE lfh_relabel)
 
 lfh_add_torch_test(test_cold_start slow SOURCES system/test_cold_start.cpp)
-target_link_libraries(test_cold_start PRIVATE lfh_sim lfh_relabel)
+target_link_libraries(test_cold_start PRIVATE lfh_learner lfh_actor lfh_relabel)
 
 # The launchers' shell library: locks shared by two launchers on one experiment folder.
-add_test(NAME test_launch_lib COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/test_launch_lib.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME test_launch_lib COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/test_launch_lib.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(test_launch_lib PROPERTIES LABELS quick TIMEOUT 60)
 # The README's main command (run_local.sh) end to end on a tiny config, and its resume.
 add_test(NAME test_run_local COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/test_run_local.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})

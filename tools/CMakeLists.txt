@@ -1,5 +1,5 @@
-# The command-line tools around the topics: record, replay, status.
-foreach(tool record replay status)
+# The command-line tools around the topics (record, replay, status) and the config (lfh-config).
+foreach(tool record replay status config)
   add_executable(lfh-${tool} ${tool}.cpp)
   target_link_libraries(lfh-${tool} PRIVATE lfh_common)
 endforeach()

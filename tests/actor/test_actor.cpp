@@ -10,7 +10,7 @@
 #include "common/dds.hpp"
 #include "common/topics.hpp"
 #include "learner/batch.hpp"
-#include "learner/checkpoint.hpp"
+#include "policy/checkpoint.hpp"
 #include "learner/sft.hpp"
 #include "learner/update.hpp"
 #include "policy/weights.hpp"
@@ -130,11 +130,11 @@ namespace {
 std::string policy_checkpoint(const std::string& name, uint64_t version, lfh::policy::PolicyNet* out = nullptr) {
   torch::manual_seed(5);
   lfh::policy::PolicyNet net(learner::architecture_for(PolicyConfig{}, kSceneObjects, {"drawer"}));
-  learner::CheckpointMeta m;
+  policy::CheckpointMeta m;
   m.kind = "sft";
   m.version = version;
   m.architecture = net->architecture().to_json();
-  const std::string dir = learner::save_checkpoint(test::scratch_dir() + "/" + name, m, net, nullptr);
+  const std::string dir = policy::save_checkpoint(test::scratch_dir() + "/" + name, m, net, nullptr);
   if (out) *out = net;
   return dir;
 }

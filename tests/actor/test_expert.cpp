@@ -94,7 +94,8 @@ TEST_CASE("a NaN action is refused and an out-of-range one clipped", "[expert][e
 TEST_CASE("the experts solve every task of every suite from its seeded initial states", "[expert][suite]") {
   // A small seeded sample here; lfh-bench actor sweeps every initial state.
   constexpr int kSample = 6;
-  for (const char* name : {"train", "heldout_task", "heldout_push", "heldout_push_wide", "heldout_position", "close_start", "drawer"}) {
+  for (const char* name : {"train", "heldout_task", "heldout_push", "heldout_push_wide", "heldout_position", "close_start",
+                           "drawer", "pretrain", "heldout_compose"}) {
     Env env = make_env(40);
     const auto suite = tasks::load_suite(std::string(LFH_TASKS_DIR) + "/suites/" + name + ".yaml", env.vocabulary());
     CHECK_NOTHROW(tasks::check_layout(suite, Env::footprints()));

@@ -37,7 +37,7 @@ TEST_CASE("the tabletop scene loads with the arm, gripper, objects and drawer", 
                         "blue cube", "bowl", "plate", "mug", "drawer"})
     CHECK_NOTHROW(scene()->body(b));
   CHECK(scene()->camera("agentview") >= 0);
-  // The FR3's joint limits, as the brief gives them.
+  // The FR3's joint limits (Franka's datasheet).
   const int j4 = scene()->joint("joint4");
   CHECK(m->jnt_range[2 * j4] == Approx(-3.0770));
   CHECK(m->jnt_range[2 * j4 + 1] == Approx(-0.1169));

@@ -150,3 +150,66 @@ actor:
   CHECK_THROWS_WITH(parse_config("learner:\n  sft: {augment_shift: 40}\n", "bad.yaml"),
                     Contains("bad.yaml") && Contains("augment_shift"));
 }
+
+TEST_CASE("--set assignments apply on top of the file and are validated like it", "[config][set]") {
+  const std::string file = "learner:\n  steps: 30\n  lr: 0.001\nactor:\n  suite: train\n";
+  const Config c = parse_config(file, "base.yaml",
+                                {"learner.steps=7", "transport.peers=[10.0.0.1, 10.0.0.2]", "relabeler.oracle.unsure_band=0.1",
+                                 "actor.suite=heldout_push", "policy.encoder=bag"});
+  CHECK(c.learner.steps == 7);
+  CHECK(c.learner.lr == 0.001);  // untouched
+  CHECK(c.transport.peers == std::vector<std::string>{"10.0.0.1", "10.0.0.2"});
+  CHECK(c.relabeler.oracle.unsure_band == 0.1);  // a section the file does not have
+  CHECK(c.actor.suite == "heldout_push");
+  CHECK(c.policy.encoder == "bag");
+  // The later of two assignments to one key wins.
+  CHECK(parse_config(file, "base.yaml", {"learner.steps=7", "learner.steps=9"}).learner.steps == 9);
+
+  // Errors about a set key name the --set, not the file.
+  CHECK_THROWS_WITH(parse_config(file, "base.yaml", {"learner.steps=many"}),
+                    Contains("--set learner.steps=many") && Contains("'learner.steps'") && Contains("an integer"));
+  CHECK_THROWS_WITH(parse_config(file, "base.yaml", {"learner.stepz=3"}),
+                    Contains("--set learner.stepz=3") && Contains("unknown key 'learner.stepz'"));
+  CHECK_THROWS_WITH(parse_config(file, "base.yaml", {"learner.sft={epoch: 3}"}),
+                    Contains("--set learner.sft={epoch: 3}") && Contains("learner.sft.epoch"));
+  CHECK_THROWS_WITH(parse_config(file, "base.yaml", {"learner.lr=2"}),
+                    Contains("--set learner.lr=2") && Contains("[0, 1]"));
+  // An error elsewhere still names the file and line.
+  CHECK_THROWS_WITH(parse_config("learner:\n  steps: x\n", "base.yaml", {"learner.lr=0.1"}),
+                    Contains("base.yaml:2:") && !Contains("--set"));
+  // Malformed assignments.
+  CHECK_THROWS_WITH(parse_config(file, "base.yaml", {"learner.steps"}), Contains("expected key.path=value"));
+  CHECK_THROWS_WITH(parse_config(file, "base.yaml", {"learner..steps=1"}), Contains("empty key part"));
+  CHECK_THROWS_WITH(parse_config(file, "base.yaml", {"=1"}), Contains("expected key.path=value"));
+  CHECK_THROWS_WITH(parse_config(file, "base.yaml", {"learner.steps.x=1"}),
+                    Contains("'learner.steps' is not a mapping") && Contains("base.yaml"));
+  CHECK_THROWS_WITH(parse_config(file, "base.yaml", {"transport.peers=[a, b"}), Contains("not YAML"));
+}
+
+TEST_CASE("dump_config writes every setting and reads back to the same config", "[config][set]") {
+  const Config c = parse_config("learner:\n  lr: 0.0003\n  hindsight_cap: 1.0e9\n", "d.yaml",
+                                {"transport.peers=[a, b]", "relabeler.eta=0.5", "policy.stem_channels=[8, 16]"});
+  const std::string text = dump_config(c);
+  CHECK(text.find("lr: 0.0003") != std::string::npos);  // shortest round-trip text, not 0.00029999…
+  const Config back = parse_config(text, "dump.yaml");
+  CHECK(dump_config(back) == text);
+  CHECK(back.learner.lr == c.learner.lr);
+  CHECK(back.learner.hindsight_cap == 1e9);
+  CHECK(back.transport.peers == c.transport.peers);
+  CHECK(back.policy.stem_channels == c.policy.stem_channels);
+  CHECK(back.relabeler.eta == 0.5);
+  // A default that no file mentions is in the dump too.
+  CHECK(config_value(c, "learner.epochs") == "2");
+  CHECK(config_value(c, "relabeler.eta") == "0.5");
+  CHECK(config_value(c, "transport.peers") == "[a, b]");
+  CHECK(config_value(c, "learner.sft.epochs") == std::to_string(SftConfig{}.epochs));
+  CHECK_THROWS_WITH(config_value(c, "learner.stepz"), Contains("no setting 'learner.stepz'"));
+  CHECK_THROWS_WITH(config_value(c, "learner.steps.x"), Contains("no setting 'learner.steps.x'"));
+}
+
+TEST_CASE("a relabel may not be longer than the policy's instructions", "[config]") {
+  CHECK(parse_config("", "d.yaml").relabeler.openai.max_words <= parse_config("", "d.yaml").policy.max_words);
+  CHECK_THROWS_WITH(parse_config("relabeler: {openai: {max_words: 20}}\n", "w.yaml"),
+                    Contains("w.yaml") && Contains("'relabeler.openai.max_words' (20)") && Contains("'policy.max_words' (12)"));
+  CHECK(parse_config("policy: {max_words: 20}\nrelabeler: {openai: {max_words: 20}}\n", "w.yaml").relabeler.openai.max_words == 20);
+}

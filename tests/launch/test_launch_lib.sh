@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# launch_scripts/lib.sh's locking: two launchers on one experiment folder take turns, and an
-# evaluation another launcher finished while this one waited is not made twice.
-# Usage: test_launch_lib.sh SOURCE_DIR
+# launch_scripts/lib.sh: two launchers on one experiment folder take turns, an evaluation
+# another launcher finished while this one waited is not made twice, a dead process stops the
+# run, method names become --set pairs, and bad methods and configs are refused early.
+# Usage: test_launch_lib.sh SOURCE_DIR BIN_DIR (BIN_DIR: the built binaries, for lfh-config)
 set -euo pipefail
 source "$1/launch_scripts/lib.sh"
+real_bin="$(cd "$2" && pwd)"
 dir="$(mktemp -d)"
 trap 'rm -rf "$dir"' EXIT
 fail() { echo "FAILED: $*" >&2; exit 1; }
@@ -87,40 +89,50 @@ printf '#!/usr/bin/env bash\nexit 3\n' > "$bin/lfh-actor"
 # this learner ends by itself; the real binaries install their own handlers.)
 printf '#!/usr/bin/env bash\nfor i in $(seq 25); do echo "[learner:0] step 1/9" >&2; sleep 0.2; done\n' > "$bin/lfh-learner"
 chmod +x "$bin/lfh-actor" "$bin/lfh-learner"
-said="$( (common=(--config c.yaml --domain 0); LEARNER_ARGS=(); RELABELER_ARGS=(); ACTOR_ARGS=()
+cat > "$bin/lfh-config" <<'FAKE'
+#!/usr/bin/env bash
+echo "config $*" > "$(dirname "$0")/config_call"; echo "experiment: x"
+FAKE
+chmod +x "$bin/lfh-config"
+said="$( (common=(--config c.yaml --domain 0); METHOD_SETS=(--set learner.algorithm=grpo); RELABELER=0
+          RUN_SETS=(--set actor.seed=4)
           trap lfh_stop_all EXIT
           lfh_train_run crash "$dir/run" part init 9 "$dir/run/logs") 2>&1)" && fail "a dead actor went unnoticed"
 [[ "$said" == *"actor exited with code 3"* ]] || fail "the dead actor was not named: '$said'"
 flock -n "$dir/run/.lock" true || fail "the run's lock is still held after the launcher stopped"
-! pgrep -f "tail -n 0 -F $dir/run/logs/learner.log" > /dev/null || fail "the progress filter outlived the launcher"
+# Nothing the launcher started follows the learner's log any more (its progress filter's tail
+# has the log's path on its command line).
+sleep 0.3
+! pgrep -f -- "$dir/run/logs/learner.log" > /dev/null || fail "the progress filter outlived the launcher: $(pgrep -af -- "$dir/run/logs/learner.log")"
+# The run's config.yaml is what its processes read: the common config, the method's and the
+# run's --set pairs and the step budget.
+[ "$(cat "$bin/config_call")" = "config --config c.yaml --domain 0 --experiment part --set learner.algorithm=grpo --set actor.seed=4 --set learner.steps=9 dump" ] ||
+  fail "config dump call: $(cat "$bin/config_call")"
+grep -q "experiment: x" "$dir/run/config.yaml" || fail "no config.yaml in the run folder"
 
-# A method's learner settings: an existing key replaced, a missing one added to learner:.
-printf 'experiment: x\nlearner:\n  lr: 3.0e-4\n  hindsight_lambda: 1.0\n  seed: 1\nactor:\n  k: 8\n  seed: 1\n' > "$dir/base.yaml"
-lfh_config_with "$dir/base.yaml" "$dir/variant.yaml" hindsight_lambda=0.5 dual_clip=3 seed=5
-expected=$'experiment: x\nlearner:\n  dual_clip: 3\n  lr: 3.0e-4\n  hindsight_lambda: 0.5\n  seed: 5\nactor:\n  k: 8\n  seed: 1'
-[ "$(cat "$dir/variant.yaml")" = "$expected" ] || fail "variant config: $(cat "$dir/variant.yaml")"
-grep -q "hindsight_lambda: 1.0" "$dir/base.yaml" || fail "the base config was changed"
-
-# Method names: options chain; a bad name, a bad option or an option without its number is
-# refused with the reason.
+# Method names become --set pairs for every process; options chain; a bad name, a bad option
+# or an option without its number is refused with the reason.
 lfh_method lfh-lam0.5-dual3-eta0.5
-[ "${LEARNER_ARGS[*]}" = "--algorithm lfh" ] || fail "learner args: ${LEARNER_ARGS[*]}"
-[ "${RELABELER_ARGS[*]}" = "--mode lfh --selection threshold --eta 0.5" ] || fail "relabeler args: ${RELABELER_ARGS[*]}"
-[ "${METHOD_SETTINGS[*]}" = "hindsight_lambda=0.5 dual_clip=3" ] || fail "settings: ${METHOD_SETTINGS[*]}"
+[ "${METHOD_SETS[*]}" = "--set learner.algorithm=lfh --set relabeler.mode=lfh --set learner.hindsight_lambda=0.5 --set learner.dual_clip=3 --set relabeler.selection=threshold --set relabeler.eta=0.5" ] &&
+  [ "$RELABELER" = 1 ] || fail "lfh-lam0.5-dual3-eta0.5: ${METHOD_SETS[*]}"
 lfh_method reward-only
-[ "${LEARNER_ARGS[*]}" = "--algorithm lfh --relabel-mode reward-only" ] && [ "${RELABELER_ARGS[*]}" = "--mode reward-only" ] &&
-  [ "${#METHOD_SETTINGS[@]}" -eq 0 ] || fail "reward-only: ${LEARNER_ARGS[*]} / ${RELABELER_ARGS[*]}"
+[ "${METHOD_SETS[*]}" = "--set learner.algorithm=lfh --set relabeler.mode=reward-only" ] && [ "$RELABELER" = 1 ] ||
+  fail "reward-only: ${METHOD_SETS[*]}"
 lfh_method grpo
-[ "${LEARNER_ARGS[*]}" = "--algorithm grpo" ] && [ "${#RELABELER_ARGS[@]}" -eq 0 ] || fail "grpo: ${RELABELER_ARGS[*]}"
-lfh_method grpo-std0.5
-[ "${LEARNER_ARGS[*]}" = "--algorithm grpo --exploration-std 0.5" ] && [ "${#RELABELER_ARGS[@]}" -eq 0 ] ||
-  fail "grpo-std0.5: ${LEARNER_ARGS[*]} / ${RELABELER_ARGS[*]}"
-lfh_method grpo-dual3
-[ "${LEARNER_ARGS[*]}" = "--algorithm grpo" ] && [ "${METHOD_SETTINGS[*]}" = "dual_clip=3" ] &&
-  [ "${#RELABELER_ARGS[@]}" -eq 0 ] || fail "grpo-dual3: ${LEARNER_ARGS[*]} / ${METHOD_SETTINGS[*]}"
-lfh_method lfh-std0.5-all
-[ "${LEARNER_ARGS[*]}" = "--algorithm lfh --exploration-std 0.5" ] && [ "${RELABELER_ARGS[*]}" = "--mode lfh --selection all" ] ||
-  fail "lfh-std0.5-all: ${LEARNER_ARGS[*]} / ${RELABELER_ARGS[*]}"
+[ "${METHOD_SETS[*]}" = "--set learner.algorithm=grpo" ] && [ "$RELABELER" = 0 ] || fail "grpo: ${METHOD_SETS[*]}"
+lfh_method grpo-std0.5-dual3
+[ "${METHOD_SETS[*]}" = "--set learner.algorithm=grpo --set learner.exploration_std=0.5 --set learner.dual_clip=3" ] &&
+  [ "$RELABELER" = 0 ] || fail "grpo-std0.5-dual3: ${METHOD_SETS[*]}"
+lfh_method lfh-std0.5-all-autocap
+[ "${METHOD_SETS[*]}" = "--set learner.algorithm=lfh --set relabeler.mode=lfh --set learner.exploration_std=0.5 --set relabeler.selection=all --set learner.auto_cap=true" ] ||
+  fail "lfh-std0.5-all-autocap: ${METHOD_SETS[*]}"
+# Every method's pairs are settings the config code accepts (the real lfh-config).
+for m in grpo grpo-std0.5-dual3 lfh lfh-lam0.5-dual3-eta0.5 lfh-std0.5-all-autocap lfh-random rephrase-only reward-only random-reward; do
+  lfh_method "$m"
+  "$real_bin/lfh-config" "${METHOD_SETS[@]}" check || fail "method $m: its --set pairs are refused"
+done
+lfh_method lfh-lam0.5-dual3
+[ "$("$real_bin/lfh-config" "${METHOD_SETS[@]}" get learner.dual_clip)" = 3 ] || fail "dual clip not applied"
 for bad in "ppo:unknown method 'ppo'" "lfh-lamx:'lamx' in method 'lfh-lamx' needs a number" \
            "lfh-eta:'eta' in method 'lfh-eta' needs a number" "lfh-fast:unknown option 'fast' in method 'lfh-fast'" \
            "grpo-lam0.5:'lam0.5' in method 'grpo-lam0.5' is an LfH option" "grpo-std:'std' in method 'grpo-std' needs a number" \
@@ -130,7 +142,8 @@ for bad in "ppo:unknown method 'ppo'" "lfh-lamx:'lamx' in method 'lfh-lamx' need
   [[ "$said" == *"${bad#*:}"* ]] || fail "unclear refusal of ${bad%%:*}: '$said'"
 done
 
-# The launchers refuse a bad method or config before they install, build or make a run folder.
+# The launchers refuse a bad method name or an unreadable config before they install or build,
+# and a config with bad contents (checked by lfh-config, once built) before a run folder exists.
 src="$dir/src"
 mkdir -p "$src/launch_scripts/configs"
 cp "$1"/launch_scripts/*.sh "$src/launch_scripts/"
@@ -139,17 +152,21 @@ cp "$src/launch_scripts/build.sh" "$src/launch_scripts/install_deps.sh"
 printf 'learner:\n  steps: 3\nactor:\n  k: 8\n' > "$src/nosuite.yaml"
 printf 'learner:\n  steps: 3\nactor:\n  suite: heldout_push\n' > "$src/ok.yaml"
 printf 'learner:\n  lr: 1.0e-3\nactor:\n  suite: heldout_push\n' > "$src/nosteps.yaml"
-refused() {  # refused MESSAGE ENV... -- LAUNCHER ARGS...
-  local want="$1"; shift
+printf 'learner:\n  steps: 3\n  stepz: 4\n' > "$src/typo.yaml"
+refused() {  # refused MESSAGE NOTHING_BUILT(1|0) ENV... LAUNCHER ARGS...
+  local want="$1" unbuilt="$2"; shift 2
+  rm -f "$src/built"
   said="$(env "$@" 2>&1)" && fail "accepted: $*"
   [[ "$said" == *"$want"* ]] || fail "unclear refusal of '$*': '$said'"
-  [ ! -e "$src/built" ] && [ ! -e "$src/runs" ] || fail "'$*' built or made runs/ before refusing"
+  [ ! -e "$src/runs" ] || fail "'$*' made runs/ before refusing"
+  [ "$unbuilt" = 0 ] || [ ! -e "$src/built" ] || fail "'$*' installed or built before refusing"
 }
-refused "unknown option 'fast' in method 'lfh-fast'" LFH_METHODS="grpo lfh-fast" \
+refused "unknown option 'fast' in method 'lfh-fast'" 1 LFH_METHODS="grpo lfh-fast" \
   "$src/launch_scripts/run_comparison.sh" x "$src/ok.yaml"
-refused "unknown method 'ppo'" LFH_METHODS="ppo" "$src/launch_scripts/run_local.sh" x "$src/ok.yaml"
-refused "has no actor.suite" "$src/launch_scripts/run_local.sh" x "$src/nosuite.yaml"
-refused "config '$src/missing.yaml' is not a readable file" "$src/launch_scripts/run_local.sh" x "$src/missing.yaml"
-refused "has no learner.steps" "$src/launch_scripts/run_comparison.sh" x "$src/nosteps.yaml"
+refused "unknown method 'ppo'" 1 LFH_METHODS="ppo" "$src/launch_scripts/run_local.sh" x "$src/ok.yaml"
+refused "config '$src/missing.yaml' is not a readable file" 1 "$src/launch_scripts/run_local.sh" x "$src/missing.yaml"
+refused "actor.suite is 'train'" 0 LFH_BIN="$real_bin" "$src/launch_scripts/run_local.sh" x "$src/nosuite.yaml"
+refused "learner.steps is 0" 0 LFH_BIN="$real_bin" "$src/launch_scripts/run_comparison.sh" x "$src/nosteps.yaml"
+refused "unknown key 'learner.stepz'" 0 LFH_BIN="$real_bin" "$src/launch_scripts/run_local.sh" x "$src/typo.yaml"
 
 echo "test_launch_lib: passed"

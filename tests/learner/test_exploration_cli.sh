@@ -40,7 +40,7 @@ ls=$(jq -r .architecture "$dir"/ck/step_*/meta.json | jq .log_std)
 awk -v l="$ls" 'BEGIN {exit !(l > -0.6932 && l < -0.6931)}' || fail "checkpoint log_std $ls, not log 0.5"
 
 train --resume --exploration-std 0.3 > /dev/null 2> "$dir/refused.log" && fail "a resume with another noise ran"
-grep -q "exploration-std 0.300000 differs from the resumed checkpoint's 0.500000" "$dir/refused.log" ||
+grep -q "learner.exploration_std 0.300000 differs from the resumed checkpoint's 0.500000" "$dir/refused.log" ||
   fail "unclear refusal: $(tail -3 "$dir/refused.log")"
 train_bg "$dir/resumed.log" --resume
 for _ in $(seq 100); do grep -q "waiting for" "$dir/resumed.log" && break; sleep 0.2; done

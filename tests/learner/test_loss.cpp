@@ -8,7 +8,7 @@
 #include "learner/batch.hpp"
 #include "learner/loss.hpp"
 #include "learner/update.hpp"
-#include "tests/learner/fixtures.hpp"
+#include "tests/support/fixtures.hpp"
 
 using namespace lfh;
 using namespace lfh::learner;

@@ -6,10 +6,10 @@
 
 #include "actor/network_policy.hpp"
 #include "actor/rollout.hpp"
-#include "learner/checkpoint.hpp"
+#include "policy/checkpoint.hpp"
 #include "learner/sft.hpp"
 #include "policy/inference.hpp"
-#include "tests/learner/fixtures.hpp"
+#include "tests/support/fixtures.hpp"
 #include "tests/support/process.hpp"
 
 using namespace lfh;
@@ -28,10 +28,10 @@ int successes(const std::string& ckpt, actor::EnvPool& pool, const tasks::Suite&
 }
 
 std::string save(policy::PolicyNet& net, const std::string& dir) {
-  learner::CheckpointMeta m;
+  policy::CheckpointMeta m;
   m.kind = "sft";
   m.architecture = net->architecture().to_json();
-  return learner::save_checkpoint(dir, m, net, nullptr);
+  return policy::save_checkpoint(dir, m, net, nullptr);
 }
 
 }  // namespace

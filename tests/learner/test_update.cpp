@@ -8,14 +8,15 @@
 
 #include "common/error.hpp"
 #include "learner/batch.hpp"
-#include "learner/checkpoint.hpp"
+#include "policy/checkpoint.hpp"
 #include "learner/exploration.hpp"
 #include "learner/update.hpp"
-#include "tests/learner/fixtures.hpp"
+#include "tests/support/fixtures.hpp"
 #include "tests/support/process.hpp"
 
 using namespace lfh;
 using namespace lfh::learner;
+using namespace lfh::policy;
 
 namespace {
 
@@ -73,8 +74,14 @@ TEST_CASE("an all-zero group gives exactly zero GRPO gradient; relabeled, it rai
   CHECK(st2.grad_norm_grpo == 0);
   CHECK(st2.grad_norm_hindsight > 0);
   CHECK_FALSE(equal_params(net, before));
-  CHECK(test::logprobs_under(net, group, 0, g2).mean().item<double>() > lp_success_before);
-  CHECK(test::logprobs_under(net, group, 1, g2).mean().item<double>() < lp_fail_before);
+  const double d_success = test::logprobs_under(net, group, 0, g2).mean().item<double>() - lp_success_before;
+  const double d_fail = test::logprobs_under(net, group, 1, g2).mean().item<double>() - lp_fail_before;
+  CHECK(d_success > 0);
+  // The failures' log-probs need not fall in absolute terms (the ratio clip stops the push on
+  // negative-advantage samples whose r~ is already below 1 - eps, and the shared network moves
+  // them along with the success), but the success must gain on them: a flipped advantage would
+  // reverse this.
+  CHECK(d_success > d_fail);
 }
 
 TEST_CASE("lambda scales and the cap stops the hindsight gradient", "[update]") {

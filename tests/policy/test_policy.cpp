@@ -9,7 +9,7 @@
 #include "policy/inference.hpp"
 #include "policy/network.hpp"
 #include "policy/weights.hpp"
-#include "tests/learner/fixtures.hpp"
+#include "tests/support/fixtures.hpp"
 
 using namespace lfh;
 using namespace lfh::policy;
@@ -45,6 +45,42 @@ TEST_CASE("the architecture round-trips through JSON and its hash tracks shape a
   CHECK_THROWS_WITH(d.validate(), Contains("image_size 18"));
   CHECK_THROWS_WITH(Architecture::from_json("{\"image_size\": 16}"), Contains("missing field"));
   CHECK_THROWS_WITH(Architecture::from_json("not json"), Contains("not JSON"));
+}
+
+TEST_CASE("the ordered encoder tells instructions apart that differ only in word order", "[policy]") {
+  torch::manual_seed(3);
+  Architecture a = test::tiny_architecture();
+  REQUIRE(a.encoder == "gru");
+  PolicyNet net(a);
+  const Tokenizer tok(a);
+  const auto codes = net->encode_instruction(
+      tok.encode_batch({"put the red cube on the plate", "put the plate on the red cube", "put the red cube on the plate"}));
+  CHECK((codes[0] - codes[1]).abs().max().item<float>() > 1e-3);
+  CHECK((codes[0] - codes[2]).abs().max().item<float>() == 0.0f);
+  // Padding after the last word does not reach the code: one instruction alone and in a batch
+  // with a longer one encode the same.
+  const auto alone = net->encode_instruction(tok.encode_batch({"push the red cube left"}));
+  const auto mixed = net->encode_instruction(tok.encode_batch({"put the red cube on the plate", "push the red cube left"}));
+  CHECK(torch::allclose(alone[0], mixed[1], 1e-6, 1e-6));
+  // The legacy bag of words cannot: same words, same length, same code.
+  a.encoder = "bag";
+  PolicyNet bag(a);
+  const auto bag_codes = bag->encode_instruction(
+      tok.encode_batch({"put the red cube on the plate", "put the plate on the red cube"}));
+  CHECK(torch::allclose(bag_codes[0], bag_codes[1], 1e-6, 1e-6));
+}
+
+TEST_CASE("an architecture written before the ordered encoder loads as a bag of words", "[policy]") {
+  Architecture a = test::tiny_architecture();
+  a.encoder = "bag";
+  std::string json = a.to_json();
+  const std::string field = ",\"encoder\":\"bag\"";
+  REQUIRE(json.find(field) != std::string::npos);
+  json.erase(json.find(field), field.size());
+  CHECK(Architecture::from_json(json).encoder == "bag");
+  Architecture bad = test::tiny_architecture();
+  bad.encoder = "lstm";
+  CHECK_THROWS_WITH(bad.validate(), Contains("encoder 'lstm'"));
 }
 
 TEST_CASE("log_prob is the exact diagonal Gaussian density with the floored log-std", "[policy]") {

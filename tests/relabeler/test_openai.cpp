@@ -2,6 +2,9 @@
 // answer format, every fault, and the cassette. A broken answer is BACKEND_FAILED with the raw
 // text, never a reward.
 #include <catch2/catch.hpp>
+#include <unistd.h>
+
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include <csignal>
@@ -243,4 +246,8 @@ TEST_CASE("media: video sends the anchor's frames as one mp4 part", "[openai]") 
   const Proposal f = b.propose(broken, 0);
   CHECK(f.kind == Proposal::Kind::Failed);
   CHECK_THAT(f.error, Contains("frame 2 does not decode"));
+  // The half-written scratch mp4 of the failed encode is gone too.
+  const std::string mine = "lfh-frames-" + std::to_string(getpid()) + "-";
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::temp_directory_path()))
+    CHECK(e.path().filename().string().rfind(mine, 0) == std::string::npos);
 }

@@ -70,6 +70,12 @@ PolicyConfig policy_config() {
   c.log_std = -0.7;
   c.log_std_min = -0.7;
   c.learn_log_std = false;
+  // The order-blind encoder: g ("put the red cube on the plate") and g' ("push the red cube
+  // forward") share three words, so what hindsight teaches under g' also moves the rollouts under
+  // g, and the shoves grow into pushes within the budget. With the ordered encoder (the default)
+  // the same 12 steps leave the commanded success at 0 (docs/RESULTS.md, cold start): the codes
+  // of g and g' share less, and g's rollouts stay as weak as at the start.
+  c.encoder = "bag";
   return c;
 }
 
@@ -148,9 +154,11 @@ RunResult train(Setup& s, policy::PolicyNet& net, bool hindsight, int steps) {
     }
     r.groups_kept += batch.groups_kept();
     r.relabeled += relabeled;
-    spdlog::info("cold start {} step {}: kept {}/{}, relabeled {}, hindsight samples {}, L_H {:.4f}, {:.1f} s",
+    spdlog::info("cold start {} step {}: kept {}/{}, relabeled {}, hindsight samples {}, L_H {:.4f}, clipped {:.2f}, "
+                 "r~ q10/50/90 {:.2f}/{:.2f}/{:.2f}, {:.1f} s",
                  hindsight ? "lfh" : "grpo", step, batch.groups_kept(), kGroupsPerStep, relabeled, batch.hind_samples,
-                 st.loss_hindsight,
+                 st.loss_hindsight, st.clip_frac_hindsight, st.ratio_hindsight_q10, st.ratio_hindsight_q50,
+                 st.ratio_hindsight_q90,
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   return r;

@@ -14,7 +14,7 @@
 
 #include "common/mcap.hpp"
 #include "common/recorded.hpp"
-#include "learner/checkpoint.hpp"
+#include "policy/checkpoint.hpp"
 #include "learner/sft.hpp"
 #include "tests/support/process.hpp"
 
@@ -29,7 +29,6 @@ transport: {domain_id: 51}
 policy: {image_size: 32, stem_channels: [8, 16], hidden: 32, lang_dim: 16, word_dim: 16}
 learner:
   algorithm: lfh
-  relabel_mode: random-reward   # hindsight rewards with variance even from an untrained policy
   groups_per_step: 2
   steps: 3
   checkpoint_every: 2
@@ -39,7 +38,7 @@ learner:
   auto_cap: true                # c from the first 2 steps' hindsight losses
   auto_cap_steps: 2
 actor: {suite: heldout_task, k: 4, groups_per_version: 2, max_steps: 8}
-relabeler: {selection: all, mode: random-reward}
+relabeler: {selection: all, mode: random-reward}   # hindsight rewards with variance from an untrained policy
 )";
 
 std::vector<nlohmann::json> read_metrics(const std::string& path) {
@@ -119,10 +118,10 @@ TEST_CASE("learner, relabeler and actor train over DDS and stop cleanly", "[e2e]
   torch::manual_seed(1);
   policy::PolicyNet net(learner::architecture_for(config.policy, {"red cube", "green cube", "blue cube", "bowl", "plate", "mug"},
                                                   {"drawer"}));
-  learner::CheckpointMeta m;
+  policy::CheckpointMeta m;
   m.kind = "sft";
   m.architecture = net->architecture().to_json();
-  const std::string init = learner::save_checkpoint(dir + "/sft", m, net, nullptr);
+  const std::string init = policy::save_checkpoint(dir + "/sft", m, net, nullptr);
   const std::string metrics = dir + "/metrics.jsonl", ckpts = dir + "/checkpoints";
 
   const std::string rec = dir + "/batch.mcap";
@@ -165,7 +164,7 @@ TEST_CASE("learner, relabeler and actor train over DDS and stop cleanly", "[e2e]
       CHECK(n["achieved"].get<int>() <= 4);
     }
   }
-  CHECK(learner::newest_checkpoint(ckpts).value_or("").find("step_000003") != std::string::npos);
+  CHECK(policy::newest_checkpoint(ckpts).value_or("").find("step_000003") != std::string::npos);
   // The auto cap: no cap while the first two steps' losses are collected, then a finite c from
   // them, kept.
   CHECK(lines[0]["cap"].get<double>() >= 1e8);
@@ -234,8 +233,8 @@ TEST_CASE("lfh-learner init writes an untrained checkpoint for RL from scratch, 
                      &so, &err, 60s);
   INFO(err);
   REQUIRE(rc == 0);
-  learner::CheckpointMeta meta;
-  policy::PolicyNet net = learner::load_policy(out, &meta);
+  policy::CheckpointMeta meta;
+  policy::PolicyNet net = policy::load_policy(out, &meta);
   CHECK(meta.kind == "init");
   const auto& words = net->architecture().vocabulary;
   CHECK(std::find(words.begin(), words.end(), "drawer") != words.end());

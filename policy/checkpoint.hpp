@@ -12,12 +12,12 @@
 
 #include "policy/network.hpp"
 
-namespace lfh::learner {
+namespace lfh::policy {
 
 struct CheckpointMeta {
   uint64_t version = 0;       // policy version of the saved weights
   int64_t step = 0;           // learner steps done
-  std::string architecture;   // policy::Architecture JSON
+  std::string architecture;   // Architecture JSON
   std::string config_hash;    // of the learner settings that shape the update ("" : SFT)
   std::string rng_state;      // the learner's std::mt19937_64
   int64_t rollouts = 0;       // trajectories consumed so far
@@ -28,7 +28,7 @@ struct CheckpointMeta {
 };
 
 // Returns the checkpoint's directory.
-std::string save_checkpoint(const std::string& dir, const CheckpointMeta& meta, policy::PolicyNet& net,
+std::string save_checkpoint(const std::string& dir, const CheckpointMeta& meta, PolicyNet& net,
                             torch::optim::Optimizer* optimizer);
 
 // The newest step_* directory under `dir` that has a meta.json, if any.
@@ -42,10 +42,10 @@ CheckpointMeta read_checkpoint_meta(const std::string& path);
 // Loads into `net` (which must have the checkpoint's architecture) and, if given, the
 // optimizer. Throws lfh::Error naming the checkpoint for another architecture, or for another
 // config when `config_hash` is non-empty.
-CheckpointMeta load_checkpoint(const std::string& path, policy::PolicyNet& net, torch::optim::Optimizer* optimizer,
+CheckpointMeta load_checkpoint(const std::string& path, PolicyNet& net, torch::optim::Optimizer* optimizer,
                                const std::string& config_hash = "");
 
 // A network built from the checkpoint's own architecture, with its weights.
-policy::PolicyNet load_policy(const std::string& path, CheckpointMeta* meta = nullptr);
+PolicyNet load_policy(const std::string& path, CheckpointMeta* meta = nullptr);
 
-}  // namespace lfh::learner
+}  // namespace lfh::policy

@@ -1,4 +1,4 @@
-#include "learner/checkpoint.hpp"
+#include "policy/checkpoint.hpp"
 
 #include <nlohmann/json.hpp>
 #include <torch/torch.h>
@@ -13,7 +13,7 @@
 
 namespace fs = std::filesystem;
 
-namespace lfh::learner {
+namespace lfh::policy {
 namespace {
 
 std::vector<uint8_t> read_bytes(const fs::path& p) {
@@ -31,7 +31,7 @@ void write_file(const fs::path& p, const void* data, size_t size) {
 
 }  // namespace
 
-std::string save_checkpoint(const std::string& dir, const CheckpointMeta& meta, policy::PolicyNet& net,
+std::string save_checkpoint(const std::string& dir, const CheckpointMeta& meta, PolicyNet& net,
                             torch::optim::Optimizer* optimizer) {
   char name[32];
   std::snprintf(name, sizeof name, "step_%06lld", static_cast<long long>(meta.step));
@@ -52,7 +52,7 @@ std::string save_checkpoint(const std::string& dir, const CheckpointMeta& meta, 
   j["cap_fixed"] = meta.cap_fixed;
   j["early_hindsight_losses"] = meta.early_hindsight_losses;
   const std::string text = j.dump(2) + "\n";
-  const auto params = policy::encode_parameters(*net);
+  const auto params = encode_parameters(*net);
   write_file(tmp / "policy.lfhw", params.data(), params.size());
   if (optimizer) torch::save(*optimizer, (tmp / "optimizer.pt").string());
   write_file(tmp / "meta.json", text.data(), text.size());  // last: its presence marks a whole checkpoint
@@ -100,10 +100,10 @@ CheckpointMeta read_checkpoint_meta(const std::string& path) {
   }
 }
 
-CheckpointMeta load_checkpoint(const std::string& path, policy::PolicyNet& net, torch::optim::Optimizer* optimizer,
+CheckpointMeta load_checkpoint(const std::string& path, PolicyNet& net, torch::optim::Optimizer* optimizer,
                                const std::string& config_hash) {
   CheckpointMeta m = read_checkpoint_meta(path);
-  const std::string theirs = policy::Architecture::from_json(m.architecture).hash();
+  const std::string theirs = Architecture::from_json(m.architecture).hash();
   const std::string mine = net->architecture().hash();
   if (theirs != mine)
     throw Error("checkpoint " + path + ": architecture " + theirs + " differs from the configured network's " + mine +
@@ -111,7 +111,7 @@ CheckpointMeta load_checkpoint(const std::string& path, policy::PolicyNet& net, 
   if (!config_hash.empty() && m.config_hash != config_hash)
     throw Error("checkpoint " + path + ": written with learner config " + m.config_hash + ", this run has " + config_hash +
                 " (algorithm or update settings changed; start a new experiment or restore the config)");
-  policy::decode_parameters(read_bytes(fs::path(path) / "policy.lfhw"), *net);
+  decode_parameters(read_bytes(fs::path(path) / "policy.lfhw"), *net);
   if (optimizer) {
     if (!fs::exists(fs::path(path) / "optimizer.pt"))
       throw Error("checkpoint " + path + ": has no optimizer state (an SFT checkpoint cannot be resumed as RL)");
@@ -120,13 +120,13 @@ CheckpointMeta load_checkpoint(const std::string& path, policy::PolicyNet& net, 
   return m;
 }
 
-policy::PolicyNet load_policy(const std::string& path, CheckpointMeta* meta) {
+PolicyNet load_policy(const std::string& path, CheckpointMeta* meta) {
   const std::string p = resolve_checkpoint(path);
   const CheckpointMeta m = read_checkpoint_meta(p);
-  policy::PolicyNet net(policy::Architecture::from_json(m.architecture));
-  policy::decode_parameters(read_bytes(fs::path(p) / "policy.lfhw"), *net);
+  PolicyNet net(Architecture::from_json(m.architecture));
+  decode_parameters(read_bytes(fs::path(p) / "policy.lfhw"), *net);
   if (meta) *meta = m;
   return net;
 }
 
-}  // namespace lfh::learner
+}  // namespace lfh::policy

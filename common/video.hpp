@@ -6,7 +6,7 @@
 
 #include "common/messages.hpp"
 
-namespace lfh::actor {
+namespace lfh::video {
 
 // Writes the policy frames of `t` (RGB, raw) as an mp4 at `fps`, scaled to `size` pixels, with
 // each caption line drawn at the top. Throws lfh::Error when the file cannot be written.
@@ -18,4 +18,4 @@ void write_video(const std::string& path, const Trajectory& t, const std::vector
 // a frame that does not decode.
 std::vector<uint8_t> encode_mp4(const std::vector<Image>& jpeg_frames, int fps, const std::string& scratch_dir);
 
-}  // namespace lfh::actor
+}  // namespace lfh::video

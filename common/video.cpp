@@ -1,4 +1,4 @@
-#include "actor/video.hpp"
+#include "common/video.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -13,7 +13,7 @@
 
 #include "common/error.hpp"
 
-namespace lfh::actor {
+namespace lfh::video {
 
 void write_video(const std::string& path, const Trajectory& t, const std::vector<std::string>& captions, int fps,
                  int size) {
@@ -41,6 +41,11 @@ std::vector<uint8_t> encode_mp4(const std::vector<Image>& frames, int fps, const
   if (frames.empty()) throw Error("video: no frames to encode");
   static std::atomic<uint64_t> counter{0};
   const std::string path = scratch_dir + "/lfh-frames-" + std::to_string(getpid()) + "-" + std::to_string(counter++) + ".mp4";
+  // The scratch file goes on every way out, a frame that fails to decode halfway included.
+  struct Remove {
+    const std::string& path;
+    ~Remove() { std::remove(path.c_str()); }
+  } remove_scratch{path};
   {
     cv::VideoWriter out;
     for (size_t i = 0; i < frames.size(); ++i) {
@@ -53,9 +58,8 @@ std::vector<uint8_t> encode_mp4(const std::vector<Image>& frames, int fps, const
   }
   std::ifstream in(path, std::ios::binary);
   std::vector<uint8_t> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  std::remove(path.c_str());
   if (bytes.empty()) throw Error("video: OpenCV wrote an empty mp4 to " + path);
   return bytes;
 }
 
-}  // namespace lfh::actor
+}  // namespace lfh::video

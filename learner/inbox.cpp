@@ -1,0 +1,78 @@
+#include "learner/inbox.hpp"
+
+#include <spdlog/spdlog.h>
+
+namespace lfh::learner {
+
+using namespace std::chrono_literals;
+
+Inbox::Inbox(Participant& p, const LearnerConfig& c, RelabelMode mode, EvalBook& eval)
+    : groups_(p), hindsight_(p), config_(c), mode_(mode), eval_(eval) {}
+
+void Inbox::poll(uint64_t version, std::chrono::milliseconds timeout) {
+  for (auto& g : groups_.take(timeout, 8)) accept(std::move(g), version);
+  for (auto& h : hindsight_.take(0ms, 64)) accept(std::move(h));
+}
+
+void Inbox::expire(uint64_t version) {
+  for (auto it = pending_.begin(); it != pending_.end();) {
+    if (it->second.policy_version + config_.max_version_lag < version) {
+      ++dropped_stale_;
+      answers_.erase(it->first);
+      it = pending_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+std::vector<TrajectoryGroup> Inbox::take_groups(size_t b) {
+  std::vector<TrajectoryGroup> out;
+  while (out.size() < b && !pending_.empty()) {
+    consumed_.insert(pending_.begin()->first);
+    out.push_back(std::move(pending_.begin()->second));
+    pending_.erase(pending_.begin());
+  }
+  return out;
+}
+
+bool Inbox::take_answer(const std::string& group_id, HindsightGroup& out) {
+  auto it = answers_.find(group_id);
+  if (it == answers_.end()) return false;
+  out = std::move(it->second);
+  answers_.erase(it);
+  return true;
+}
+
+void Inbox::accept(TrajectoryGroup&& g, uint64_t version) {
+  if (g.kind == GroupKind::Eval && eval_.enabled()) eval_.add(g);
+  if (g.kind != GroupKind::Train) return;  // EVAL and DEMO groups are not training data
+  if (consumed_.count(g.group_id) || pending_.count(g.group_id)) {
+    spdlog::warn("group {} arrived twice; the second copy is ignored", g.group_id);
+    return;
+  }
+  if (g.policy_version > version) {
+    ++refused_;
+    spdlog::error("group {} claims policy version {}, newer than the learner's {}: dropped (another learner on "
+                  "this experiment?)", g.group_id, g.policy_version, version);
+    return;
+  }
+  if (g.policy_version + config_.max_version_lag < version) {
+    ++dropped_stale_;
+    return;
+  }
+  pending_.emplace(g.group_id, std::move(g));
+}
+
+void Inbox::accept(HindsightGroup&& h) {
+  if (h.mode != mode_) {
+    ++refused_;
+    spdlog::error("hindsight answer for {} was made in relabel mode '{}' but this learner runs '{}': ignored "
+                  "(the relabeler and the learner must share relabeler.mode)",
+                  h.group_id, to_string(h.mode), to_string(mode_));
+    return;
+  }
+  answers_[h.group_id] = std::move(h);
+}
+
+}  // namespace lfh::learner

@@ -1,0 +1,51 @@
+// What arrives at the learner over DDS, and the rules for which of it a step may use: TRAIN
+// groups of the current policy version (within the configured lag), each taken once, and the
+// relabeler's answers made in the relabel mode this run expects. EVAL groups go to the
+// EvalBook; DEMO groups are ignored.
+#pragma once
+
+#include <chrono>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "common/config.hpp"
+#include "common/topics.hpp"
+#include "learner/eval_book.hpp"
+
+namespace lfh::learner {
+
+class Inbox {
+ public:
+  Inbox(Participant& p, const LearnerConfig& c, RelabelMode mode, EvalBook& eval);
+
+  // Pulls what arrived within `timeout`.
+  void poll(uint64_t version, std::chrono::milliseconds timeout);
+  // Drops groups that became too old for `version` (counted).
+  void expire(uint64_t version);
+  size_t ready() const { return pending_.size(); }
+  // The first B pending groups by group_id; their answers stay until taken with take_answer.
+  std::vector<TrajectoryGroup> take_groups(size_t b);
+  bool has_answer(const std::string& group_id) const { return answers_.count(group_id) > 0; }
+  // Moves a group's answer out (false when there is none).
+  bool take_answer(const std::string& group_id, HindsightGroup& out);
+  uint64_t dropped_stale() const { return dropped_stale_; }
+  uint64_t refused() const { return refused_; }
+
+ private:
+  void accept(TrajectoryGroup&& g, uint64_t version);
+  void accept(HindsightGroup&& h);
+
+  Reader<TrajectoryGroup> groups_;
+  Reader<HindsightGroup> hindsight_;
+  const LearnerConfig& config_;
+  RelabelMode mode_;
+  EvalBook& eval_;
+  std::map<std::string, TrajectoryGroup> pending_;
+  std::map<std::string, HindsightGroup> answers_;
+  std::set<std::string> consumed_;
+  uint64_t dropped_stale_ = 0, refused_ = 0;
+};
+
+}  // namespace lfh::learner

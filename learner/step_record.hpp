@@ -1,0 +1,43 @@
+// One learner step's metrics line in metrics.jsonl (its fields: docs/ARCHITECTURE.md, learner):
+// what the step took in, what the relabeler answered, the update's statistics and the timing.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "common/messages.hpp"
+#include "learner/batch.hpp"
+#include "learner/update.hpp"
+
+namespace lfh::learner {
+
+struct StepRecord {
+  int64_t step = 0;
+  uint64_t version = 0;
+  std::string algorithm;
+  int64_t rollouts = 0;          // trajectories consumed so far, this step's included
+  size_t groups = 0;
+  int trajectories = 0, successes = 0;
+  int groups_kept = 0, groups_grpo = 0, groups_hindsight = 0;
+  bool hindsight_run = false;    // LfH: relabel outcomes and named goals are recorded
+  std::map<std::string, int> relabel;  // answer status -> groups ("missing": no answer came)
+  nlohmann::ordered_json named;  // per relabeled group: g, g', rollouts achieving g'
+  int64_t samples_grpo = 0, samples_hindsight = 0;
+  uint64_t dropped_stale = 0, refused = 0;
+  UpdateStats update;
+  double cap = 0;
+  double wait_s = 0, compute_s = 0, publish_s = 0, wall_s = 0;
+
+  double train_success() const { return trajectories ? double(successes) / trajectories : 0.0; }
+  nlohmann::ordered_json to_json() const;
+};
+
+// The counts of one step: what its groups achieved, which gave gradient, what was answered.
+StepRecord describe_step(const std::vector<TrajectoryGroup>& groups, const StepBatch& batch,
+                         const std::map<std::string, HindsightGroup>& answers, bool hindsight_run);
+
+}  // namespace lfh::learner
