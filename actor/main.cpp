@@ -197,8 +197,8 @@ int body(int argc, char** argv) {
                o.k, suite.name, suite.tasks.size(), what);
 
   std::mt19937_64 rng(o.seed);
-  int successes = 0, episodes = 0;
-  for (int g = 0; (o.groups == 0 || g < o.groups) && !shutdown::requested(); ++g) {
+  int successes = 0, episodes = 0, g = 0;
+  for (; (o.groups == 0 || g < o.groups) && !shutdown::requested(); ++g) {
     const tasks::Task* task = &suite.tasks[rng() % suite.tasks.size()];
     int init = static_cast<int>(rng() % static_cast<uint64_t>(suite.initial_states));
     const uint64_t noise_seed = rng();
@@ -251,6 +251,12 @@ int body(int argc, char** argv) {
   heartbeat.set_state(ProcessState::Stopping);
   writer.flush(30s);
   spdlog::info("done: {} episodes, {} succeeded", episodes, successes);
+  // Stopped by a signal before --groups: what was published stands, but a caller counting on
+  // all of them (a demonstration recording) must not take this for a finished run.
+  if (o.groups > 0 && g < o.groups) {
+    spdlog::warn("interrupted after {} of the {} groups asked for (--groups)", g, o.groups);
+    return 130;
+  }
   return 0;
 }
 

@@ -71,6 +71,12 @@ int run_sft(const Config& config, const std::string& demos_path, std::string out
           << "\n";
     curve.flush();
   });
+  if (res.interrupted) {
+    // Half a behaviour cloning is not an initial policy: nothing is written.
+    spdlog::warn("sft: interrupted after {} of {} epochs; no checkpoint written", res.epochs.size(),
+                 config.learner.sft.epochs);
+    return 130;
+  }
   const std::string where = save_initial(out, "sft", net);
   spdlog::info("sft: {} train / {} validation samples ({} unsuccessful demonstrations left out); checkpoint {}",
                res.train_samples, res.val_samples, res.failed_trajectories, where);

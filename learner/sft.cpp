@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "common/error.hpp"
+#include "common/shutdown.hpp"
 #include "learner/pack.hpp"
 #include "tasks/grammar.hpp"
 
@@ -136,6 +137,10 @@ SftResult run_sft(policy::PolicyNet& net, const std::vector<TrajectoryGroup>& de
     std::shuffle(order.begin(), order.end(), rng);
     double sum = 0;
     for (int64_t b = 0; b < tr.n; b += config.batch) {
+      if (shutdown::requested()) {
+        res.interrupted = true;
+        return res;
+      }
       const int64_t e = std::min(tr.n, b + config.batch);
       const auto idx = torch::tensor(std::vector<int64_t>(order.begin() + b, order.begin() + e));
       const auto frames = random_shift(tr.frames.index_select(0, idx), config.augment_shift, rng);

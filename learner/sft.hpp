@@ -31,10 +31,12 @@ struct SftResult {
   int64_t train_samples = 0, val_samples = 0;
   int64_t failed_trajectories = 0;  // unsuccessful expert episodes, not cloned
   std::vector<SftProgress> epochs;  // one per epoch
+  bool interrupted = false;         // SIGINT/SIGTERM: stopped after the last epoch in `epochs`
 };
 
 // Groups are split into train/validation by hash of group_id (val_fraction), independent of
-// their order in the file; trajectories the expert did not succeed in are left out. Throws
+// their order in the file; trajectories the expert did not succeed in are left out. A shutdown
+// request (SIGINT/SIGTERM) stops it at the end of the current batch (`interrupted`). Throws
 // lfh::Error naming the group for a step the policy cannot take, or when none succeeded.
 SftResult run_sft(policy::PolicyNet& net, const std::vector<TrajectoryGroup>& demos, const SftConfig& config,
                   uint64_t seed, const std::function<void(const SftProgress&)>& progress = {});

@@ -96,3 +96,6 @@ set_tests_properties(test_eval PROPERTIES LABELS quick TIMEOUT 120)
 # lfh-learner train --exploration-std: taken from init, kept on resume, another value refused.
 add_test(NAME test_exploration_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/learner/test_exploration_cli.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_exploration_cli PROPERTIES LABELS quick TIMEOUT 120)
+# A signal before --count / --groups / the last SFT epoch: a clean stop, exit 130, no half result.
+add_test(NAME test_interrupt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_interrupt.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_interrupt PROPERTIES LABELS quick TIMEOUT 120)

@@ -44,6 +44,11 @@ int body(int argc, char** argv) {
     spdlog::info("recorded {} messages, {:.1f} MB", s.messages, s.bytes / 1e6);
   });
   spdlog::info("closed {}: {} messages, {:.1f} MB", ro.path, stats.messages, stats.bytes / 1e6);
+  // A signal before --count: the file is whole up to there, but not what was asked for.
+  if (ro.max_messages > 0 && stats.messages < ro.max_messages) {
+    spdlog::warn("interrupted after {} of the {} messages asked for (--count)", stats.messages, ro.max_messages);
+    return 130;
+  }
   return 0;
 }
 

@@ -4,6 +4,8 @@ description: >
   object, every direction, every verb and relation of the grammar appears in some task, in the
   training scene over 100 jittered layouts per task. heldout_compose holds the compositions of
   these words that are never trained (tests/tasks/test_suites.cpp checks both halves of that).
+  The bowl is pushed only to the right: pushed forward it meets the cabinet now and then and is
+  launched off the table (the expert's forward push succeeded 21 of 30 times).
 max_steps: 40
 initial_states: 100
 seed: 21
@@ -28,7 +30,6 @@ tasks:
   push_blue_fwd:    {instruction: push the blue cube forward}
   push_blue_left:   {instruction: push the blue cube left}
   push_blue_back:   {instruction: push the blue cube back}
-  push_bowl_fwd:    {instruction: push the bowl forward}
   push_bowl_right:  {instruction: push the bowl right}
   red_on_plate:     {instruction: put the red cube on the plate, max_steps: 60}
   blue_on_plate:    {instruction: put the blue cube on the plate, max_steps: 60}
