@@ -118,15 +118,23 @@ lfh_record_demos_now() {
   echo "$(basename "$0" .sh): recording $groups scripted demonstration group(s) on '$suite'"
   lfh_start record "$run_dir/logs/record.log" "$bin/lfh-record" "${common[@]}" --experiment "$experiment.demos" \
     -o "$out.part" --topics TrajectoryGroup --count "$groups"
-  # A line per group would flood the terminal: the log takes them, the terminal a count.
-  local log="$run_dir/logs/demos-actor.log"
-  lfh_follow "$log" lfh_count_demos "$groups"
+  # A line per group would flood the terminal: the log takes them, the terminal a count per
+  # hundred, read from the log (the actor's group lines) while the actor runs.
+  local log="$run_dir/logs/demos-actor.log" before rc=0
+  demos_shown=0
+  touch "$log"
+  before=$(grep -c '\] group [0-9]* ' "$log" || true)
   "$bin/lfh-actor" "${common[@]}" --experiment "$experiment.demos" --demos --suite "$suite" --k 1 \
-    --groups "$groups" --seed 7 "$@" 2>>"$log"
+    --groups "$groups" --seed 7 "$@" 2>>"$log" &
+  local actor=$!
+  while kill -0 "$actor" 2>/dev/null; do
+    lfh_count_demos "$log" "$before" "$groups"
+    sleep 1
+  done
+  wait "$actor" || rc=$?
+  [ "$rc" -eq 0 ] || { echo "$(basename "$0" .sh): the demonstrations' lfh-actor exited with code $rc (see $log)" >&2; exit 1; }
+  lfh_count_demos "$log" "$before" "$groups"
   wait "${pids[0]}"
-  sleep 0.5  # the count's last line
-  kill "$progress_pid" 2>/dev/null || true
-  progress_pid=""
   pids=()
   names=()
   mv "$out.part" "$out"
@@ -143,12 +151,21 @@ lfh_follow() {
   tail -c "+$(($(stat -c %s "$log") + 1))" -F "$log" 2>/dev/null > >("$@") &
   progress_pid=$!
 }
-lfh_count_demos() {  # lfh_count_demos N: "demonstrations c/N" per hundred group lines and at N
-  grep --line-buffered -E "\] group [0-9]+ " | awk -v n="$1" -v me="$(basename "$0" .sh)" \
-    '{ c++; if (c % 100 == 0 || c == n) { printf "%s:   demonstrations %d/%d\n", me, c, n; fflush() } }'
+# lfh_count_demos LOG BEFORE N: prints "demonstrations c/N" for every hundred of the actor's
+# group lines in LOG (less BEFORE, an earlier attempt's) passed since the count in demos_shown,
+# and once at N; demos_shown becomes the new count.
+lfh_count_demos() {
+  local c h
+  c=$(( $(grep -c '\] group [0-9]* ' "$1" || true) - $2 ))
+  for ((h = demos_shown - demos_shown % 100 + 100; h <= c && h < $3; h += 100)); do
+    echo "$(basename "$0" .sh):   demonstrations $h/$3"
+  done
+  if [ "$c" -ge "$3" ] && [ "$demos_shown" -lt "$3" ]; then echo "$(basename "$0" .sh):   demonstrations $3/$3"; fi
+  demos_shown=$c
 }
-lfh_learner_progress() {  # the learner's step lines (and its auto-cap / resume lines), prefixed
-  grep --line-buffered -E " step [0-9]+/| auto cap| resumed " | sed -u "s/^.*\] /$(basename "$0" .sh):   /"
+lfh_metrics_progress() {  # lfh_metrics_progress STEPS: a terminal line per metrics.jsonl line
+  jq --unbuffered -r --arg me "$(basename "$0" .sh)" --arg n "$1" \
+    '"\($me):   step \(.step)/\($n) | rollouts \(.rollouts) | success \(.train_success * 100 | round / 100) | kept \(.groups_kept * 100 | round / 100) | loss \(.loss * 10000 | round / 10000)"'
 }
 
 # lfh_sft DEMOS OUT: behaviour cloning into the checkpoint OUT, unless it exists.
@@ -195,14 +212,28 @@ lfh_eval_now() {
   mv "$out.part" "$out"
 }
 
+# lfh_stop PID...: SIGINT (and SIGCONT, in case one was stopped), then SIGKILL for any still
+# running after LFH_STOP_S (60) seconds: a hung process must not hang the launcher too.
+lfh_stop() {
+  local p t=0
+  for p in "$@"; do kill -INT "$p" 2>/dev/null && kill -CONT "$p" 2>/dev/null || true; done
+  for p in "$@"; do
+    while kill -0 "$p" 2>/dev/null && [ "$t" -lt $((${LFH_STOP_S:-60} * 10)) ]; do sleep 0.1; t=$((t + 1)); done
+    if kill -0 "$p" 2>/dev/null; then
+      echo "$(basename "$0" .sh): process $p did not stop within ${LFH_STOP_S:-60} s of SIGINT; killed" >&2
+      kill -KILL "$p" 2>/dev/null || true
+    fi
+    wait "$p" 2>/dev/null || true
+  done
+}
+
 lfh_stop_all() {
   # The learner first: it checkpoints and publishes its last weights while the others still run.
-  if [ -n "$learner_pid" ]; then kill -INT "$learner_pid" 2>/dev/null || true; wait "$learner_pid" 2>/dev/null || true; fi
+  if [ -n "$learner_pid" ]; then lfh_stop "$learner_pid"; fi
   learner_pid=""
   if [ -n "$progress_pid" ]; then kill "$progress_pid" 2>/dev/null || true; fi
   progress_pid=""
-  for p in "${pids[@]}"; do kill -INT "$p" 2>/dev/null || true; done
-  for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
+  [ "${#pids[@]}" -eq 0 ] || lfh_stop "${pids[@]}"
   pids=()
   names=()
 }
@@ -226,22 +257,27 @@ lfh_lock() {
 }
 
 # lfh_start NAME LOG CMD...: runs CMD in the background, remembered for lfh_stop_all. Its
-# stderr is the log (every log line goes there once, and so does anything a crash prints).
+# output is the log (every log line goes there once, and so does anything a crash prints).
 lfh_start() {
   local name="$1" log="$2"
   shift 2
-  "$@" 2>>"$log" &
+  "$@" >>"$log" 2>&1 &
   pids+=($!)
   names+=("$name")
 }
 
-# Stops everything if one of the started processes died, naming it and its exit code.
+# Stops everything if one of the started processes died, naming it and its exit code, or if the
+# supervisor (lfh-status --fail-stale) found a process that stopped sending heartbeats.
 lfh_check_alive() {
   for i in "${!pids[@]}"; do
     if ! kill -0 "${pids[$i]}" 2>/dev/null; then
       local rc=0
       wait "${pids[$i]}" || rc=$?
-      echo "$(basename "$0" .sh): ${names[$i]} exited with code $rc (see ${1:-the logs})" >&2
+      if [ "${names[$i]}" = supervisor ] && [ "$rc" = 3 ]; then
+        echo "$(basename "$0" .sh): $(tail -n 1 "$1/supervisor.log"); stopping the run" >&2
+      else
+        echo "$(basename "$0" .sh): ${names[$i]} exited with code $rc (see ${1:-the logs})" >&2
+      fi
       lfh_stop_all
       exit 1
     fi
@@ -277,7 +313,10 @@ lfh_train_run_unlocked() {
     return 0
   fi
   local resume=()
-  [ -d "$rdir/checkpoints" ] && ls "$rdir/checkpoints" | grep -q step_ && resume=(--resume)
+  if [ -d "$rdir/checkpoints" ] && ls "$rdir/checkpoints" | grep -q step_; then
+    resume=(--resume)
+    echo "$(basename "$0" .sh): $label resumed from its newest checkpoint ($done_steps steps in its metrics)"
+  fi
   local run=("${common[@]}" --experiment "$part" "${METHOD_SETS[@]}" "${RUN_SETS[@]}" --set "learner.steps=$steps")
   "$bin/lfh-config" "${run[@]}" dump > "$rdir/config.yaml" || exit 2
   echo "$(basename "$0" .sh): training $label (partition $part); progress:"
@@ -288,10 +327,14 @@ lfh_train_run_unlocked() {
   lfh_start actor "$logs/actor.log" "$bin/lfh-actor" "${run[@]}" --video-every 10 --video-dir "$rdir/videos"
   local llog="$logs/learner.log"
   touch "$llog"  # a resumed run appends: its earlier log stays
-  lfh_follow "$llog" lfh_learner_progress
+  lfh_follow "$rdir/metrics.jsonl" lfh_metrics_progress "$steps"
   LFH_TORCH_THREADS=2 "$bin/lfh-learner" "${run[@]}" train --init "$init" \
     --checkpoint-dir "$rdir/checkpoints" --metrics "$rdir/metrics.jsonl" "${resume[@]}" 2>>"$llog" &
   learner_pid=$!
+  # Liveness from the heartbeats: a process that stops sending them (hung, stopped, killed
+  # without a word) stops the run within LFH_STALE_S seconds, named.
+  lfh_start supervisor "$logs/supervisor.log" "$bin/lfh-status" "${run[@]}" --fail-stale "${LFH_STALE_S:-60}"
+  # (its report goes to the log; lfh_check_alive shows it)
   while kill -0 "$learner_pid" 2>/dev/null; do
     lfh_check_alive "$logs"
     sleep 2

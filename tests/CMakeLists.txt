@@ -83,7 +83,7 @@ add_test(NAME test_launch_lib COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/te
 set_tests_properties(test_launch_lib PROPERTIES LABELS quick TIMEOUT 60)
 # The README's main command (run_local.sh) end to end on a tiny config, and its resume.
 add_test(NAME test_run_local COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/test_run_local.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
-set_tests_properties(test_run_local PROPERTIES LABELS slow TIMEOUT 400)
+set_tests_properties(test_run_local PROPERTIES LABELS slow TIMEOUT 600)
 # launch_scripts/build.sh refuses to relink binaries a running launcher uses.
 add_test(NAME test_build_guard COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/test_build_guard.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_build_guard PROPERTIES LABELS quick TIMEOUT 60)
@@ -99,3 +99,6 @@ set_tests_properties(test_exploration_cli PROPERTIES LABELS quick TIMEOUT 120)
 # A signal before --count / --groups / the last SFT epoch: a clean stop, exit 130, no half result.
 add_test(NAME test_interrupt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_interrupt.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_interrupt PROPERTIES LABELS quick TIMEOUT 120)
+# lfh-status --fail-stale: a hung (SIGSTOP) or killed (SIGKILL) process is named from its heartbeats.
+add_test(NAME test_status_stale COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_status_stale.sh ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(test_status_stale PROPERTIES LABELS slow TIMEOUT 120)

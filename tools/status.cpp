@@ -23,14 +23,26 @@ void print_table(const std::map<std::string, lfh::Status>& seen, int64_t now_ns)
   std::fflush(stdout);
 }
 
+// The first process whose last heartbeat is older than `stale_s` without a STOPPED one after it
+// (stopped, hung, or killed without a word), if any.
+const lfh::Status* stale_process(const std::map<std::string, lfh::Status>& seen, int64_t now_ns, double stale_s) {
+  for (const auto& [key, s] : seen)
+    if (s.state != lfh::ProcessState::Stopped && (now_ns - s.time_ns) / 1e9 > stale_s) return &s;
+  return nullptr;
+}
+
 int body(int argc, char** argv) {
   CLI::App app{"lfh-status: show the heartbeats of an experiment's processes"};
   lfh::ProcessOptions po;
   lfh::add_process_options(app, po);
-  double wait_s = 2.0;
+  double wait_s = 2.0, stale_s = 0;
   bool watch = false;
   app.add_option("--wait", wait_s, "seconds to listen before printing");
   app.add_flag("--watch", watch, "keep printing every second until interrupted");
+  app.add_option("--fail-stale", stale_s,
+                 "supervise: print nothing, watch until interrupted, and exit 3 naming the first process whose "
+                 "heartbeat is older than this many seconds (a stopped, hung or killed process)")
+      ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
 
   const lfh::Config config = lfh::start_process("status", po);
@@ -43,6 +55,19 @@ int body(int argc, char** argv) {
     while (!lfh::shutdown::requested() && std::chrono::steady_clock::now() < end)
       for (auto& s : reader.take(std::chrono::milliseconds(100), 64)) seen[s.role + "/" + s.process_id] = s;
   };
+  if (stale_s > 0) {
+    while (!lfh::shutdown::requested()) {
+      collect(std::chrono::milliseconds(500));
+      const int64_t now = dds_time();
+      if (const lfh::Status* s = stale_process(seen, now, stale_s)) {
+        std::printf("stale: %s/%s (pid %d, %s) sent its last heartbeat %.1f s ago (limit %.1f s)\n", s->role.c_str(),
+                    s->process_id.c_str(), s->pid, lfh::to_string(s->state), (now - s->time_ns) / 1e9, stale_s);
+        std::fflush(stdout);
+        return 3;
+      }
+    }
+    return 0;
+  }
   collect(std::chrono::milliseconds(static_cast<int64_t>(wait_s * 1000)));
   print_table(seen, dds_time());
   while (watch && !lfh::shutdown::requested()) {

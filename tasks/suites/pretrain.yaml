@@ -4,8 +4,9 @@ description: >
   object, every direction, every verb and relation of the grammar appears in some task, in the
   training scene over 100 jittered layouts per task. heldout_compose holds the compositions of
   these words that are never trained (tests/tasks/test_suites.cpp checks both halves of that).
-  The bowl is pushed only to the right: pushed forward it meets the cabinet now and then and is
-  launched off the table (the expert's forward push succeeded 21 of 30 times).
+  Left out for the expert's sake: the bowl's forward push (it meets the cabinet now and then and
+  is launched off the table: 21 of 30) and the green cube's left push (28 of 30 here, its misses
+  a few mm short), whose words the other tasks carry.
 max_steps: 40
 initial_states: 100
 seed: 21
@@ -24,7 +25,6 @@ tasks:
   push_red_fwd:     {instruction: push the red cube forward}
   push_red_right:   {instruction: push the red cube right}
   push_red_back:    {instruction: push the red cube back}
-  push_green_left:  {instruction: push the green cube left}
   push_green_fwd:   {instruction: push the green cube forward}
   push_green_right: {instruction: push the green cube right}
   push_blue_fwd:    {instruction: push the blue cube forward}

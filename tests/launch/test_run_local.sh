@@ -76,4 +76,20 @@ LFH_SKIP_INSTALL=1 LFH_BIN="$bin" LFH_RUNS="$dir/runs" LFH_DOMAIN=57 LFH_DEMO_GR
 grep -q "resumed" "$dir/out4.txt" || fail "the second run did not resume: $(grep -m5 'step\|train' "$dir/out4.txt")"
 [ "$(jq -s -c 'map(.step)' "$dir/runs/u/grpo/metrics.jsonl")" = "[1,2,3,4,5,6]" ] ||
   fail "steps after the resume: $(jq -s -c 'map(.step)' "$dir/runs/u/grpo/metrics.jsonl")"
-echo "test_run_local: passed ($lines terminal lines; interrupted at step $had and resumed)"
+
+# A hung process (SIGSTOP: alive to kill -0, silent on the heartbeats) stops the run within
+# LFH_STALE_S, named, and the launcher leaves nothing behind (the stopped actor included).
+LFH_SKIP_INSTALL=1 LFH_BIN="$bin" LFH_RUNS="$dir/runs" LFH_DOMAIN=57 LFH_DEMO_GROUPS=12 LFH_EVAL_EPISODES=1 \
+  LFH_STALE_S=5 LFH_METHODS=lfh "$src/launch_scripts/run_local.sh" u "$dir/six.yaml" > "$dir/out5.txt" 2>&1 &
+launcher=$!
+for _ in $(seq 600); do grep -q " step 1/6 " "$dir/out5.txt" && break; sleep 0.2; done
+grep -q " step 1/6 " "$dir/out5.txt" || fail "no first step before the hang: $(tail -5 "$dir/out5.txt")"
+actor=$(pgrep -f -- "lfh-actor .*--experiment u.lfh ") || fail "no actor of u.lfh running"
+kill -STOP $actor
+t0=$SECONDS
+rc=0; wait "$launcher" || rc=$?
+[ "$rc" -ne 0 ] || fail "the launcher finished with a hung actor"
+grep -q "stale: actor/0 (pid $actor" "$dir/out5.txt" || fail "the hung actor was not named: $(tail -5 "$dir/out5.txt")"
+[ $((SECONDS - t0)) -lt 90 ] || fail "the hang took $((SECONDS - t0)) s to stop the run"
+! pgrep -f -- "--domain 57" > /dev/null || fail "processes left after the hang: $(pgrep -af -- '--domain 57')"
+echo "test_run_local: passed ($lines terminal lines; interrupted at step $had and resumed; a hung actor named)"
