@@ -21,6 +21,11 @@ const std::map<std::string, double>& Env::footprints() {
   return f;
 }
 
+Tabletop load_tabletop() {
+  return {std::make_shared<const sim::Model>(std::string(LFH_SIM_ASSETS) + "/tabletop.xml"),
+          tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml")};
+}
+
 Env::Env(std::shared_ptr<const sim::Model> model, EnvSpec spec, tasks::Thresholds thresholds)
     : model_(std::move(model)),
       spec_(std::move(spec)),
@@ -65,7 +70,8 @@ Observation Env::reset(const InitialState& init, const tasks::Goal& goal, int ma
   }
   for (const auto& [name, pos] : init.fixtures) {
     const auto it = std::find(fixtures_.begin(), fixtures_.end(), name);
-    if (it == fixtures_.end()) throw Error("env: initial state names fixture '" + name + "', which is not in the scene");
+    if (it == fixtures_.end())
+      throw Error("env: initial state names fixture '" + name + "', which is not in the scene");
     d->qpos[m->jnt_qposadr[fixture_joints_[it - fixtures_.begin()]]] = pos;
   }
   mj_forward(m, d);
@@ -142,8 +148,10 @@ void Env::add_contacts(std::set<std::string>& out) const {
     // Any part of the gripper counts (pads, fingers, hand): a push with closed fingers is
     // contact as much as a grasp is.
     int other = -1;
-    if (is_gripper(m->geom_bodyid[con.geom1])) other = con.geom2;
-    else if (is_gripper(m->geom_bodyid[con.geom2])) other = con.geom1;
+    if (is_gripper(m->geom_bodyid[con.geom1]))
+      other = con.geom2;
+    else if (is_gripper(m->geom_bodyid[con.geom2]))
+      other = con.geom1;
     if (other < 0) continue;
     const int body = m->geom_bodyid[other];
     for (size_t k = 0; k < objects_.size(); ++k)
@@ -182,7 +190,8 @@ Observation Env::observe(tasks::WorldState w) {
 }
 
 void Env::render(int size, uint8_t* rgb) {
-  if (!big_renderer_ || big_renderer_->width() != size) big_renderer_ = std::make_unique<sim::Renderer>(*model_, size, size);
+  if (!big_renderer_ || big_renderer_->width() != size)
+    big_renderer_ = std::make_unique<sim::Renderer>(*model_, size, size);
   big_renderer_->render(sim_.data(), camera_, rgb);
 }
 

@@ -20,13 +20,21 @@ namespace lfh::actor {
 
 struct EnvSpec {
   std::string camera = "agentview";
-  int image_size = 64;          // policy frames, square
-  int max_steps = 40;           // control steps per episode
-  double settle_s = 0.1;        // physics time after a reset before the first observation
+  int image_size = 64;    // policy frames, square
+  int max_steps = 40;     // control steps per episode
+  double settle_s = 0.1;  // physics time after a reset before the first observation
   sim::ControllerConfig controller;
 };
 
 using InitialState = tasks::InitialState;
+
+// The tabletop every env of a process runs: the scene's model (loaded once, const, shared by
+// every env) and the grammar's thresholds. The one place that names their files.
+struct Tabletop {
+  std::shared_ptr<const sim::Model> model;
+  tasks::Thresholds thresholds;
+};
+Tabletop load_tabletop();
 
 struct Observation {
   std::vector<uint8_t> rgb;        // image_size^2 * 3, top row first
@@ -39,7 +47,7 @@ struct Observation {
 
 struct StepResult {
   bool done = false;
-  float reward = 0.f;   // 1 when the goal holds (the episode then ends), else 0
+  float reward = 0.f;  // 1 when the goal holds (the episode then ends), else 0
   bool success = false;
   std::string termination;  // "success", "timeout", "unstable: ..."
   sim::ActionCheck check;   // what the env did to the action
@@ -64,7 +72,7 @@ class Env {
   StepResult step(const float* action, Observation* next);
 
   tasks::WorldState world() const;
-  int object_body(size_t k) const;  // body id of objects()[k]
+  int object_body(size_t k) const;      // body id of objects()[k]
   void render(int size, uint8_t* rgb);  // any size up to the scene's offscreen buffer
   sim::Sim& sim() { return sim_; }
   const sim::Controller& controller() const { return controller_; }

@@ -51,8 +51,9 @@ EvalResult evaluate(const std::string& checkpoint, const tasks::Suite& suite, ac
                            {task.instruction, g.trajectories[0].termination});
     }
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    spdlog::info("{}: {}/{} ({:.0f} %) | {}/{} episodes, {:.0f} s, ETA {:.0f} s", task.id, ok, n, 100.0 * ok / std::max(1, n),
-                 r.episodes, total, el, el / std::max(1, r.episodes) * (total - r.episodes));
+    spdlog::info("{}: {}/{} ({:.0f} %) | {}/{} episodes, {:.0f} s, ETA {:.0f} s", task.id, ok, n,
+                 100.0 * ok / std::max(1, n), r.episodes, total, el,
+                 el / std::max(1, r.episodes) * (total - r.episodes));
   }
   return r;
 }
@@ -61,8 +62,9 @@ nlohmann::ordered_json to_json(const EvalResult& r) {
   nlohmann::ordered_json j;
   j["success_rate"] = r.rate();
   j["episodes"] = r.episodes;
-  for (const auto& [id, c] : r.per_task) j["tasks"][id] = {{"success_rate", c.second ? double(c.first) / c.second : 0.0},
-                                                            {"successes", c.first}, {"episodes", c.second}};
+  for (const auto& [id, c] : r.per_task)
+    j["tasks"][id] = {
+        {"success_rate", c.second ? double(c.first) / c.second : 0.0}, {"successes", c.first}, {"episodes", c.second}};
   return j;
 }
 
@@ -86,11 +88,10 @@ int body(int argc, char** argv) {
   start_process("eval", po);
   if (!video_dir.empty()) std::filesystem::create_directories(video_dir);
 
-  auto model = std::make_shared<const sim::Model>(std::string(LFH_SIM_ASSETS) + "/tabletop.xml");
-  const auto thresholds = tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml");
+  const actor::Tabletop scene = actor::load_tabletop();
   actor::EnvSpec spec;
   spec.image_size = policy::Inference::from_checkpoint(checkpoint)->image_size();
-  actor::EnvPool pool(model, spec, thresholds, 1);
+  actor::EnvPool pool(scene.model, spec, scene.thresholds, 1);
   const tasks::Suite suite = tasks::load_suite(tasks::suite_path(suite_name), pool.env(0).vocabulary());
   spdlog::info("evaluating {} on '{}': {} tasks x {} episodes, {} action", checkpoint, suite.name, suite.tasks.size(),
                episodes, explore ? "sampled" : "mean");

@@ -12,18 +12,18 @@ namespace {
 using tasks::Pred;
 using tasks::Vec3;
 
-constexpr double kHover = 0.10;      // above the object before descending, m
-constexpr double kCarry = 0.16;      // carrying height, m
-constexpr double kReached = 0.012;   // a waypoint counts as reached within this, m
-constexpr double kAligned = 0.006;   // horizontal error allowed before going down, m
-constexpr double kPushHeight = 0.022; // grip site height while pushing, m (fingertips ~1.7 cm up)
-constexpr double kPushClearance = 0.026; // fingers go down this far beyond the object's footprint, m
-constexpr int kGripSteps = 4;        // control steps to close or open the gripper
+constexpr double kHover = 0.10;           // above the object before descending, m
+constexpr double kCarry = 0.16;           // carrying height, m
+constexpr double kReached = 0.012;        // a waypoint counts as reached within this, m
+constexpr double kAligned = 0.006;        // horizontal error allowed before going down, m
+constexpr double kPushHeight = 0.022;     // grip site height while pushing, m (fingertips ~1.7 cm up)
+constexpr double kPushClearance = 0.026;  // fingers go down this far beyond the object's footprint, m
+constexpr int kGripSteps = 4;             // control steps to close or open the gripper
 // Drawers (this scene's open toward the robot, along -x): the closed fingers go down into the gap
 // between the bar handle and the panel and pull, or push the bar from the front.
-constexpr double kPull = 0.13;       // pull this far past the handle's start, m
-constexpr double kBarOffset = 0.027; // the bar's centre, -x of the handle site, m
-constexpr double kFingerHalf = 0.008; // the fingers' half thickness along x, m
+constexpr double kPull = 0.13;         // pull this far past the handle's start, m
+constexpr double kBarOffset = 0.027;   // the bar's centre, -x of the handle site, m
+constexpr double kFingerHalf = 0.008;  // the fingers' half thickness along x, m
 
 Vec3 grip(const Observation& o) { return {o.proprio[0], o.proprio[1], o.proprio[2]}; }
 
@@ -42,8 +42,10 @@ Expert::Expert(const tasks::Goal& goal) : goal_(goal) {
     case Pred::Pushed:
     case Pred::Near:
     case Pred::Open:
-    case Pred::Closed: break;
-    default: throw Error(std::string("expert: no scripted plan for ") + tasks::to_string(goal.pred) + " yet");
+    case Pred::Closed:
+      break;
+    default:
+      throw Error(std::string("expert: no scripted plan for ") + tasks::to_string(goal.pred) + " yet");
   }
 }
 
@@ -97,31 +99,52 @@ std::array<float, sim::kActionDim> Expert::act(const Observation& o, const sim::
       anchored_ = true;
     }
     switch (phase_) {
-      case 0: hover_at({start_[0], start_[1], start_[2] + kHover}, false); break;
-      case 1: descend(start_, false); break;
-      case 2: toward(anchor_, false); break;
-      case 3:  // open: centre in the gap before rising, so the fingers touch neither bar nor panel
-        if (goal_.pred == Pred::Open) toward({h[0], h[1], h[2]}, false);
-        else toward({g[0] - 0.03, g[1], g[2]}, false);
+      case 0:
+        hover_at({start_[0], start_[1], start_[2] + kHover}, false);
         break;
-      default: toward({g[0], g[1], h[2] + kHover}, false);
+      case 1:
+        descend(start_, false);
+        break;
+      case 2:
+        toward(anchor_, false);
+        break;
+      case 3:  // open: centre in the gap before rising, so the fingers touch neither bar nor panel
+        if (goal_.pred == Pred::Open)
+          toward({h[0], h[1], h[2]}, false);
+        else
+          toward({g[0] - 0.03, g[1], g[2]}, false);
+        break;
+      default:
+        toward({g[0], g[1], h[2] + kHover}, false);
     }
   } else if (pick_family) {
     switch (phase_) {
-      case 0: hover_at({x[0], x[1], x[2] + kHover}, true); break;
-      case 1: descend({x[0], x[1], x[2]}, true); break;
-      case 2: hold(false); break;
-      case 3: toward({g[0], g[1], kCarry}, false); break;
+      case 0:
+        hover_at({x[0], x[1], x[2] + kHover}, true);
+        break;
+      case 1:
+        descend({x[0], x[1], x[2]}, true);
+        break;
+      case 2:
+        hold(false);
+        break;
+      case 3:
+        toward({g[0], g[1], kCarry}, false);
+        break;
       default:
         if (goal_.pred == Pred::Lifted) {
           toward({g[0], g[1], kCarry}, false);
           break;
         }
         const Vec3 y = o.world.objects.at(goal_.target);
-        if (phase_ == 4) toward({y[0], y[1], kCarry}, false);
-        else if (phase_ == 5) descend({y[0], y[1], y[2] + place_height(goal_.pred)}, false);
-        else if (phase_ == 6) hold(true);
-        else toward({y[0], y[1], kCarry}, true);
+        if (phase_ == 4)
+          toward({y[0], y[1], kCarry}, false);
+        else if (phase_ == 5)
+          descend({y[0], y[1], y[2] + place_height(goal_.pred)}, false);
+        else if (phase_ == 6)
+          hold(true);
+        else
+          toward({y[0], y[1], kCarry}, true);
     }
   } else {
     // Push along a direction (Pushed) or toward a target (Near), fingers closed, at the
@@ -149,15 +172,22 @@ std::array<float, sim::kActionDim> Expert::act(const Observation& o, const sim::
     }
     const Vec3& u = push_dir_;
     switch (phase_) {
-      case 0: hover_at({anchor_[0], anchor_[1], x[2] + kHover}, false); break;
-      case 1: descend({anchor_[0], anchor_[1], kPushHeight}, false); break;
-      case 2: toward({anchor_[0] + push_travel_ * u[0], anchor_[1] + push_travel_ * u[1], kPushHeight}, false); break;
+      case 0:
+        hover_at({anchor_[0], anchor_[1], x[2] + kHover}, false);
+        break;
+      case 1:
+        descend({anchor_[0], anchor_[1], kPushHeight}, false);
+        break;
+      case 2:
+        toward({anchor_[0] + push_travel_ * u[0], anchor_[1] + push_travel_ * u[1], kPushHeight}, false);
+        break;
       case 3: {  // back off along the push before rising, so the fingers do not drag the object up
         const double back = push_travel_ - 0.04;
         toward({anchor_[0] + back * u[0], anchor_[1] + back * u[1], kPushHeight}, false);
         break;
       }
-      default: toward({g[0], g[1], kHover}, false);
+      default:
+        toward({g[0], g[1], kHover}, false);
     }
   }
   if (advance) {

@@ -26,18 +26,18 @@ using namespace std::chrono_literals;
 // The command line's own options, and (from the config, never defaulted here) the settings the
 // loop reads often.
 struct ActorOptions {
-  std::string suite;       // actor.suite
-  int k = 0;               // actor.k
-  int groups = 0;  // 0: until interrupted
+  std::string suite;  // actor.suite
+  int k = 0;          // actor.k
+  int groups = 0;     // 0: until interrupted
   bool demos = false;
   double demo_noise = 0;
   bool eval = false;
   std::string checkpoint;
   int groups_per_version = 0;  // actor.groups_per_version
-  int eval_every = 0;  // with --eval and the learner's weights: evaluate every M-th version only
-  uint64_t seed = 0;       // actor.seed
-  int image_size = 0;      // policy.image_size
-  int video_every = 0;  // groups between videos (0: none)
+  int eval_every = 0;          // with --eval and the learner's weights: evaluate every M-th version only
+  uint64_t seed = 0;           // actor.seed
+  int image_size = 0;          // policy.image_size
+  int video_every = 0;         // groups between videos (0: none)
   std::string video_dir;
   int wait_readers = 1;
 };
@@ -45,8 +45,8 @@ struct ActorOptions {
 // Where the policy comes from: newest PolicyWeights (with lag-0 pacing) or a frozen checkpoint.
 class PolicySource {
  public:
-  PolicySource(Participant& p, Heartbeat& hb, const ActorOptions& o)
-      : hb_(hb), per_version_(o.groups_per_version), eval_every_(o.eval_every) {
+  PolicySource(Participant& p, Heartbeat& hb, const ActorOptions& o, std::string experiment)
+      : hb_(hb), experiment_(std::move(experiment)), per_version_(o.groups_per_version), eval_every_(o.eval_every) {
     if (!o.checkpoint.empty()) {
       inference_ = policy::Inference::from_checkpoint(o.checkpoint);
       spdlog::info("running frozen checkpoint {} (policy version {})", o.checkpoint, inference_->version());
@@ -84,7 +84,27 @@ class PolicySource {
   policy::Inference& inference() { return *inference_; }
 
  private:
+  // Strangers on the partition: weights of another experiment, or older than the newest taken (a
+  // replayed recording keeps its samples' creation times), are refused and counted; a learner
+  // restart republishes with a newer creation time and is taken even at a lower version.
+  bool stranger(const PolicyWeights& w) {
+    std::string why;
+    if (w.experiment != experiment_)
+      why = "of experiment '" + w.experiment + "', not '" + experiment_ + "'";
+    else if (inference_ && w.created_ns < last_created_ns_)
+      why = "created before the weights in use (version " + std::to_string(inference_->version()) + ")";
+    if (why.empty()) return false;
+    ++refused_;
+    hb_.set_counter("weights_refused", static_cast<double>(refused_));
+    if (refused_ == 1 || refused_ % 100 == 0)
+      spdlog::error(
+          "refused PolicyWeights version {} from {} {} (a stray publisher on this partition?); {} refused so far",
+          w.version, w.learner_id, why, refused_);
+    return true;
+  }
+
   void accept(const PolicyWeights& w) {
+    if (stranger(w)) return;
     try {
       if (!inference_) {
         inference_ = policy::Inference::from_weights(w);
@@ -112,6 +132,8 @@ class PolicySource {
   }
 
   Heartbeat& hb_;
+  std::string experiment_;
+  uint64_t refused_ = 0;
   int per_version_;
   int eval_every_;
   int used_ = 0;
@@ -153,17 +175,20 @@ int body(int argc, char** argv) {
   o.seed = config.actor.seed;
   o.image_size = config.policy.image_size;
   o.groups_per_version = config.actor.groups_per_version;
+  if (!o.demos && !o.eval && o.k < 2)
+    throw Error("lfh-actor: actor.k is " + std::to_string(o.k) +
+                ": a training group needs K >= 2 rollouts (GRPO learns "
+                "from the spread of rewards within a group; --demos and --eval take K = 1)");
   if (o.demos && (o.eval || !o.checkpoint.empty()))
     throw Error("lfh-actor: --demos runs the scripted experts; it takes neither --eval nor --checkpoint");
   if (o.eval_every > 0 && (!o.eval || !o.checkpoint.empty()))
     throw Error("lfh-actor: --eval-every evaluates the learner's versions: it needs --eval and no --checkpoint");
   const std::string actor_id = "actor" + po.id;
 
-  auto model = std::make_shared<const sim::Model>(std::string(LFH_SIM_ASSETS) + "/tabletop.xml");
-  const auto thresholds = tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml");
+  const actor::Tabletop scene = actor::load_tabletop();
   actor::EnvSpec spec;
   spec.image_size = o.image_size;
-  actor::EnvPool pool(model, spec, thresholds, o.k);
+  actor::EnvPool pool(scene.model, spec, scene.thresholds, o.k);
   tasks::Suite suite = tasks::load_suite(tasks::suite_path(o.suite), pool.env(0).vocabulary());
   tasks::check_layout(suite, actor::Env::footprints());
   // Relabeler frames only where a relabeler may read them: EVAL groups are never relabeled.
@@ -181,7 +206,7 @@ int body(int argc, char** argv) {
   Heartbeat heartbeat(participant, config.experiment, "actor", po.id);
   Writer<TrajectoryGroup> writer(participant);
   std::unique_ptr<PolicySource> source;
-  if (!o.demos) source = std::make_unique<PolicySource>(participant, heartbeat, o);
+  if (!o.demos) source = std::make_unique<PolicySource>(participant, heartbeat, o, config.experiment);
   if (source && !o.checkpoint.empty() && source->inference().image_size() != o.image_size)
     throw Error("lfh-actor: checkpoint " + o.checkpoint + " takes " + std::to_string(source->inference().image_size()) +
                 " px frames, the actor renders " + std::to_string(o.image_size));
@@ -214,13 +239,18 @@ int body(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     TrajectoryGroup group;
     group.experiment = config.experiment;
-    group.group_id = actor_id + "-" + std::to_string(o.seed) + "-" + std::to_string(g);
+    // Unique across restarts of the same command: a restarted actor rolls the learner's newer
+    // version, and within a version the index counts that version's groups. Deterministic, so
+    // the relabels seeded by group_id repeat with the run.
+    const uint64_t version = source ? source->inference().version() : 0;
+    group.group_id = actor_id + "-s" + std::to_string(o.seed) + "-v" + std::to_string(version) + "-" +
+                     std::to_string(source ? source->used() : g);
     group.kind = o.demos ? GroupKind::Demo : o.eval ? GroupKind::Eval : GroupKind::Train;
     group.actor_id = actor_id;
-    group.policy_version = source ? source->inference().version() : 0;
+    group.policy_version = version;
     group.task_id = suite.name + "/" + task->id;
     group.instruction = task->instruction;
-    group.seed = static_cast<uint64_t>(init);
+    group.initial_state = static_cast<uint64_t>(init);
     const actor::BatchPolicy policy =
         source ? actor::network_policy(source->inference(), task->instruction, noise_seed, !o.eval)
                : actor::expert_policy(o.k, spec.controller, o.demo_noise, noise_seed);
@@ -241,7 +271,8 @@ int body(int argc, char** argv) {
     heartbeat.set_counter("success_rate", double(successes) / episodes);
     spdlog::info("group {} {} (policy v{}): {}/{} succeeded, {} steps, {:.1f} s, {:.1f} MB", g, group.task_id,
                  group.policy_version, ok, o.k, steps,
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), payload_bytes(group) / 1e6);
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                 payload_bytes(group) / 1e6);
     if (o.video_every > 0 && g % o.video_every == 0) {
       const std::string path = o.video_dir + "/" + group.group_id + ".mp4";
       const auto& t = group.trajectories[0];

@@ -23,7 +23,8 @@ Image jpeg_frame(Env& env, int size, int quality) {
   cv::Mat bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
   std::vector<uint8_t> jpg;
-  if (!cv::imencode(".jpg", bgr, jpg, {cv::IMWRITE_JPEG_QUALITY, quality})) throw Error("rollout: JPEG encoding failed");
+  if (!cv::imencode(".jpg", bgr, jpg, {cv::IMWRITE_JPEG_QUALITY, quality}))
+    throw Error("rollout: JPEG encoding failed");
   return {static_cast<uint16_t>(size), static_cast<uint16_t>(size), 3, ImageEncoding::Jpeg, std::move(jpg)};
 }
 

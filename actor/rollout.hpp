@@ -30,7 +30,7 @@ using BatchPolicy = std::function<void(const PolicyInput& in, std::vector<std::a
                                        std::vector<float>& logprobs)>;
 
 struct RolloutOptions {
-  int relabel_size = 128;   // relabeler frames, square
+  int relabel_size = 128;  // relabeler frames, square
   // Control steps between relabeler frames (10 Hz -> 2 fps), the last frame always added; 0: no
   // relabeler frames at all (evaluation: nobody relabels EVAL groups).
   int relabel_every = 5;

@@ -69,8 +69,9 @@ int run_actor(const ActorOptions& o) {
   log::init({"bench", "0", "warn", ""});
   tune_allocator_for_large_samples();  // as lfh-actor does
   torch::set_num_threads(1);           // one core, as the figure says
-  auto model = std::make_shared<const sim::Model>(std::string(LFH_SIM_ASSETS) + "/tabletop.xml");
-  const auto thresholds = tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml");
+  const actor::Tabletop scene = actor::load_tabletop();
+  const auto& model = scene.model;
+  const auto& thresholds = scene.thresholds;
   actor::EnvSpec spec;
   spec.image_size = o.image_size;
   actor::EnvPool pool(model, spec, thresholds, o.k);
@@ -141,30 +142,34 @@ int run_actor(const ActorOptions& o) {
     long n = 0;
     for (const auto& t : group.trajectories) n += static_cast<long>(t.steps.size());
     if (static_cast<long>(snapshots.size()) != n)
-      throw Error("bench actor: " + std::to_string(snapshots.size()) + " states kept for " + std::to_string(n) + " steps");
+      throw Error("bench actor: " + std::to_string(snapshots.size()) + " states kept for " + std::to_string(n) +
+                  " steps");
     steps += n;
     const auto t1 = Clock::now();
     bare_steps(snapshots);
     bare_s += seconds_since(t1);
   }
 
-  std::printf("lfh-bench actor: %d groups x K=%d, %ld env steps (%d physics steps each), %dx%d frames, 1 core, "
-              "policy: %s\n",
-              o.groups, o.k, steps, substeps, o.image_size, o.image_size,
-              network ? "untrained network (sampled)" : "scripted experts");
+  std::printf(
+      "lfh-bench actor: %d groups x K=%d, %ld env steps (%d physics steps each), %dx%d frames, 1 core, "
+      "policy: %s\n",
+      o.groups, o.k, steps, substeps, o.image_size, o.image_size,
+      network ? "untrained network (sampled)" : "scripted experts");
   std::printf("%-52s %10s %12s\n", "", "steps/s", "ms/step");
   std::printf("%-52s %10.1f %12.3f\n", "actor rollout path", steps / actor_s, 1e3 * actor_s / steps);
-  std::printf("%-52s %10.1f %12.3f\n",
-              network ? "bare (rollout's states): physics + render + forward/K" : "bare (rollout's states): physics + render",
-              steps / bare_s, 1e3 * bare_s / steps);
+  std::printf(
+      "%-52s %10.1f %12.3f\n",
+      network ? "bare (rollout's states): physics + render + forward/K" : "bare (rollout's states): physics + render",
+      steps / bare_s, 1e3 * bare_s / steps);
   std::printf("overhead over bare = %.1f %% (aim <= 15 %%)\n", 100.0 * (actor_s / bare_s - 1.0));
   return 0;
 }
 
 int run_experts(int states, const std::vector<std::string>& suites) {
   log::init({"bench", "0", "warn", ""});
-  auto model = std::make_shared<const sim::Model>(std::string(LFH_SIM_ASSETS) + "/tabletop.xml");
-  const auto thresholds = tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml");
+  const actor::Tabletop scene = actor::load_tabletop();
+  const auto& model = scene.model;
+  const auto& thresholds = scene.thresholds;
   int all_ok = 0, all_n = 0;
   std::printf("%-18s %-18s %10s\n", "suite", "task", "success");
   for (const auto& suite_name : suites) {
@@ -201,14 +206,15 @@ void add_actor(CLI::App& app) {
   c->add_option("--k", o->k);
   c->add_option("--image-size", o->image_size);
   c->add_option("--relabel-every", o->relabel_every, "steps between relabeler frames (as lfh-actor)");
-  c->add_option("--policy", o->policy, "network (untrained, sampled) or expert")->check(CLI::IsMember({"network", "expert"}));
+  c->add_option("--policy", o->policy, "network (untrained, sampled) or expert")
+      ->check(CLI::IsMember({"network", "expert"}));
   c->callback([o] { run_actor(*o); });
   auto states = std::make_shared<int>(0);
   auto* e = app.add_subcommand("experts", "scripted experts over every task and initial state of the suites");
   e->add_option("--states", *states, "initial states per task (0: all the suite has)");
-  auto suites = std::make_shared<std::vector<std::string>>(std::vector<std::string>{
-      "train", "heldout_task", "heldout_push", "heldout_push_wide", "heldout_position", "close_start", "drawer",
-      "pretrain", "heldout_compose"});
+  auto suites = std::make_shared<std::vector<std::string>>(
+      std::vector<std::string>{"train", "heldout_task", "heldout_push", "heldout_push_wide", "heldout_position",
+                               "close_start", "drawer", "pretrain", "heldout_compose"});
   e->add_option("--suites", *suites, "the suites to sweep (default: every suite with experts)")->delimiter(',');
   e->callback([states, suites] { run_experts(*states, *suites); });
 }

@@ -90,16 +90,21 @@ double plain_loop(policy::PolicyNet& net, torch::optim::Optimizer& opt, const le
         const auto p = b.proprio.index_select(0, rows);
         const auto a = b.actions.index_select(0, rows);
         const auto old = b.old_logprob.index_select(0, rows);
-        auto loss = -(torch::exp(net->log_prob(net->head(f, net->encode_instruction(b.orig_tokens.index_select(0, rows)), p), a) - old) *
-                      b.orig_adv.index_select(0, rows)).mean();
+        auto loss = -(torch::exp(net->log_prob(
+                                     net->head(f, net->encode_instruction(b.orig_tokens.index_select(0, rows)), p), a) -
+                                 old) *
+                      b.orig_adv.index_select(0, rows))
+                         .mean();
         const auto hm = b.hind_mask.index_select(0, rows).nonzero().squeeze(1);
         if (hm.numel() > 0) {
           const auto hr = rows.index_select(0, hm);
-          loss = loss - (torch::exp(net->log_prob(net->head(f.index_select(0, hm), net->encode_instruction(b.hind_tokens.index_select(0, hr)),
+          loss = loss - (torch::exp(net->log_prob(net->head(f.index_select(0, hm),
+                                                            net->encode_instruction(b.hind_tokens.index_select(0, hr)),
                                                             p.index_select(0, hm)),
                                                   a.index_select(0, hm)) -
                                     old.index_select(0, hm)) *
-                         b.hind_adv.index_select(0, hr)).mean();
+                         b.hind_adv.index_select(0, hr))
+                            .mean();
         }
         loss.backward();
       }
@@ -113,7 +118,8 @@ int run_learner(const LearnerOptions& o) {
   torch::set_num_threads(o.threads);
   PolicyConfig pc;  // the main job's network
   torch::manual_seed(1);
-  policy::PolicyNet net(learner::architecture_for(pc, {"red cube", "green cube", "blue cube", "bowl", "plate", "mug"}, {"drawer"}));
+  policy::PolicyNet net(
+      learner::architecture_for(pc, {"red cube", "green cube", "blue cube", "bowl", "plate", "mug"}, {"drawer"}));
   const auto batch = make_batch(net, o);
   const int64_t samples = (batch.orig_samples + batch.hind_samples) * o.epochs;
   learner::UpdateOptions uo;
@@ -121,7 +127,8 @@ int run_learner(const LearnerOptions& o) {
   uo.micro_batch = o.micro;
   uo.global_batch = o.global;
   auto make_opt = [&] {
-    return torch::optim::AdamW(net->parameters(), torch::optim::AdamWOptions(1e-4).betas({0.9, 0.95}).weight_decay(0.01));
+    return torch::optim::AdamW(net->parameters(),
+                               torch::optim::AdamWOptions(1e-4).betas({0.9, 0.95}).weight_decay(0.01));
   };
   auto opt_a = make_opt();
   auto opt_b = make_opt();
@@ -136,11 +143,12 @@ int run_learner(const LearnerOptions& o) {
     t_plain += plain_loop(net, opt_b, batch, o);
   }
   const double s_update = samples * o.repeats / t_update, s_plain = samples * o.repeats / t_plain;
-  std::printf("lfh-bench learner: %lld parameters, %d groups x K=%d x %d steps, %lld original + %lld hindsight samples, "
-              "%d epochs, micro %d, global %d, %d torch threads\n",
-              static_cast<long long>(policy::parameter_count(*net)), o.groups, o.k, o.steps,
-              static_cast<long long>(batch.orig_samples), static_cast<long long>(batch.hind_samples), o.epochs, o.micro,
-              o.global, o.threads);
+  std::printf(
+      "lfh-bench learner: %lld parameters, %d groups x K=%d x %d steps, %lld original + %lld hindsight samples, "
+      "%d epochs, micro %d, global %d, %d torch threads\n",
+      static_cast<long long>(policy::parameter_count(*net)), o.groups, o.k, o.steps,
+      static_cast<long long>(batch.orig_samples), static_cast<long long>(batch.hind_samples), o.epochs, o.micro,
+      o.global, o.threads);
   std::printf("  lfh update      %8.0f samples/s  (%.2f s per learner step)\n", s_update, t_update / o.repeats);
   std::printf("  plain libtorch  %8.0f samples/s  (%.2f s)\n", s_plain, t_plain / o.repeats);
   std::printf("  ratio           %8.3f  (aim >= 0.9)\n", s_update / s_plain);

@@ -56,8 +56,8 @@ int run_relabeler(const RelabelerOptions& o, const std::string& stub_bin) {
   std::ofstream(dir + "/script.json") << R"({"rules": [
     {"contains": "did not succeed", "content": "<think>ok</think><final>pick up the red cube</final>"},
     {"contains": "Did the robot", "content": "<answer>yes</answer>"}]})";
-  Subprocess stub({stub_bin, "--script", dir + "/script.json", "--latency-ms", std::to_string(o.latency_ms), "--threads",
-                   "256", "--log-level", "warn"},
+  Subprocess stub({stub_bin, "--script", dir + "/script.json", "--latency-ms", std::to_string(o.latency_ms),
+                   "--threads", "256", "--log-level", "warn"},
                   dir);
   std::string url;
   for (int i = 0; i < 200 && url.empty(); ++i) {
@@ -66,7 +66,8 @@ int run_relabeler(const RelabelerOptions& o, const std::string& stub_bin) {
     std::this_thread::sleep_for(std::chrono::milliseconds(25));
   }
   if (url.empty()) throw Error("lfh-bench relabeler: lfh-vlm-stub did not start: " + stub.err());
-  std::printf("lfh-bench relabeler: stub latency %d ms, K=%d (1 proposal + %d scores per group)\n", o.latency_ms, o.k, o.k);
+  std::printf("lfh-bench relabeler: stub latency %d ms, K=%d (1 proposal + %d scores per group)\n", o.latency_ms, o.k,
+              o.k);
   std::printf("  %5s %10s %12s %12s %8s\n", "C", "groups", "queries/s", "bound C/L", "ratio");
   for (int c : o.concurrency) {
     OpenAiConfig oc;
@@ -77,9 +78,9 @@ int run_relabeler(const RelabelerOptions& o, const std::string& stub_bin) {
     relabeler::Rules rules;
     rules.selection = "all";
     std::atomic<int> relabeled{0};
-    relabeler::Service service(backend, rules, c, 1 << 20, "bench", [&](const HindsightGroup& h, const TrajectoryGroup&) {
-      relabeled += h.status == HindsightStatus::Relabeled;
-    });
+    relabeler::Service service(
+        backend, rules, c, 1 << 20, "bench",
+        [&](const HindsightGroup& h, const TrajectoryGroup&) { relabeled += h.status == HindsightStatus::Relabeled; });
     const int groups = o.groups > 0 ? o.groups : 4 * c;
     const auto t0 = Clock::now();
     for (int i = 0; i < groups; ++i) service.submit(bench_group(i, o.k));

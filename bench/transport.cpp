@@ -136,8 +136,8 @@ double median(std::vector<double> v) {
 }
 
 struct Figures {
-  double mb_s = 0;       // payload MB/s
-  double latency_us = 0; // median half round trip
+  double mb_s = 0;        // payload MB/s
+  double latency_us = 0;  // median half round trip
 };
 
 Figures measure_lfh(const Options& o, size_t size, const std::string& self, const std::string& logs) {
@@ -164,7 +164,8 @@ Figures measure_lfh(const Options& o, size_t size, const std::string& self, cons
   if (!wait_line(peer, "throughput", 60s)) throw Error("bench peer reported no throughput: " + peer.err());
   std::smatch m;
   const std::string out = peer.out();
-  if (std::regex_search(out, m, std::regex(R"(throughput \d+ samples [\d.]+ s ([\d.]+) MB/s)"))) f.mb_s = std::stod(m[1]);
+  if (std::regex_search(out, m, std::regex(R"(throughput \d+ samples [\d.]+ s ([\d.]+) MB/s)")))
+    f.mb_s = std::stod(m[1]);
 
   std::vector<double> half_rtt;
   for (int i = 0; i < o.roundtrips && !shutdown::requested(); ++i) {
@@ -200,7 +201,7 @@ Figures measure_ddsperf(const Options& o, size_t size, const std::string& config
     const std::string out = sub.out();
     const std::regex line(R"(size (\d+) total \d+ lost \d+ delta \d+ lost \d+ rate [\d.]+ kS/s ([\d.]+) Mb/s)");
     for (auto it = std::sregex_iterator(out.begin(), out.end(), line); it != std::sregex_iterator(); ++it)
-      rates.push_back(std::stod((*it)[2]) / 8.0);  // Mb/s -> MB/s
+      rates.push_back(std::stod((*it)[2]) / 8.0);                                            // Mb/s -> MB/s
     if (rates.size() >= 3) rates = std::vector<double>(rates.begin() + 1, rates.end() - 1);  // drop ramp-up and tail
     if (rates.empty()) throw Error("ddsperf sub printed no rate: " + sub.err() + out.substr(0, 400));
     f.mb_s = std::accumulate(rates.begin(), rates.end(), 0.0) / rates.size();

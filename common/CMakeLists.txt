@@ -8,7 +8,7 @@ add_library(lfh_common SHARED
   dds.cpp
   topics.cpp
   raw.cpp
-  recorded.cpp
+  read_recording.cpp
   heartbeat.cpp
   shutdown.cpp
   config_node.cpp

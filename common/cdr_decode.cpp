@@ -147,7 +147,7 @@ bool decode(const uint8_t* data, size_t size, TrajectoryGroup& m) {
   m.instruction = in.str();
   m.scene_objects = in.strings();
   m.fixture_joints = in.strings();
-  m.seed = in.get<uint64_t>();
+  m.initial_state = in.get<uint64_t>();
   m.created_ns = in.get<int64_t>();
   m.trajectories.resize(in.count(4 * 5));
   for (auto& t : m.trajectories) read(in, t);

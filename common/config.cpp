@@ -57,7 +57,8 @@ PolicyConfig parse_policy(config::Node n) {
   const int div = 1 << p.stem_channels.size();
   if (p.image_size % div != 0)
     throw config::ConfigError(n.file() + ": 'policy.image_size' (" + std::to_string(p.image_size) +
-                              ") must be a multiple of " + std::to_string(div) + " (one halving per stem channel entry)");
+                              ") must be a multiple of " + std::to_string(div) +
+                              " (one halving per stem channel entry)");
   return p;
 }
 
@@ -104,7 +105,8 @@ LearnerConfig parse_learner(config::Node n) {
   l.sft = parse_sft(n.section("sft"));
   n.finish();
   if (l.dual_clip != 0 && l.dual_clip <= 1)
-    throw config::ConfigError(n.file() + ": 'learner.dual_clip' must be 0 (off) or > 1, not " + std::to_string(l.dual_clip));
+    throw config::ConfigError(n.file() + ": 'learner.dual_clip' must be 0 (off) or > 1, not " +
+                              std::to_string(l.dual_clip));
   return l;
 }
 
@@ -179,8 +181,9 @@ Config parse(config::Node root) {
   c.relabeler = parse_relabeler(root.section("relabeler"));
   root.finish();
   if (c.relabeler.openai.max_words > c.policy.max_words)
-    throw config::ConfigError(root.file() + ": 'relabeler.openai.max_words' (" + std::to_string(c.relabeler.openai.max_words) +
-                              ") is above 'policy.max_words' (" + std::to_string(c.policy.max_words) +
+    throw config::ConfigError(root.file() + ": 'relabeler.openai.max_words' (" +
+                              std::to_string(c.relabeler.openai.max_words) + ") is above 'policy.max_words' (" +
+                              std::to_string(c.policy.max_words) +
                               "): the learner could not train on a relabel that long");
   return c;
 }
@@ -247,13 +250,13 @@ void dump(YAML::Emitter& e, const PolicyConfig& p) {
 
 void dump(YAML::Emitter& e, const LearnerConfig& l) {
   Out o(e);
-  o("algorithm", l.algorithm)("groups_per_step", l.groups_per_step)(
-      "max_version_lag", l.max_version_lag)("hindsight_timeout_s", l.hindsight_timeout_s)("epochs", l.epochs)(
-      "micro_batch", l.micro_batch)("global_batch", l.global_batch)("lr", l.lr)("adam_beta1", l.adam_beta1)(
-      "adam_beta2", l.adam_beta2)("adam_eps", l.adam_eps)("weight_decay", l.weight_decay)("grad_clip", l.grad_clip)(
-      "clip_low", l.clip_low)("clip_high", l.clip_high)("dual_clip", l.dual_clip)("log_ratio_limit", l.log_ratio_limit)(
-      "kl_beta", l.kl_beta)("hindsight_lambda", l.hindsight_lambda)("hindsight_cap", l.hindsight_cap)(
-      "auto_cap", l.auto_cap)("auto_cap_steps", l.auto_cap_steps)("auto_cap_quantile", l.auto_cap_quantile)(
+  o("algorithm", l.algorithm)("groups_per_step", l.groups_per_step)("max_version_lag", l.max_version_lag)(
+      "hindsight_timeout_s", l.hindsight_timeout_s)("epochs", l.epochs)("micro_batch", l.micro_batch)(
+      "global_batch", l.global_batch)("lr", l.lr)("adam_beta1", l.adam_beta1)("adam_beta2", l.adam_beta2)(
+      "adam_eps", l.adam_eps)("weight_decay", l.weight_decay)("grad_clip", l.grad_clip)("clip_low", l.clip_low)(
+      "clip_high", l.clip_high)("dual_clip", l.dual_clip)("log_ratio_limit", l.log_ratio_limit)("kl_beta", l.kl_beta)(
+      "hindsight_lambda", l.hindsight_lambda)("hindsight_cap", l.hindsight_cap)("auto_cap", l.auto_cap)(
+      "auto_cap_steps", l.auto_cap_steps)("auto_cap_quantile", l.auto_cap_quantile)(
       "exploration_std", l.exploration_std)("steps", l.steps)("checkpoint_every", l.checkpoint_every)("seed", l.seed);
   Out{o.key("sft")}("epochs", l.sft.epochs)("batch", l.sft.batch)("lr", l.sft.lr)("val_fraction", l.sft.val_fraction)(
       "augment_shift", l.sft.augment_shift);
@@ -268,8 +271,8 @@ void dump(YAML::Emitter& e, const RelabelerConfig& r) {
   Out o(e);
   o("mode", r.mode)("selection", r.selection)("eta", r.eta)("fraction", r.fraction)("backend", r.backend)(
       "seed", r.seed)("concurrency", r.concurrency)("queue", r.queue);
-  Out{o.key("oracle")}("unsure_band", r.oracle.unsure_band)("wrong_rate", r.oracle.wrong_rate)(
-      "flip_rate", r.oracle.flip_rate);
+  Out{o.key("oracle")}("unsure_band", r.oracle.unsure_band)("wrong_rate", r.oracle.wrong_rate)("flip_rate",
+                                                                                               r.oracle.flip_rate);
   const auto& a = r.openai;
   Out{o.key("openai")}("base_url", a.base_url)("model", a.model)("api_key_env", a.api_key_env)(
       "temperature", a.temperature)("max_tokens", a.max_tokens)("timeout_s", a.timeout_s)("retries", a.retries)(

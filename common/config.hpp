@@ -14,13 +14,13 @@ struct TransportConfig {
   // "" : the built-in config generated from the fields below (loopback, explicit peers);
   // "env": whatever CYCLONEDDS_URI says; anything else: a path to a Cyclone XML file.
   std::string cyclone_config;
-  std::string interface = "127.0.0.1";          // address or name of the network interface
+  std::string interface = "127.0.0.1";             // address or name of the network interface
   std::vector<std::string> peers = {"127.0.0.1"};  // unicast discovery peers (no multicast)
-  int max_participant_index = 64;                // processes per host and domain
-  int64_t max_message_size = 65500;              // UDP payload, bytes
-  int64_t fragment_size = 64000;                 // DDSI fragment, bytes
-  int64_t whc_high = 64 << 20;                   // writer history high-water mark, bytes
-  int64_t socket_receive_buffer = 8 << 20;       // requested SO_RCVBUF, bytes
+  int max_participant_index = 64;                  // processes per host and domain
+  int64_t max_message_size = 65500;                // UDP payload, bytes
+  int64_t fragment_size = 64000;                   // DDSI fragment, bytes
+  int64_t whc_high = 64 << 20;                     // writer history high-water mark, bytes
+  int64_t socket_receive_buffer = 8 << 20;         // requested SO_RCVBUF, bytes
 };
 
 struct LoggingConfig {
@@ -39,7 +39,7 @@ struct PolicyConfig {
   int hidden = 128;
   int max_words = 12;
   std::string encoder = "gru";  // instruction encoder: "gru" (word order kept) or "bag" (legacy)
-  double log_std = -1.2;      // per action component, in the [-1, 1] action units
+  double log_std = -1.2;        // per action component, in the [-1, 1] action units
   double log_std_min = -3.0;
   bool learn_log_std = false;
 };
@@ -55,30 +55,30 @@ struct SftConfig {
 
 // The RL update (lfh-learner train); docs/ARCHITECTURE.md states its rules.
 struct LearnerConfig {
-  std::string algorithm = "lfh";        // grpo | lfh
-  int groups_per_step = 4;              // B: groups of the current policy version per update
-  int max_version_lag = 0;              // accept groups this many versions old
-  double hindsight_timeout_s = 120;     // wait for the relabeler's answer to each group
+  std::string algorithm = "lfh";     // grpo | lfh
+  int groups_per_step = 4;           // B: groups of the current policy version per update
+  int max_version_lag = 0;           // accept groups this many versions old
+  double hindsight_timeout_s = 120;  // wait for the relabeler's answer to each group
   int epochs = 2;
-  int micro_batch = 256;                // samples per forward/backward
-  int global_batch = 1024;              // samples per optimizer step (gradient accumulation)
+  int micro_batch = 256;    // samples per forward/backward
+  int global_batch = 1024;  // samples per optimizer step (gradient accumulation)
   double lr = 3e-4;
   double adam_beta1 = 0.9, adam_beta2 = 0.95, adam_eps = 1e-8;
   double weight_decay = 0.01;
   double grad_clip = 1.0;
   double clip_low = 0.2, clip_high = 0.2;
-  double dual_clip = 0;                 // PPO dual-clip constant for negative advantages (0: off)
+  double dual_clip = 0;  // PPO dual-clip constant for negative advantages (0: off)
   double log_ratio_limit = 20;
-  double kl_beta = 0;                   // k3 KL to the initial (reference) policy
+  double kl_beta = 0;  // k3 KL to the initial (reference) policy
   double hindsight_lambda = 1.0;
-  double hindsight_cap = 1e9;           // c in lambda * min(L_H, c)
-  bool auto_cap = false;                // c := quantile of the first auto_cap_steps' hindsight losses
+  double hindsight_cap = 1e9;  // c in lambda * min(L_H, c)
+  bool auto_cap = false;       // c := quantile of the first auto_cap_steps' hindsight losses
   int auto_cap_steps = 3;
   double auto_cap_quantile = 0.85;
   // Exploration noise std per action component for a run started from its initial checkpoint
   // (0: the checkpoint's). A resumed run keeps its checkpoint's and refuses another value.
   double exploration_std = 0;
-  int steps = 0;                        // 0: until interrupted
+  int steps = 0;  // 0: until interrupted
   int checkpoint_every = 5;
   uint64_t seed = 1;
   SftConfig sft;
@@ -95,9 +95,9 @@ struct ActorConfig {
 
 // The oracle backend (sim): judges from the privileged state; optional noise emulates a VLM.
 struct OracleConfig {
-  double unsure_band = 0.0;   // |margin| below this scores 0.5 ("unsure"), in the predicate's unit
-  double wrong_rate = 0.0;    // probability of describing a predicate the anchor did not achieve
-  double flip_rate = 0.0;     // probability of flipping each 1/0 reward
+  double unsure_band = 0.0;  // |margin| below this scores 0.5 ("unsure"), in the predicate's unit
+  double wrong_rate = 0.0;   // probability of describing a predicate the anchor did not achieve
+  double flip_rate = 0.0;    // probability of flipping each 1/0 reward
 };
 
 // The OpenAI-compatible VLM backend (vLLM, SGLang, llama.cpp's server).
@@ -108,29 +108,29 @@ struct OpenAiConfig {
   double temperature = 0.8;
   int max_tokens = 1024;
   double timeout_s = 120;
-  int retries = 3;                  // on 429, 5xx and connection errors
-  double backoff_s = 1.0;           // doubled after each retry
-  int max_frames = 8;               // relabeler frames per proposal request (first and last kept)
-  std::string media = "images";     // images: base64 JPEG image parts; video: one mp4 video part
+  int retries = 3;               // on 429, 5xx and connection errors
+  double backoff_s = 1.0;        // doubled after each retry
+  int max_frames = 8;            // relabeler frames per proposal request (first and last kept)
+  std::string media = "images";  // images: base64 JPEG image parts; video: one mp4 video part
   int video_fps = 2;
-  std::string propose_prompt;       // "" : relabeler/prompts/propose.txt
-  std::string score_prompt;         // "" : relabeler/prompts/score.txt
-  bool check_words = true;          // refuse a g' with a word outside the scene's grammar vocabulary
-  int max_words = 12;               // at most policy.max_words: a longer g' could not be trained on
-  std::string cassette = "off";     // off | record | replay
-  std::string cassette_path;        // JSONL of request key -> response body
+  std::string propose_prompt;    // "" : relabeler/prompts/propose.txt
+  std::string score_prompt;      // "" : relabeler/prompts/score.txt
+  bool check_words = true;       // refuse a g' with a word outside the scene's grammar vocabulary
+  int max_words = 12;            // at most policy.max_words: a longer g' could not be trained on
+  std::string cassette = "off";  // off | record | replay
+  std::string cassette_path;     // JSONL of request key -> response body
 };
 
 // lfh-relabeler: which groups it takes and how it answers (docs/ARCHITECTURE.md, relabeler).
 struct RelabelerConfig {
-  std::string mode = "lfh";          // lfh | rephrase-only | reward-only | random-reward
+  std::string mode = "lfh";             // lfh | rephrase-only | reward-only | random-reward
   std::string selection = "threshold";  // threshold (mean R < eta) | all | random
   double eta = 0.8;
-  double fraction = 0.5;             // selection random: probability a group is taken
-  std::string backend = "oracle";    // oracle | openai
-  uint64_t seed = 1;                 // anchors, random selection, noise: hash(seed, group_id)
-  int concurrency = 8;               // backend calls in flight
-  int queue = 64;                    // groups waiting; the oldest is answered BACKEND_FAILED when full
+  double fraction = 0.5;           // selection random: probability a group is taken
+  std::string backend = "oracle";  // oracle | openai
+  uint64_t seed = 1;               // anchors, random selection, noise: hash(seed, group_id)
+  int concurrency = 8;             // backend calls in flight
+  int queue = 64;                  // groups waiting; the oldest is answered BACKEND_FAILED when full
   OracleConfig oracle;
   OpenAiConfig openai;
 };

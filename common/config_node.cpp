@@ -1,7 +1,9 @@
 #include "common/config_node.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace lfh::config {
@@ -23,14 +25,22 @@ std::string join(const std::vector<std::string>& v) {
 }  // namespace
 
 Node::Node(YAML::Node node, std::string file, std::string path, std::shared_ptr<Sets> sets)
-    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)),
-      asked_(std::make_shared<std::set<std::string>>()), sets_(std::move(sets)) {}
+    : node_(std::move(node)),
+      file_(std::move(file)),
+      path_(std::move(path)),
+      asked_(std::make_shared<std::set<std::string>>()),
+      sets_(std::move(sets)) {}
 
 Node Node::load_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ConfigError(path + ": is a directory, not a config file");
   std::ifstream in(path);
   if (!in) throw ConfigError(path + ": cannot open config file");
   std::stringstream ss;
   ss << in.rdbuf();
+  // An empty file would run on the defaults without a word: almost always the wrong file.
+  if (ss.str().find_first_not_of(" \t\r\n") == std::string::npos)
+    throw ConfigError(path + ": the config file is empty");
   return parse(ss.str(), path);
 }
 
@@ -183,7 +193,8 @@ std::vector<int64_t> Node::get_int_list(const std::string& key, const std::vecto
                                         int64_t max) {
   YAML::Node n = lookup(key);
   if (!n.IsDefined() || n.IsNull()) return def;
-  const std::string expected = "a non-empty list of integers in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
+  const std::string expected =
+      "a non-empty list of integers in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
   if (!n.IsSequence() || n.size() == 0) fail(key, n, expected);
   std::vector<int64_t> v;
   for (const auto& e : n) {
@@ -206,8 +217,13 @@ std::vector<std::string> Node::keys() {
 
 void Node::finish() const {
   if (!node_.IsMap()) return;
+  std::map<std::string, YAML::Mark> first;
   for (const auto& kv : node_) {
     const std::string k = kv.first.Scalar();
+    // YAML forbids a key twice in one mapping; yaml-cpp would keep the first silently.
+    if (const auto [it, fresh] = first.emplace(k, kv.first.Mark()); !fresh)
+      throw ConfigError(where(k, kv.first) + ": '" + key_path(k) + "' is given twice (first at line " +
+                        std::to_string(it->second.line + 1) + ")");
     if (asked_->count(k)) continue;
     std::vector<std::string> known(asked_->begin(), asked_->end());
     throw ConfigError(where(k, kv.first) + ": unknown key '" + key_path(k) + "'" +

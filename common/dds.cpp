@@ -31,8 +31,8 @@ std::string cyclone_xml(const TransportConfig& t) {
   std::ostringstream x;
   const bool is_address = t.interface.find_first_not_of("0123456789.:") == std::string::npos;
   x << "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain id=\"any\">"
-    << "<General><Interfaces><NetworkInterface " << (is_address ? "address" : "name") << "=\"" << t.interface
-    << "\"/></Interfaces>"
+    << "<General><Interfaces><NetworkInterface " << (is_address ? "address" : "name") << "=\""
+    << t.interface << "\"/></Interfaces>"
     << "<AllowMulticast>false</AllowMulticast>"
     << "<MaxMessageSize>" << t.max_message_size << "B</MaxMessageSize>"
     << "<FragmentSize>" << t.fragment_size << "B</FragmentSize></General>"

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <bit>
+#include <cstdlib>
 #include <cstring>
 
 #include "common/error.hpp"
@@ -16,20 +17,33 @@ namespace {
 constexpr uint8_t kMagic[8] = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
 
 enum Op : uint8_t {
-  kHeader = 0x01, kFooter = 0x02, kSchema = 0x03, kChannel = 0x04, kMessage = 0x05, kChunk = 0x06,
-  kMessageIndex = 0x07, kChunkIndex = 0x08, kAttachment = 0x09, kAttachmentIndex = 0x0A, kStatistics = 0x0B,
-  kMetadata = 0x0C, kMetadataIndex = 0x0D, kSummaryOffset = 0x0E, kDataEnd = 0x0F,
+  kHeader = 0x01,
+  kFooter = 0x02,
+  kSchema = 0x03,
+  kChannel = 0x04,
+  kMessage = 0x05,
+  kChunk = 0x06,
+  kMessageIndex = 0x07,
+  kChunkIndex = 0x08,
+  kAttachment = 0x09,
+  kAttachmentIndex = 0x0A,
+  kStatistics = 0x0B,
+  kMetadata = 0x0C,
+  kMetadataIndex = 0x0D,
+  kSummaryOffset = 0x0E,
+  kDataEnd = 0x0F,
 };
 
 const char* op_name(uint8_t op) {
-  static const char* names[] = {"?", "Header", "Footer", "Schema", "Channel", "Message", "Chunk", "MessageIndex",
-                                "ChunkIndex", "Attachment", "AttachmentIndex", "Statistics", "Metadata",
-                                "MetadataIndex", "SummaryOffset", "DataEnd"};
+  static const char* names[] = {"?",          "Header",        "Footer",          "Schema",
+                                "Channel",    "Message",       "Chunk",           "MessageIndex",
+                                "ChunkIndex", "Attachment",    "AttachmentIndex", "Statistics",
+                                "Metadata",   "MetadataIndex", "SummaryOffset",   "DataEnd"};
   return op <= kDataEnd ? names[op] : "unknown";
 }
 
-constexpr size_t kRecordHeader = 9;   // opcode + uint64 length
-constexpr size_t kMessagePrefix = 22; // channel_id, sequence, log_time, publish_time
+constexpr size_t kRecordHeader = 9;    // opcode + uint64 length
+constexpr size_t kMessagePrefix = 22;  // channel_id, sequence, log_time, publish_time
 
 // Little-endian record body builder.
 struct Buf {
@@ -371,7 +385,13 @@ void Writer::close() {
 
 // ================================================================ Reader
 
-Reader::Reader(const std::string& path) : path_(path) {
+uint64_t default_max_chunk_bytes() {
+  const char* mb = std::getenv("LFH_MCAP_MAX_CHUNK_MB");
+  const uint64_t n = mb && *mb ? std::strtoull(mb, nullptr, 10) : 0;
+  return (n > 0 ? n : 1024) << 20;
+}
+
+Reader::Reader(const std::string& path, uint64_t max_chunk_bytes) : path_(path), max_chunk_bytes_(max_chunk_bytes) {
   file_ = std::fopen(path.c_str(), "rb");
   if (!file_) throw Error("mcap: cannot open '" + path + "': " + std::strerror(errno));
   std::fseek(file_, 0, SEEK_END);
@@ -415,23 +435,30 @@ bool Reader::next(Message& out) {
     }
     const uint64_t at = offset_;
     if (file_size_ - at < kRecordHeader) {
-      return fail(at, file_size_ == at ? "truncated: file ends without a footer"
-                                       : "truncated: partial record header (" + std::to_string(file_size_ - at) +
-                                             " bytes)");
+      return fail(at, file_size_ == at
+                          ? "truncated: file ends without a footer"
+                          : "truncated: partial record header (" + std::to_string(file_size_ - at) + " bytes)");
     }
     uint8_t head[kRecordHeader];
     read_exact(head, sizeof head);
     const uint8_t opcode = head[0];
     uint64_t len;
     std::memcpy(&len, head + 1, 8);
-    if (opcode == 0 || opcode > kDataEnd)
-      return fail(at, "corrupt: invalid record opcode 0x" + [&] {
-        char b[8];
-        std::snprintf(b, sizeof b, "%02x", opcode);
-        return std::string(b);
-      }());
+    if (opcode == 0) return fail(at, "corrupt: invalid record opcode 0x00");
     const uint64_t available = file_size_ - offset_;
     const bool truncated = len > available;
+    if (opcode > kDataEnd) {
+      // The specification: a reader skips a record of an opcode it does not know (a later
+      // version's, or a user-defined 0x80-0xFF one), unread, when it fits in the file.
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "%02x", opcode);
+      if (truncated)
+        return fail(at, std::string("truncated: record of unknown opcode 0x") + hex + " and " + std::to_string(len) +
+                            " bytes runs past the end of the file");
+      if (std::fseek(file_, static_cast<long>(len), SEEK_CUR) != 0) return fail(at, "seek error");
+      offset_ += len;
+      continue;
+    }
     if (truncated && opcode != kChunk)
       return fail(at, std::string("truncated: ") + op_name(opcode) + " record of " + std::to_string(len) +
                           " bytes runs past the end of the file (" + std::to_string(available) + " bytes left)");
@@ -469,6 +496,17 @@ bool Reader::load_chunk(const std::vector<uint8_t>& body, uint64_t at, bool trun
       return fail(at, "corrupt: Chunk CRC mismatch");
   } else if (compression == "zstd") {
     if (truncated) return fail(at, "truncated: zstd Chunk cut off (its messages cannot be recovered)");
+    // Checked before anything is allocated: the size the zstd frame itself declares must agree,
+    // and neither may pass the ceiling.
+    const unsigned long long framed = ZSTD_getFrameContentSize(body.data() + c.i, have);
+    if (framed == ZSTD_CONTENTSIZE_ERROR) return fail(at, "corrupt: zstd Chunk does not start with a zstd frame");
+    if (framed != ZSTD_CONTENTSIZE_UNKNOWN && framed != uncompressed_size)
+      return fail(at, "corrupt: zstd Chunk header claims " + std::to_string(uncompressed_size) +
+                          " bytes uncompressed, its frame " + std::to_string(framed));
+    if (uncompressed_size > max_chunk_bytes_)
+      return fail(at, "refused: zstd Chunk claims " + std::to_string(uncompressed_size) +
+                          " bytes uncompressed, above the reader's ceiling of " + std::to_string(max_chunk_bytes_) +
+                          " (LFH_MCAP_MAX_CHUNK_MB raises it)");
     chunk_.resize(uncompressed_size);
     size_t n = ZSTD_decompress(chunk_.data(), chunk_.size(), body.data() + c.i, have);
     if (ZSTD_isError(n) || n != uncompressed_size)
@@ -508,8 +546,8 @@ bool Reader::next_from_chunk(Message& out) {
   return false;
 }
 
-bool Reader::parse_record(uint8_t opcode, const uint8_t* body, size_t size, uint64_t at, bool in_chunk,
-                          Message* out, bool* got_message) {
+bool Reader::parse_record(uint8_t opcode, const uint8_t* body, size_t size, uint64_t at, bool in_chunk, Message* out,
+                          bool* got_message) {
   Cursor c{body, size};
   switch (opcode) {
     case kSchema: {
@@ -557,7 +595,8 @@ bool Reader::parse_record(uint8_t opcode, const uint8_t* body, size_t size, uint
     case kMetadata:
     case kMetadataIndex:
     case kSummaryOffset:
-      if (in_chunk && opcode != kHeader) return fail(at, std::string("corrupt: ") + op_name(opcode) + " inside a Chunk");
+      if (in_chunk && opcode != kHeader)
+        return fail(at, std::string("corrupt: ") + op_name(opcode) + " inside a Chunk");
       return true;
     case kDataEnd:
       in_summary_ = true;
@@ -571,6 +610,9 @@ bool Reader::parse_record(uint8_t opcode, const uint8_t* body, size_t size, uint
       return true;
     }
     default:
+      // The specification: a reader skips records of an opcode it does not know (later
+      // versions', or user-defined 0x80-0xFF ones); a known one where it cannot be is damage.
+      if (opcode > kDataEnd) return true;
       return fail(at, std::string("corrupt: unexpected ") + op_name(opcode) + " record");
   }
 }

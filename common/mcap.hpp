@@ -21,9 +21,9 @@ namespace lfh::mcap {
 
 struct Schema {
   uint16_t id = 0;
-  std::string name;       // e.g. "lfh::TrajectoryGroup"
-  std::string encoding;   // e.g. "omgidl"
-  std::string data;       // e.g. the IDL text
+  std::string name;      // e.g. "lfh::TrajectoryGroup"
+  std::string encoding;  // e.g. "omgidl"
+  std::string data;      // e.g. the IDL text
 };
 
 struct Channel {
@@ -46,7 +46,7 @@ struct WriterOptions {
   size_t chunk_size = 4 << 20;  // a chunk is closed once its records reach this size
   bool zstd = false;            // compress chunks with zstd
   int zstd_level = 3;
-  std::string profile;          // Header.profile
+  std::string profile;  // Header.profile
   std::string library = "lfh";
 };
 
@@ -106,11 +106,17 @@ class Writer {
   bool closed_ = false;
 };
 
+// The most a reader allocates for one decompressed chunk: LFH_MCAP_MAX_CHUNK_MB (1024 when
+// unset). A zstd chunk's header states its uncompressed size; a damaged or hostile file must not
+// make the reader allocate whatever it claims.
+uint64_t default_max_chunk_bytes();
+
 class Reader {
  public:
   // Opens `path`; a file that cannot be opened or does not start with the MCAP magic throws
-  // lfh::Error naming the file.
-  explicit Reader(const std::string& path);
+  // lfh::Error naming the file. A chunk that claims more than `max_chunk_bytes` uncompressed
+  // ends the stream with a problem naming its offset.
+  explicit Reader(const std::string& path, uint64_t max_chunk_bytes = default_max_chunk_bytes());
   ~Reader();
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
@@ -138,6 +144,7 @@ class Reader {
   std::string path_;
   std::FILE* file_ = nullptr;
   uint64_t file_size_ = 0;
+  uint64_t max_chunk_bytes_ = 0;
   uint64_t offset_ = 0;
   std::map<uint16_t, Schema> schemas_;
   std::map<uint16_t, Channel> channels_;
@@ -150,8 +157,8 @@ class Reader {
   // Current chunk being iterated.
   std::vector<uint8_t> chunk_;
   size_t chunk_pos_ = 0;
-  uint64_t chunk_offset_ = 0;      // file offset of the chunk record
-  uint64_t chunk_data_offset_ = 0; // file offset of the first record inside the chunk (uncompressed only)
+  uint64_t chunk_offset_ = 0;       // file offset of the chunk record
+  uint64_t chunk_data_offset_ = 0;  // file offset of the first record inside the chunk (uncompressed only)
   bool chunk_truncated_ = false;
 };
 

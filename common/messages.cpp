@@ -8,30 +8,42 @@ namespace lfh {
 
 const char* to_string(GroupKind k) {
   switch (k) {
-    case GroupKind::Train: return "TRAIN";
-    case GroupKind::Eval: return "EVAL";
-    case GroupKind::Demo: return "DEMO";
+    case GroupKind::Train:
+      return "TRAIN";
+    case GroupKind::Eval:
+      return "EVAL";
+    case GroupKind::Demo:
+      return "DEMO";
   }
   return "?";
 }
 
 const char* to_string(HindsightStatus s) {
   switch (s) {
-    case HindsightStatus::NotSelected: return "NOT_SELECTED";
-    case HindsightStatus::Relabeled: return "RELABELED";
-    case HindsightStatus::Nothing: return "NOTHING";
-    case HindsightStatus::SameInstruction: return "SAME_INSTRUCTION";
-    case HindsightStatus::BackendFailed: return "BACKEND_FAILED";
+    case HindsightStatus::NotSelected:
+      return "NOT_SELECTED";
+    case HindsightStatus::Relabeled:
+      return "RELABELED";
+    case HindsightStatus::Nothing:
+      return "NOTHING";
+    case HindsightStatus::SameInstruction:
+      return "SAME_INSTRUCTION";
+    case HindsightStatus::BackendFailed:
+      return "BACKEND_FAILED";
   }
   return "?";
 }
 
 const char* to_string(RelabelMode m) {
   switch (m) {
-    case RelabelMode::Lfh: return "lfh";
-    case RelabelMode::RephraseOnly: return "rephrase-only";
-    case RelabelMode::RewardOnly: return "reward-only";
-    case RelabelMode::RandomReward: return "random-reward";
+    case RelabelMode::Lfh:
+      return "lfh";
+    case RelabelMode::RephraseOnly:
+      return "rephrase-only";
+    case RelabelMode::RewardOnly:
+      return "reward-only";
+    case RelabelMode::RandomReward:
+      return "random-reward";
   }
   return "?";
 }
@@ -44,12 +56,18 @@ RelabelMode relabel_mode_from_string(const std::string& s) {
 
 const char* to_string(ProcessState s) {
   switch (s) {
-    case ProcessState::Starting: return "starting";
-    case ProcessState::Waiting: return "waiting";
-    case ProcessState::Running: return "running";
-    case ProcessState::Stopping: return "stopping";
-    case ProcessState::Stopped: return "stopped";
-    case ProcessState::Failed: return "failed";
+    case ProcessState::Starting:
+      return "starting";
+    case ProcessState::Waiting:
+      return "waiting";
+    case ProcessState::Running:
+      return "running";
+    case ProcessState::Stopping:
+      return "stopping";
+    case ProcessState::Stopped:
+      return "stopped";
+    case ProcessState::Failed:
+      return "failed";
   }
   return "?";
 }
@@ -67,8 +85,8 @@ size_t payload_bytes(const TrajectoryGroup& g) {
   size_t n = 0;
   for (const auto& t : g.trajectories) {
     for (const auto& s : t.steps) {
-      n += s.frame.data.size() + 4 * (s.proprio.size() + s.action.size() + 1 + s.state.object_pose.size() +
-                                      s.state.fixture_qpos.size()) +
+      n += s.frame.data.size() +
+           4 * (s.proprio.size() + s.action.size() + 1 + s.state.object_pose.size() + s.state.fixture_qpos.size()) +
            s.state.touching.size();
     }
     for (const auto& f : t.relabel_frames) n += f.data.size();

@@ -14,7 +14,13 @@ inline constexpr uint32_t kSchemaVersion = 1;  // must equal lfh::SCHEMA_VERSION
 
 enum class ImageEncoding : int32_t { RawRgb8 = 0, Png = 1, Jpeg = 2 };
 enum class GroupKind : int32_t { Train = 0, Eval = 1, Demo = 2 };
-enum class HindsightStatus : int32_t { NotSelected = 0, Relabeled = 1, Nothing = 2, SameInstruction = 3, BackendFailed = 4 };
+enum class HindsightStatus : int32_t {
+  NotSelected = 0,
+  Relabeled = 1,
+  Nothing = 2,
+  SameInstruction = 3,
+  BackendFailed = 4
+};
 enum class RelabelMode : int32_t { Lfh = 0, RephraseOnly = 1, RewardOnly = 2, RandomReward = 3 };
 enum class ProcessState : int32_t { Starting = 0, Waiting = 1, Running = 2, Stopping = 3, Stopped = 4, Failed = 5 };
 
@@ -36,9 +42,9 @@ struct Image {
 };
 
 struct PrivilegedState {
-  std::vector<float> object_pose;   // 7 per scene object
+  std::vector<float> object_pose;  // 7 per scene object
   std::vector<float> fixture_qpos;
-  std::vector<uint8_t> touching;    // 1 per scene object
+  std::vector<uint8_t> touching;  // 1 per scene object
   bool operator==(const PrivilegedState&) const = default;
 };
 
@@ -73,7 +79,7 @@ struct TrajectoryGroup {
   std::string instruction;
   std::vector<std::string> scene_objects;
   std::vector<std::string> fixture_joints;
-  uint64_t seed = 0;
+  uint64_t initial_state = 0;  // index of the suite's initial state the K rollouts share
   int64_t created_ns = 0;
   std::vector<Trajectory> trajectories;
   bool operator==(const TrajectoryGroup&) const = default;

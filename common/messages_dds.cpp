@@ -131,7 +131,7 @@ void to_c(const TrajectoryGroup& in, lfh_TrajectoryGroup& out, Arena& arena) {
   out.instruction = cstr(in.instruction);
   view_strings(out.scene_objects, in.scene_objects, arena);
   view_strings(out.fixture_joints, in.fixture_joints, arena);
-  out.seed = in.seed;
+  out.initial_state = in.initial_state;
   out.created_ns = in.created_ns;
   view_structs<dds_sequence_lfh_Trajectory, lfh_Trajectory>(
       out.trajectories, in.trajectories, arena,
@@ -199,9 +199,10 @@ void from_c(const lfh_TrajectoryGroup& in, TrajectoryGroup& out) {
   out.instruction = str(in.instruction);
   out.scene_objects = copy_strings(in.scene_objects);
   out.fixture_joints = copy_strings(in.fixture_joints);
-  out.seed = in.seed;
+  out.initial_state = in.initial_state;
   out.created_ns = in.created_ns;
-  out.trajectories = copy_structs<Trajectory>(in.trajectories, [](const lfh_Trajectory& c, Trajectory& t) { from_c(c, t); });
+  out.trajectories =
+      copy_structs<Trajectory>(in.trajectories, [](const lfh_Trajectory& c, Trajectory& t) { from_c(c, t); });
 }
 
 void from_c(const lfh_HindsightGroup& in, HindsightGroup& out) {

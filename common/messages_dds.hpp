@@ -39,10 +39,27 @@ void from_c(const lfh_PolicyWeights& in, PolicyWeights& out);
 void from_c(const lfh_Status& in, Status& out);
 
 // C type and descriptor of each topic's value type.
-template <class Msg> struct CType;
-template <> struct CType<TrajectoryGroup> { using type = lfh_TrajectoryGroup; static const dds_topic_descriptor_t* desc() { return &lfh_TrajectoryGroup_desc; } };
-template <> struct CType<HindsightGroup> { using type = lfh_HindsightGroup; static const dds_topic_descriptor_t* desc() { return &lfh_HindsightGroup_desc; } };
-template <> struct CType<PolicyWeights> { using type = lfh_PolicyWeights; static const dds_topic_descriptor_t* desc() { return &lfh_PolicyWeights_desc; } };
-template <> struct CType<Status> { using type = lfh_Status; static const dds_topic_descriptor_t* desc() { return &lfh_Status_desc; } };
+template <class Msg>
+struct CType;
+template <>
+struct CType<TrajectoryGroup> {
+  using type = lfh_TrajectoryGroup;
+  static const dds_topic_descriptor_t* desc() { return &lfh_TrajectoryGroup_desc; }
+};
+template <>
+struct CType<HindsightGroup> {
+  using type = lfh_HindsightGroup;
+  static const dds_topic_descriptor_t* desc() { return &lfh_HindsightGroup_desc; }
+};
+template <>
+struct CType<PolicyWeights> {
+  using type = lfh_PolicyWeights;
+  static const dds_topic_descriptor_t* desc() { return &lfh_PolicyWeights_desc; }
+};
+template <>
+struct CType<Status> {
+  using type = lfh_Status;
+  static const dds_topic_descriptor_t* desc() { return &lfh_Status_desc; }
+};
 
 }  // namespace lfh

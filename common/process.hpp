@@ -12,12 +12,12 @@
 namespace lfh {
 
 struct ProcessOptions {
-  std::string config_path;  // --config: the experiment YAML ("" = defaults)
-  std::string experiment;   // --experiment: overrides `experiment` from the config
-  int domain_id = -1;       // --domain: overrides transport.domain_id
-  std::string id = "0";     // --id: this process's id within its role
-  std::string log_level;    // --log-level: overrides logging.level
-  std::string log_file;     // --log-file: also log here
+  std::string config_path;        // --config: the experiment YAML ("" = defaults)
+  std::string experiment;         // --experiment: overrides `experiment` from the config
+  int domain_id = -1;             // --domain: overrides transport.domain_id
+  std::string id = "0";           // --id: this process's id within its role
+  std::string log_level;          // --log-level: overrides logging.level
+  std::string log_file;           // --log-file: also log here
   std::vector<std::string> sets;  // --set key.path=value, applied on top of the config file
 };
 

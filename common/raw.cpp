@@ -29,14 +29,17 @@ const ddsi_sertype* probe_sertype(Participant& p, TopicId id) {
   const dds_entity_t topic = p.topic(id);
   // The topic's own profiles: other processes' endpoints then differ from the probe's only in
   // partition, which readers do not report as a QoS problem.
-  Entity w(dds_check(dds_create_writer(pub.get(), topic, qos::writer_for(id).get(), nullptr), "dds_create_writer(probe)"));
-  Entity r(dds_check(dds_create_reader(sub.get(), topic, qos::reader_for(id).get(), nullptr), "dds_create_reader(probe)"));
+  Entity w(
+      dds_check(dds_create_writer(pub.get(), topic, qos::writer_for(id).get(), nullptr), "dds_create_writer(probe)"));
+  Entity r(
+      dds_check(dds_create_reader(sub.get(), topic, qos::reader_for(id).get(), nullptr), "dds_create_reader(probe)"));
   std::unique_ptr<void, decltype(&std::free)> sample(std::calloc(1, info.descriptor->m_size), &std::free);
   dds_check(dds_write(w.get(), sample.get()), std::string("dds_write(probe ") + info.name + ")");
   ddsi_serdata* sd = nullptr;
   dds_sample_info_t si;
   const int n = dds_check(dds_takecdr(r.get(), &sd, 1, &si, DDS_ANY_STATE), "dds_takecdr(probe)");
-  if (n != 1 || sd == nullptr) throw Error(std::string("raw writer for ") + info.name + ": sertype probe got no sample");
+  if (n != 1 || sd == nullptr)
+    throw Error(std::string("raw writer for ") + info.name + ": sertype probe got no sample");
   const ddsi_sertype* type = sd->type;
   ddsi_serdata_unref(sd);
   return type;
@@ -61,8 +64,9 @@ std::vector<RawSample> RawReader::take(std::chrono::milliseconds timeout, size_t
   }
   std::vector<ddsi_serdata*> sds(max, nullptr);
   std::vector<dds_sample_info_t> infos(max);
-  const int n = dds_check(dds_takecdr(reader_.get(), sds.data(), static_cast<uint32_t>(max), infos.data(), DDS_ANY_STATE),
-                          std::string("dds_takecdr(") + topic_info(topic_).name + ")");
+  const int n =
+      dds_check(dds_takecdr(reader_.get(), sds.data(), static_cast<uint32_t>(max), infos.data(), DDS_ANY_STATE),
+                std::string("dds_takecdr(") + topic_info(topic_).name + ")");
   const int64_t now = dds_time();
   for (int i = 0; i < n; ++i) {
     if (infos[i].valid_data) {
@@ -87,18 +91,23 @@ RawWriter::RawWriter(Participant& p, TopicId topic, const Qos& qos) : topic_(top
 
 void RawWriter::write(const uint8_t* cdr, size_t size, int64_t source_time_ns) {
   const char* name = topic_info(topic_).name;
-  if (size < 4) throw Error(std::string("raw write to ") + name + ": sample of " + std::to_string(size) + " bytes has no CDR header");
+  if (size < 4)
+    throw Error(std::string("raw write to ") + name + ": sample of " + std::to_string(size) +
+                " bytes has no CDR header");
   ddsrt_iovec_t iov;
   iov.iov_base = const_cast<uint8_t*>(cdr);
   iov.iov_len = static_cast<ddsrt_iov_len_t>(size);
   ddsi_serdata* sd = ddsi_serdata_from_ser_iov(sertype_, SDK_DATA, 1, &iov, size);
-  if (sd == nullptr) throw Error(std::string("raw write to ") + name + ": the bytes do not deserialize as " + topic_info(topic_).type_name);
+  if (sd == nullptr)
+    throw Error(std::string("raw write to ") + name + ": the bytes do not deserialize as " +
+                topic_info(topic_).type_name);
   sd->statusinfo = 0;
   sd->timestamp.v = source_time_ns;
   // dds_forwardcdr takes over the serdata reference, on success and on failure.
   const dds_return_t rc = dds_forwardcdr(writer_.get(), sd);
   if (rc == DDS_RETCODE_TIMEOUT)
-    throw DdsError(std::string("dds_forwardcdr(") + name + "): readers did not accept the sample within max_blocking_time", rc);
+    throw DdsError(
+        std::string("dds_forwardcdr(") + name + "): readers did not accept the sample within max_blocking_time", rc);
   dds_check(rc, std::string("dds_forwardcdr(") + name + ")");
 }
 

@@ -15,8 +15,8 @@ struct ddsi_sertype;
 namespace lfh {
 
 struct RawSample {
-  std::vector<uint8_t> cdr;   // serialized sample, as on the wire
-  int64_t source_time_ns = 0; // the writer's timestamp
+  std::vector<uint8_t> cdr;    // serialized sample, as on the wire
+  int64_t source_time_ns = 0;  // the writer's timestamp
   int64_t receive_time_ns = 0;
 };
 

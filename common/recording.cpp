@@ -107,9 +107,10 @@ ReplayResult replay(Participant& p, const ReplayOptions& o, Heartbeat* heartbeat
     } else if (std::find(wanted.begin(), wanted.end(), *id) != wanted.end()) {
       const auto& schema = file.schemas().at(ch.schema_id);
       if (schema.data != kIdlText)
-        spdlog::warn("replay: the recording's IDL for {} differs from this build's; samples of another schema "
-                     "version will be refused by readers",
-                     ch.topic);
+        spdlog::warn(
+            "replay: the recording's IDL for {} differs from this build's; samples of another schema "
+            "version will be refused by readers",
+            ch.topic);
       auto raw = std::make_unique<RawWriter>(p, *id, qos::writer_for(*id));
       if (o.wait_readers > 0 && !wait_for_matches(raw->handle(), o.wait_readers, o.wait_timeout))
         throw Error("replay: " + std::to_string(o.wait_readers) + " reader(s) of " + ch.topic + " in experiment '" +
@@ -140,8 +141,9 @@ ReplayResult replay(Participant& p, const ReplayOptions& o, Heartbeat* heartbeat
       first_log_time = m.log_time;
       wall_start = std::chrono::steady_clock::now();
     } else if (o.rate > 0) {
-      const auto due = wall_start + std::chrono::nanoseconds(static_cast<int64_t>(
-                                        static_cast<double>(m.log_time - first_log_time) / o.rate));
+      const auto due =
+          wall_start +
+          std::chrono::nanoseconds(static_cast<int64_t>(static_cast<double>(m.log_time - first_log_time) / o.rate));
       while (!shutdown::requested() && std::chrono::steady_clock::now() < due)
         std::this_thread::sleep_until(std::min(due, std::chrono::steady_clock::now() + std::chrono::milliseconds(50)));
     }

@@ -24,8 +24,8 @@ struct RecordOptions {
   std::vector<TopicId> topics;  // empty: all four
   std::string path;
   bool zstd = false;
-  uint64_t max_messages = 0;     // stop after this many (0: no limit)
-  double duration_s = 0;         // stop after this long (0: no limit)
+  uint64_t max_messages = 0;                    // stop after this many (0: no limit)
+  double duration_s = 0;                        // stop after this long (0: no limit)
   std::chrono::milliseconds flush_every{1000};  // bound on what a crash can lose
 };
 
@@ -42,15 +42,15 @@ RecordStats record(Participant& p, const RecordOptions& o, Heartbeat* heartbeat,
 
 struct ReplayOptions {
   std::string path;
-  double rate = 1.0;           // 1: recorded speed; 2: twice as fast; 0: as fast as readers take
-  size_t wait_readers = 1;     // readers each topic must have before the first sample
+  double rate = 1.0;        // 1: recorded speed; 2: twice as fast; 0: as fast as readers take
+  size_t wait_readers = 1;  // readers each topic must have before the first sample
   std::chrono::milliseconds wait_timeout{10000};
-  std::vector<TopicId> topics; // empty: every topic in the file
+  std::vector<TopicId> topics;  // empty: every topic in the file
 };
 
 struct ReplayResult {
-  uint64_t messages = 0;        // published
-  uint64_t skipped = 0;         // unknown topics, filtered topics, undecodable samples
+  uint64_t messages = 0;               // published
+  uint64_t skipped = 0;                // unknown topics, filtered topics, undecodable samples
   std::optional<std::string> problem;  // the file's problem (truncation, corruption), if any
 };
 

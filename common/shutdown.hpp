@@ -2,7 +2,6 @@
 // and every loop polls it at its timeouts.
 #pragma once
 
-
 namespace lfh::shutdown {
 
 // Installs SIGINT/SIGTERM handlers (a second signal of either kind exits at once, code 130).

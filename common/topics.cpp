@@ -14,9 +14,12 @@ namespace lfh {
 
 const std::vector<TopicInfo>& all_topics() {
   static const std::vector<TopicInfo> topics = {
-      {TopicId::TrajectoryGroup, "lfh/TrajectoryGroup", "TrajectoryGroup", "lfh::TrajectoryGroup", &lfh_TrajectoryGroup_desc, true},
-      {TopicId::HindsightGroup, "lfh/HindsightGroup", "HindsightGroup", "lfh::HindsightGroup", &lfh_HindsightGroup_desc, true},
-      {TopicId::PolicyWeights, "lfh/PolicyWeights", "PolicyWeights", "lfh::PolicyWeights", &lfh_PolicyWeights_desc, false},
+      {TopicId::TrajectoryGroup, "lfh/TrajectoryGroup", "TrajectoryGroup", "lfh::TrajectoryGroup",
+       &lfh_TrajectoryGroup_desc, true},
+      {TopicId::HindsightGroup, "lfh/HindsightGroup", "HindsightGroup", "lfh::HindsightGroup", &lfh_HindsightGroup_desc,
+       true},
+      {TopicId::PolicyWeights, "lfh/PolicyWeights", "PolicyWeights", "lfh::PolicyWeights", &lfh_PolicyWeights_desc,
+       false},
       {TopicId::Status, "lfh/Status", "Status", "lfh::Status", &lfh_Status_desc, true},
   };
   return topics;
@@ -92,17 +95,23 @@ Qos status_reader() {
 
 Qos writer_for(TopicId id) {
   switch (id) {
-    case TopicId::PolicyWeights: return weights_writer();
-    case TopicId::Status: return status_writer();
-    default: return stream_writer();
+    case TopicId::PolicyWeights:
+      return weights_writer();
+    case TopicId::Status:
+      return status_writer();
+    default:
+      return stream_writer();
   }
 }
 
 Qos reader_for(TopicId id) {
   switch (id) {
-    case TopicId::PolicyWeights: return weights_reader();
-    case TopicId::Status: return status_reader();
-    default: return stream_reader();
+    case TopicId::PolicyWeights:
+      return weights_reader();
+    case TopicId::Status:
+      return status_reader();
+    default:
+      return stream_reader();
   }
 }
 
@@ -152,15 +161,16 @@ void Writer<Msg>::write(const Msg& m) {
     throw DdsError(std::string("dds_write(") + name + "): readers did not accept the sample within max_blocking_time",
                    rc);
   dds_check(rc, std::string("dds_write(") + name + ")");
-  if (unregister_after_write_) dds_check(dds_unregister_instance(writer_.get(), &c), std::string("dds_unregister_instance(") + name + ")");
+  if (unregister_after_write_)
+    dds_check(dds_unregister_instance(writer_.get(), &c), std::string("dds_unregister_instance(") + name + ")");
 }
 
 template <class Msg>
 bool Writer<Msg>::flush(std::chrono::milliseconds timeout) const {
   const dds_return_t rc = dds_wait_for_acks(writer_.get(), DDS_MSECS(timeout.count()));
   if (rc == DDS_RETCODE_OK) return true;
-  spdlog::warn("{}: not every reader acknowledged the last samples within {} ms ({})",
-               topic_info(topic_of<Msg>()).name, timeout.count(), dds_strretcode(rc));
+  spdlog::warn("{}: not every reader acknowledged the last samples within {} ms ({})", topic_info(topic_of<Msg>()).name,
+               timeout.count(), dds_strretcode(rc));
   return false;
 }
 
@@ -174,8 +184,8 @@ Reader<Msg>::Reader(Participant& p, const Qos& q) {
   reader_ = Entity(dds_check(dds_create_reader(p.subscriber(), p.topic(info.id), q.get(), nullptr),
                              "dds_create_reader(" + topic_name_ + ")"));
   waitset_ = Entity(dds_check(dds_create_waitset(p.handle()), "dds_create_waitset"));
-  const dds_entity_t cond =
-      dds_check(dds_create_readcondition(reader_.get(), DDS_ANY_STATE), "dds_create_readcondition(" + topic_name_ + ")");
+  const dds_entity_t cond = dds_check(dds_create_readcondition(reader_.get(), DDS_ANY_STATE),
+                                      "dds_create_readcondition(" + topic_name_ + ")");
   dds_check(dds_waitset_attach(waitset_.get(), cond, 0), "dds_waitset_attach");
   dds_check(dds_set_status_mask(reader_.get(), DDS_REQUESTED_INCOMPATIBLE_QOS_STATUS), "dds_set_status_mask");
 }
@@ -211,8 +221,9 @@ std::vector<Msg> Reader<Msg>::take(std::chrono::milliseconds timeout, size_t max
   // Serialized samples, decoded straight into C++ values from Cyclone's buffer (one copy).
   std::vector<ddsi_serdata*> sds(max, nullptr);
   std::vector<dds_sample_info_t> infos(max);
-  const int n = dds_check(dds_takecdr(reader_.get(), sds.data(), static_cast<uint32_t>(max), infos.data(), DDS_ANY_STATE),
-                          "dds_takecdr(" + topic_name_ + ")");
+  const int n =
+      dds_check(dds_takecdr(reader_.get(), sds.data(), static_cast<uint32_t>(max), infos.data(), DDS_ANY_STATE),
+                "dds_takecdr(" + topic_name_ + ")");
   for (int i = 0; i < n; ++i) {
     ddsi_serdata* sd = sds[i];
     if (infos[i].valid_data) {
@@ -228,9 +239,10 @@ std::vector<Msg> Reader<Msg>::take(std::chrono::milliseconds timeout, size_t max
         ++schema_mismatches_;
         if (!warned_writers_[infos[i].publication_handle]) {
           warned_writers_[infos[i].publication_handle] = true;
-          spdlog::error("{}: skipping a sample of schema version {} (this build reads version {}); further ones from "
-                        "that writer are skipped silently",
-                        topic_name_, version, kSchemaVersion);
+          spdlog::error(
+              "{}: skipping a sample of schema version {} (this build reads version {}); further ones from "
+              "that writer are skipped silently",
+              topic_name_, version, kSchemaVersion);
         }
       } else if (contiguous && cdr::decodable(bytes, size)) {
         ok = cdr::decode(bytes, size, m);
@@ -254,17 +266,28 @@ bool wait_for_data(dds_entity_t waitset, std::chrono::milliseconds timeout) {
 
 const char* qos_policy_name(int id) {
   switch (id) {
-    case DDS_DURABILITY_QOS_POLICY_ID: return "durability";
-    case DDS_PRESENTATION_QOS_POLICY_ID: return "presentation";
-    case DDS_DEADLINE_QOS_POLICY_ID: return "deadline";
-    case DDS_LATENCYBUDGET_QOS_POLICY_ID: return "latency budget";
-    case DDS_OWNERSHIP_QOS_POLICY_ID: return "ownership";
-    case DDS_LIVELINESS_QOS_POLICY_ID: return "liveliness";
-    case DDS_RELIABILITY_QOS_POLICY_ID: return "reliability";
-    case DDS_DESTINATIONORDER_QOS_POLICY_ID: return "destination order";
-    case DDS_DATA_REPRESENTATION_QOS_POLICY_ID: return "data representation";
-    case DDS_TYPE_CONSISTENCY_ENFORCEMENT_QOS_POLICY_ID: return "type consistency";
-    default: return "other";
+    case DDS_DURABILITY_QOS_POLICY_ID:
+      return "durability";
+    case DDS_PRESENTATION_QOS_POLICY_ID:
+      return "presentation";
+    case DDS_DEADLINE_QOS_POLICY_ID:
+      return "deadline";
+    case DDS_LATENCYBUDGET_QOS_POLICY_ID:
+      return "latency budget";
+    case DDS_OWNERSHIP_QOS_POLICY_ID:
+      return "ownership";
+    case DDS_LIVELINESS_QOS_POLICY_ID:
+      return "liveliness";
+    case DDS_RELIABILITY_QOS_POLICY_ID:
+      return "reliability";
+    case DDS_DESTINATIONORDER_QOS_POLICY_ID:
+      return "destination order";
+    case DDS_DATA_REPRESENTATION_QOS_POLICY_ID:
+      return "data representation";
+    case DDS_TYPE_CONSISTENCY_ENFORCEMENT_QOS_POLICY_ID:
+      return "type consistency";
+    default:
+      return "other";
   }
 }
 

@@ -18,9 +18,9 @@ enum class TopicId { TrajectoryGroup = 0, HindsightGroup = 1, PolicyWeights = 2,
 
 struct TopicInfo {
   TopicId id;
-  const char* name;       // DDS topic name, e.g. "lfh/TrajectoryGroup"
-  const char* short_name; // e.g. "TrajectoryGroup"
-  const char* type_name;  // IDL type, e.g. "lfh::TrajectoryGroup"
+  const char* name;        // DDS topic name, e.g. "lfh/TrajectoryGroup"
+  const char* short_name;  // e.g. "TrajectoryGroup"
+  const char* type_name;   // IDL type, e.g. "lfh::TrajectoryGroup"
   const dds_topic_descriptor_t* descriptor;
   bool keyed;
 };
@@ -30,11 +30,24 @@ const TopicInfo& topic_info(TopicId id);
 // Accepts the DDS name or the short name; nullopt for anything else.
 std::optional<TopicId> topic_from_name(const std::string& name);
 
-template <class Msg> constexpr TopicId topic_of();
-template <> constexpr TopicId topic_of<TrajectoryGroup>() { return TopicId::TrajectoryGroup; }
-template <> constexpr TopicId topic_of<HindsightGroup>() { return TopicId::HindsightGroup; }
-template <> constexpr TopicId topic_of<PolicyWeights>() { return TopicId::PolicyWeights; }
-template <> constexpr TopicId topic_of<Status>() { return TopicId::Status; }
+template <class Msg>
+constexpr TopicId topic_of();
+template <>
+constexpr TopicId topic_of<TrajectoryGroup>() {
+  return TopicId::TrajectoryGroup;
+}
+template <>
+constexpr TopicId topic_of<HindsightGroup>() {
+  return TopicId::HindsightGroup;
+}
+template <>
+constexpr TopicId topic_of<PolicyWeights>() {
+  return TopicId::PolicyWeights;
+}
+template <>
+constexpr TopicId topic_of<Status>() {
+  return TopicId::Status;
+}
 
 // ---------------------------------------------------------------- QoS profiles
 namespace qos {

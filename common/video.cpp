@@ -40,7 +40,8 @@ void write_video(const std::string& path, const Trajectory& t, const std::vector
 std::vector<uint8_t> encode_mp4(const std::vector<Image>& frames, int fps, const std::string& scratch_dir) {
   if (frames.empty()) throw Error("video: no frames to encode");
   static std::atomic<uint64_t> counter{0};
-  const std::string path = scratch_dir + "/lfh-frames-" + std::to_string(getpid()) + "-" + std::to_string(counter++) + ".mp4";
+  const std::string path =
+      scratch_dir + "/lfh-frames-" + std::to_string(getpid()) + "-" + std::to_string(counter++) + ".mp4";
   // The scratch file goes on every way out, a frame that fails to decode halfway included.
   struct Remove {
     const std::string& path;

@@ -19,7 +19,8 @@
 #                grpo-dualX: GRPO with the same dual clip (like for like with lfh-dualX).
 #   LFH_SEEDS    (default "1 2 3") actor and learner seed; with LFH_INIT=scratch also the init's
 #   LFH_SUITES   (default "heldout_push heldout_position"; heldout_task is the harder third)
-#   LFH_INIT     sft (demonstrations + behaviour cloning, cached) or scratch (lfh-learner init)
+#   LFH_INIT     sft (demonstrations + behaviour cloning, cached), scratch (lfh-learner init), or
+#                a checkpoint directory every run starts from (e.g. pretrain.sh's base policy)
 #   LFH_EVAL_EPISODES (8 per task), LFH_DEMO_GROUPS (600), LFH_DOMAIN (0), LFH_SKIP_INSTALL=1,
 #   LFH_BIN (prebuilt binaries; nothing built), LFH_RUNS (the folder of run folders, runs/)
 # The whole body is one compound command, read before it runs: editing this file during an
@@ -56,7 +57,9 @@ trap lfh_interrupted INT TERM
 # init_for SEED: sets `init` to the initial checkpoint of that seed's runs (one SFT for all, or
 # one untrained network per seed), made when missing.
 init_for() {
-  if [ "$init_kind" = sft ]; then
+  if [ -d "$init_kind" ]; then
+    init="$init_kind"
+  elif [ "$init_kind" = sft ]; then
     lfh_record_demos "$run_dir/demos.mcap" train "$demo_groups"
     lfh_sft "$run_dir/demos.mcap" "$run_dir/init"
     init="$run_dir/init"
@@ -78,7 +81,7 @@ for seed in $seeds; do
   init_for "$seed"
   for suite in $suites; do
     out="$run_dir/$suite/eval/init_seed$seed.json"
-    [ "$init_kind" = sft ] && out="$run_dir/$suite/eval/init.json"
+    [ "$init_kind" != scratch ] && out="$run_dir/$suite/eval/init.json"
     lfh_eval "$init" "$suite" "$eval_episodes" "$out" "$run_dir/logs/eval-init.log"
     for m in $methods; do
       n=$((n + 1))

@@ -25,7 +25,8 @@ std::string where(const TrajectoryGroup& g, size_t i, size_t s) {
 }  // namespace
 
 int StepBatch::groups_kept() const {
-  return static_cast<int>(std::count_if(groups.begin(), groups.end(), [](const GroupUse& u) { return u.grpo || u.hindsight; }));
+  return static_cast<int>(
+      std::count_if(groups.begin(), groups.end(), [](const GroupUse& u) { return u.grpo || u.hindsight; }));
 }
 
 StepBatch build_batch(const std::vector<TrajectoryGroup>& given, const std::map<std::string, HindsightGroup>& hindsight,

@@ -18,20 +18,20 @@ namespace lfh::learner {
 
 struct GroupUse {
   std::string group_id;
-  bool grpo = false;       // enters the GRPO term
-  bool hindsight = false;  // enters the hindsight term
+  bool grpo = false;                                      // enters the GRPO term
+  bool hindsight = false;                                 // enters the hindsight term
   HindsightStatus status = HindsightStatus::NotSelected;  // the relabeler's answer (NotSelected: none)
-  std::string skipped;     // why a RELABELED group gave no hindsight samples, if it did not
+  std::string skipped;  // why a RELABELED group gave no hindsight samples, if it did not
   double mean_reward = 0;
 };
 
 struct StepBatch {
   int64_t rows = 0;
-  torch::Tensor frames;       // uint8 [N, H, W, 3]
-  torch::Tensor proprio;      // float [N, 4]
-  torch::Tensor actions;      // float [N, A], the raw sampled actions
-  torch::Tensor old_logprob;  // float [N], pi_old(a | o, g) as the actor recorded it
-  torch::Tensor row_group;    // int64 [N], index into `groups`
+  torch::Tensor frames;                            // uint8 [N, H, W, 3]
+  torch::Tensor proprio;                           // float [N, 4]
+  torch::Tensor actions;                           // float [N, A], the raw sampled actions
+  torch::Tensor old_logprob;                       // float [N], pi_old(a | o, g) as the actor recorded it
+  torch::Tensor row_group;                         // int64 [N], index into `groups`
   torch::Tensor orig_tokens, orig_adv, orig_mask;  // [N, L] int64, [N] float, [N] bool
   torch::Tensor hind_tokens, hind_adv, hind_mask;
   std::vector<GroupUse> groups;  // every group given, in group_id order
@@ -42,7 +42,8 @@ struct StepBatch {
 
 // Throws lfh::Error naming the group for a frame that is not raw RGB of the policy's size or a
 // step without an action of the policy's dimension. `hindsight` may be empty (GRPO).
-StepBatch build_batch(const std::vector<TrajectoryGroup>& groups, const std::map<std::string, HindsightGroup>& hindsight,
-                      const policy::Tokenizer& tokenizer, const policy::Architecture& arch);
+StepBatch build_batch(const std::vector<TrajectoryGroup>& groups,
+                      const std::map<std::string, HindsightGroup>& hindsight, const policy::Tokenizer& tokenizer,
+                      const policy::Architecture& arch);
 
 }  // namespace lfh::learner

@@ -16,7 +16,8 @@ policy::PolicyNet with_exploration_std(policy::PolicyNet& net, double std) {
     throw Error("exploration std must be a positive number, not " + std::to_string(std));
   if (std::log(std) < a.log_std_min)
     throw Error("exploration std " + std::to_string(std) + " is below the architecture's floor " +
-                std::to_string(std::exp(a.log_std_min)) + " (policy.log_std_min " + std::to_string(a.log_std_min) + ")");
+                std::to_string(std::exp(a.log_std_min)) + " (policy.log_std_min " + std::to_string(a.log_std_min) +
+                ")");
   a.log_std = std::log(std);
   policy::PolicyNet out(a);
   policy::decode_parameters(policy::encode_parameters(*net), *out);

@@ -2,12 +2,45 @@
 
 #include <spdlog/spdlog.h>
 
+#include "common/error.hpp"
+#include "learner/pack.hpp"
+
 namespace lfh::learner {
 
 using namespace std::chrono_literals;
 
-Inbox::Inbox(Participant& p, const LearnerConfig& c, RelabelMode mode, EvalBook& eval)
-    : groups_(p), hindsight_(p), config_(c), mode_(mode), eval_(eval) {}
+Inbox::Inbox(Participant& p, const Config& c, const policy::Architecture& arch, EvalBook& eval)
+    : groups_(p),
+      hindsight_(p),
+      config_(c.learner),
+      experiment_(c.experiment),
+      mode_(relabel_mode_from_string(c.relabeler.mode)),
+      arch_(arch),
+      eval_(eval) {}
+
+bool Inbox::foreign(const std::string& experiment, const char* what, const std::string& id) {
+  if (experiment == experiment_) return false;
+  ++foreign_;
+  if (foreign_ == 1 || foreign_ % 100 == 0)
+    spdlog::error(
+        "{} {} belongs to experiment '{}', not '{}': skipped (a stray publisher on this partition?); {} so far", what,
+        id, experiment, experiment_, foreign_);
+  return true;
+}
+
+bool Inbox::malformed(const TrajectoryGroup& g) {
+  try {
+    for (size_t i = 0; i < g.trajectories.size(); ++i)
+      for (size_t s = 0; s < g.trajectories[i].steps.size(); ++s)
+        check_step(g.trajectories[i].steps[s], arch_,
+                   "group " + g.group_id + " trajectory " + std::to_string(i) + " step " + std::to_string(s));
+    return false;
+  } catch (const Error& e) {
+    ++malformed_;
+    spdlog::error("{}: the group is skipped ({} skipped so far)", e.what(), malformed_);
+    return true;
+  }
+}
 
 void Inbox::poll(uint64_t version, std::chrono::milliseconds timeout) {
   for (auto& g : groups_.take(timeout, 8)) accept(std::move(g), version);
@@ -45,16 +78,20 @@ bool Inbox::take_answer(const std::string& group_id, HindsightGroup& out) {
 }
 
 void Inbox::accept(TrajectoryGroup&& g, uint64_t version) {
+  if (foreign(g.experiment, "group", g.group_id)) return;
   if (g.kind == GroupKind::Eval && eval_.enabled()) eval_.add(g);
   if (g.kind != GroupKind::Train) return;  // EVAL and DEMO groups are not training data
+  if (malformed(g)) return;
   if (consumed_.count(g.group_id) || pending_.count(g.group_id)) {
     spdlog::warn("group {} arrived twice; the second copy is ignored", g.group_id);
     return;
   }
   if (g.policy_version > version) {
     ++refused_;
-    spdlog::error("group {} claims policy version {}, newer than the learner's {}: dropped (another learner on "
-                  "this experiment?)", g.group_id, g.policy_version, version);
+    spdlog::error(
+        "group {} claims policy version {}, newer than the learner's {}: dropped (another learner on "
+        "this experiment?)",
+        g.group_id, g.policy_version, version);
     return;
   }
   if (g.policy_version + config_.max_version_lag < version) {
@@ -65,11 +102,13 @@ void Inbox::accept(TrajectoryGroup&& g, uint64_t version) {
 }
 
 void Inbox::accept(HindsightGroup&& h) {
+  if (foreign(h.experiment, "hindsight answer for", h.group_id)) return;
   if (h.mode != mode_) {
     ++refused_;
-    spdlog::error("hindsight answer for {} was made in relabel mode '{}' but this learner runs '{}': ignored "
-                  "(the relabeler and the learner must share relabeler.mode)",
-                  h.group_id, to_string(h.mode), to_string(mode_));
+    spdlog::error(
+        "hindsight answer for {} was made in relabel mode '{}' but this learner runs '{}': ignored "
+        "(the relabeler and the learner must share relabeler.mode)",
+        h.group_id, to_string(h.mode), to_string(mode_));
     return;
   }
   answers_[h.group_id] = std::move(h);

@@ -1,7 +1,9 @@
 // What arrives at the learner over DDS, and the rules for which of it a step may use: TRAIN
 // groups of the current policy version (within the configured lag), each taken once, and the
 // relabeler's answers made in the relabel mode this run expects. EVAL groups go to the
-// EvalBook; DEMO groups are ignored.
+// EvalBook; DEMO groups are ignored. Samples of another experiment and groups the policy cannot
+// take (another frame size, action or proprio dimension) are logged, counted and skipped: one
+// bad sample never stops the learner.
 #pragma once
 
 #include <chrono>
@@ -13,12 +15,13 @@
 #include "common/config.hpp"
 #include "common/topics.hpp"
 #include "learner/eval_book.hpp"
+#include "policy/network.hpp"
 
 namespace lfh::learner {
 
 class Inbox {
  public:
-  Inbox(Participant& p, const LearnerConfig& c, RelabelMode mode, EvalBook& eval);
+  Inbox(Participant& p, const Config& c, const policy::Architecture& arch, EvalBook& eval);
 
   // Pulls what arrived within `timeout`.
   void poll(uint64_t version, std::chrono::milliseconds timeout);
@@ -32,20 +35,26 @@ class Inbox {
   bool take_answer(const std::string& group_id, HindsightGroup& out);
   uint64_t dropped_stale() const { return dropped_stale_; }
   uint64_t refused() const { return refused_; }
+  uint64_t foreign() const { return foreign_; }
+  uint64_t malformed() const { return malformed_; }
 
  private:
   void accept(TrajectoryGroup&& g, uint64_t version);
   void accept(HindsightGroup&& h);
+  bool foreign(const std::string& experiment, const char* what, const std::string& id);
+  bool malformed(const TrajectoryGroup& g);
 
   Reader<TrajectoryGroup> groups_;
   Reader<HindsightGroup> hindsight_;
   const LearnerConfig& config_;
+  std::string experiment_;
   RelabelMode mode_;
+  const policy::Architecture& arch_;
   EvalBook& eval_;
   std::map<std::string, TrajectoryGroup> pending_;
   std::map<std::string, HindsightGroup> answers_;
   std::set<std::string> consumed_;
-  uint64_t dropped_stale_ = 0, refused_ = 0;
+  uint64_t dropped_stale_ = 0, refused_ = 0, foreign_ = 0, malformed_ = 0;
 };
 
 }  // namespace lfh::learner

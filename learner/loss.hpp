@@ -12,8 +12,8 @@ namespace lfh::learner {
 struct ClipConfig {
   double eps_low = 0.2;
   double eps_high = 0.2;
-  double dual_clip = 0;          // > 1: bound -r*A at -c*A for A < 0 (PPO dual clip); 0: off
-  double log_ratio_limit = 20;   // log-ratio clamped to +-limit before exp
+  double dual_clip = 0;         // > 1: bound -r*A at -c*A for A < 0 (PPO dual clip); 0: off
+  double log_ratio_limit = 20;  // log-ratio clamped to +-limit before exp
 };
 
 // A_i = (R_i - mean) / (std + delta), std the sample (N-1) standard deviation.
@@ -23,9 +23,9 @@ std::vector<float> group_advantages(const std::vector<float>& rewards, double de
 bool has_variance(const std::vector<float>& rewards);
 
 struct Surrogate {
-  torch::Tensor loss;        // scalar: token-mean over the given samples of -min(r A, clip(r) A)
-  torch::Tensor ratio;       // [N], detached
-  torch::Tensor clipped;     // [N] bool: the clipped branch was taken (its gradient is zero)
+  torch::Tensor loss;          // scalar: token-mean over the given samples of -min(r A, clip(r) A)
+  torch::Tensor ratio;         // [N], detached
+  torch::Tensor clipped;       // [N] bool: the clipped branch was taken (its gradient is zero)
   torch::Tensor dual_clipped;  // [N] bool: the dual-clip bound was taken
 };
 // new_logprob carries the gradient; old_logprob and adv are data. N = 0 gives a zero loss.

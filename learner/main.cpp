@@ -14,7 +14,7 @@
 
 #include "common/error.hpp"
 #include "common/process.hpp"
-#include "common/recorded.hpp"
+#include "common/read_recording.hpp"
 #include "common/shutdown.hpp"
 #include "learner/batch.hpp"
 #include "policy/checkpoint.hpp"
@@ -32,8 +32,7 @@ std::vector<TrajectoryGroup> load_demos(const std::string& path) {
   f.hindsight = false;
   Recorded r = read_recording(path, f);
   if (r.problem) spdlog::warn("{}: {}; using the {} demonstration groups before it", path, *r.problem, r.groups.size());
-  if (r.groups.empty())
-    throw Error(path + ": no DEMO TrajectoryGroups (record `lfh-actor --demos` with lfh-record)");
+  if (r.groups.empty()) throw Error(path + ": no DEMO TrajectoryGroups (record `lfh-actor --demos` with lfh-record)");
   for (const auto& g : r.groups)
     if (g.scene_objects != r.groups[0].scene_objects || g.fixture_joints != r.groups[0].fixture_joints)
       throw Error(path + ": group " + g.group_id + " comes from another scene than group " + r.groups[0].group_id);
@@ -64,10 +63,13 @@ int run_sft(const Config& config, const std::string& demos_path, std::string out
   std::filesystem::create_directories(out);
   std::ofstream curve(out + "/sft_metrics.jsonl");
   const auto res = learner::run_sft(net, demos, config.learner.sft, seed, [&](const learner::SftProgress& p) {
-    spdlog::info("sft epoch {}/{} | train {:.4f} | val {:.4f} | {:.0f} s", p.epoch, p.epochs, p.train_loss,
-                 p.val_loss, p.seconds);
-    curve << nlohmann::json{{"epoch", p.epoch}, {"train_loss", p.train_loss}, {"val_loss", p.val_loss},
-                            {"seconds", p.seconds}}.dump()
+    spdlog::info("sft epoch {}/{} | train {:.4f} | val {:.4f} | {:.0f} s", p.epoch, p.epochs, p.train_loss, p.val_loss,
+                 p.seconds);
+    curve << nlohmann::json{{"epoch", p.epoch},
+                            {"train_loss", p.train_loss},
+                            {"val_loss", p.val_loss},
+                            {"seconds", p.seconds}}
+                 .dump()
           << "\n";
     curve.flush();
   });
@@ -106,6 +108,7 @@ int run_loss(const Config& config, const std::string& batch_path, const std::str
   f.kind = GroupKind::Train;
   Recorded r = read_recording(batch_path, f);
   if (r.problem) spdlog::warn("{}: {}; using the messages before it", batch_path, *r.problem);
+  if (r.groups.empty()) throw Error(batch_path + ": no TRAIN TrajectoryGroups: no loss to report");
   std::map<std::string, HindsightGroup> answers;
   if (config.learner.algorithm == "lfh")
     for (auto& h : r.hindsight) answers[h.group_id] = h;
@@ -113,7 +116,7 @@ int run_loss(const Config& config, const std::string& batch_path, const std::str
   const learner::StepBatch b = learner::build_batch(r.groups, answers, tok, net->architecture());
   learner::UpdateOptions o = learner::update_options(config.learner, config.learner.hindsight_cap);
   o.kl_beta = 0;  // no reference policy here: the KL term is not part of this report
-  const learner::LossReport rep = learner::evaluate(net, b, o, nullptr);
+  const learner::LossReport rep = learner::loss_report(net, b, o, nullptr);
   if (json) {
     nlohmann::ordered_json j;
     j["groups"] = b.groups.size();
@@ -139,10 +142,11 @@ int run_loss(const Config& config, const std::string& batch_path, const std::str
   } else {
     std::printf("groups %zu (grpo %lld samples, hindsight %lld samples)\n", b.groups.size(),
                 static_cast<long long>(b.orig_samples), static_cast<long long>(b.hind_samples));
-    std::printf("loss_grpo              %.8f\nloss_hindsight         %.8f\nloss_hindsight_capped  %.8f  (lambda %g, cap %g)\n"
-                "loss                   %.8f\nclip_frac_grpo         %.6f\nclip_frac_hindsight    %.6f\n",
-                rep.loss_grpo, rep.loss_hindsight, rep.loss_hindsight_capped, o.lambda, o.cap, rep.loss,
-                rep.clip_frac_grpo, rep.clip_frac_hindsight);
+    std::printf(
+        "loss_grpo              %.8f\nloss_hindsight         %.8f\nloss_hindsight_capped  %.8f  (lambda %g, cap %g)\n"
+        "loss                   %.8f\nclip_frac_grpo         %.6f\nclip_frac_hindsight    %.6f\n",
+        rep.loss_grpo, rep.loss_hindsight, rep.loss_hindsight_capped, o.lambda, o.cap, rep.loss, rep.clip_frac_grpo,
+        rep.clip_frac_hindsight);
   }
   return 0;
 }
@@ -155,7 +159,8 @@ int body(int argc, char** argv) {
   learner::TrainOptions to;
   auto* train = app.add_subcommand("train", "run the update loop over DDS (the default)");
   train->add_option("--init", to.init, "SFT checkpoint to start from");
-  train->add_option("--checkpoint-dir", to.checkpoint_dir, "where checkpoints go (default runs/<experiment>/checkpoints)");
+  train->add_option("--checkpoint-dir", to.checkpoint_dir,
+                    "where checkpoints go (default runs/<experiment>/checkpoints)");
   train->add_option("--metrics", to.metrics, "metrics JSONL (default runs/<experiment>/metrics.jsonl)");
   train->add_flag("--resume", to.resume, "continue from the newest checkpoint and republish its weights");
   add_config_flag(*train, po, "--exploration-std", "learner.exploration_std",
@@ -190,7 +195,8 @@ int body(int argc, char** argv) {
   const Config config = start_process("learner", po);
   if (to.eval_every > 0 && to.eval_episodes <= 0)
     throw Error("lfh-learner train: --eval-every needs --eval-episodes (the EVAL actors' K x groups per version)");
-  torch::set_num_threads(std::max(1, std::atoi(std::getenv("LFH_TORCH_THREADS") ? std::getenv("LFH_TORCH_THREADS") : "2")));
+  torch::set_num_threads(
+      std::max(1, std::atoi(std::getenv("LFH_TORCH_THREADS") ? std::getenv("LFH_TORCH_THREADS") : "2")));
   to.learner_id = "learner" + po.id;
   if (*sft) return run_sft(config, demos, out, seed);
   if (*init) return run_init(config, scene, out, seed);

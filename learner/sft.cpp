@@ -27,8 +27,10 @@ Samples to_samples(const std::vector<const TrajectoryGroup*>& groups, const poli
   int64_t n = 0, failed = 0;
   for (const auto* g : groups)
     for (const auto& t : g->trajectories)
-      if (t.success) n += static_cast<int64_t>(t.steps.size());
-      else ++failed;
+      if (t.success)
+        n += static_cast<int64_t>(t.steps.size());
+      else
+        ++failed;
   Samples s;
   s.n = n;
   s.failed = failed;
@@ -121,13 +123,15 @@ SftResult run_sft(policy::PolicyNet& net, const std::vector<TrajectoryGroup>& de
   res.train_samples = tr.n;
   res.val_samples = va.n;
   res.failed_trajectories = tr.failed + va.failed;
-  if (tr.n == 0) throw Error("sft: none of the " + std::to_string(res.failed_trajectories) +
-                             " demonstration trajectories succeeded: nothing to clone");
+  if (tr.n == 0)
+    throw Error("sft: none of the " + std::to_string(res.failed_trajectories) +
+                " demonstration trajectories succeeded: nothing to clone");
 
   std::vector<torch::Tensor> params;
   for (const auto& p : net->named_parameters())
     if (p.key() != "log_std") params.push_back(p.value());
-  torch::optim::AdamW opt(params, torch::optim::AdamWOptions(config.lr).betas({0.9, 0.95}).eps(1e-8).weight_decay(0.01));
+  torch::optim::AdamW opt(params,
+                          torch::optim::AdamWOptions(config.lr).betas({0.9, 0.95}).eps(1e-8).weight_decay(0.01));
   std::mt19937_64 rng(seed);
   std::vector<int64_t> order(tr.n);
   const auto t0 = std::chrono::steady_clock::now();

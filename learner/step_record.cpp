@@ -1,6 +1,11 @@
 #include "learner/step_record.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "common/error.hpp"
 
 namespace lfh::learner {
 namespace {
@@ -14,13 +19,45 @@ nlohmann::ordered_json named_goals(const std::vector<TrajectoryGroup>& groups,
   for (const auto& g : groups) {
     const auto a = answers.find(g.group_id);
     if (a == answers.end() || a->second.status != HindsightStatus::Relabeled) continue;
-    const auto achieved = std::count_if(a->second.rewards.begin(), a->second.rewards.end(), [](float r) { return r >= 0.5f; });
+    const auto achieved =
+        std::count_if(a->second.rewards.begin(), a->second.rewards.end(), [](float r) { return r >= 0.5f; });
     out.push_back({{"instruction", g.instruction}, {"hindsight", a->second.instruction}, {"achieved", achieved}});
   }
   return out;
 }
 
 }  // namespace
+
+int cut_jsonl(const std::string& path, const char* field, int64_t limit) {
+  std::ifstream in(path);
+  if (!in) return 0;
+  std::vector<std::string> kept;
+  int dropped = 0, n = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++n;
+    if (line.empty()) continue;
+    int64_t v = 0;
+    try {
+      v = nlohmann::json::parse(line).at(field).get<int64_t>();
+    } catch (const nlohmann::json::exception& e) {
+      throw Error(path + ":" + std::to_string(n) + ": not a JSON line with an integer '" + field + "': " + e.what());
+    }
+    if (v > limit)
+      ++dropped;
+    else
+      kept.push_back(std::move(line));
+  }
+  in.close();
+  if (dropped == 0) return 0;
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    for (const auto& l : kept) out << l << "\n";
+    if (!out.flush()) throw Error("cannot write " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+  return dropped;
+}
 
 StepRecord describe_step(const std::vector<TrajectoryGroup>& groups, const StepBatch& batch,
                          const std::map<std::string, HindsightGroup>& answers, bool hindsight_run) {
@@ -63,6 +100,8 @@ nlohmann::ordered_json StepRecord::to_json() const {
   j["samples_hindsight"] = samples_hindsight;
   j["dropped_stale"] = dropped_stale;
   j["refused"] = refused;
+  j["foreign"] = foreign;
+  j["malformed"] = malformed;
   j["loss"] = us.loss;
   j["loss_grpo"] = us.loss_grpo;
   j["loss_hindsight"] = us.loss_hindsight;

@@ -19,15 +19,16 @@ struct StepRecord {
   int64_t step = 0;
   uint64_t version = 0;
   std::string algorithm;
-  int64_t rollouts = 0;          // trajectories consumed so far, this step's included
+  int64_t rollouts = 0;  // trajectories consumed so far, this step's included
   size_t groups = 0;
   int trajectories = 0, successes = 0;
   int groups_kept = 0, groups_grpo = 0, groups_hindsight = 0;
-  bool hindsight_run = false;    // LfH: relabel outcomes and named goals are recorded
+  bool hindsight_run = false;          // LfH: relabel outcomes and named goals are recorded
   std::map<std::string, int> relabel;  // answer status -> groups ("missing": no answer came)
-  nlohmann::ordered_json named;  // per relabeled group: g, g', rollouts achieving g'
+  nlohmann::ordered_json named;        // per relabeled group: g, g', rollouts achieving g'
   int64_t samples_grpo = 0, samples_hindsight = 0;
   uint64_t dropped_stale = 0, refused = 0;
+  uint64_t foreign = 0, malformed = 0;  // samples of another experiment; groups the policy cannot take
   UpdateStats update;
   double cap = 0;
   double wait_s = 0, compute_s = 0, publish_s = 0, wall_s = 0;
@@ -35,6 +36,12 @@ struct StepRecord {
   double train_success() const { return trajectories ? double(successes) / trajectories : 0.0; }
   nlohmann::ordered_json to_json() const;
 };
+
+// Drops the lines of a JSONL file whose integer `field` is above `limit` — what a run killed
+// past its newest checkpoint wrote for the steps it is about to do again — through a temporary
+// file and a rename; returns how many lines it dropped (0 for a missing file). Throws lfh::Error
+// naming the file and line for a line that is not JSON with that field.
+int cut_jsonl(const std::string& path, const char* field, int64_t limit);
 
 // The counts of one step: what its groups achieved, which gave gradient, what was answered.
 StepRecord describe_step(const std::vector<TrajectoryGroup>& groups, const StepBatch& batch,

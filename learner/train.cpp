@@ -59,14 +59,14 @@ policy::PolicyNet apply_exploration_std(policy::PolicyNet& net, double std, bool
   }
   if (resumed) {
     if (!same_exploration_std(std, had))
-      throw Error("learner: learner.exploration_std " + std::to_string(std) + " differs from the resumed checkpoint's " +
-                  std::to_string(had) + ": a run keeps the noise it started with");
+      throw Error("learner: learner.exploration_std " + std::to_string(std) +
+                  " differs from the resumed checkpoint's " + std::to_string(had) +
+                  ": a run keeps the noise it started with");
     return net;
   }
   spdlog::info("exploration std {:.3f} (the initial checkpoint's was {:.3f})", std, had);
   return with_exploration_std(net, std);
 }
-
 
 // The network and what trains it: from the newest checkpoint when resuming, else from the
 // initial (SFT) checkpoint; the frozen KL reference when kl_beta > 0.
@@ -81,8 +81,9 @@ Model open_model(const LearnerConfig& lc, const TrainOptions& opt, const Paths& 
   std::optional<std::string> resume_from;
   if (opt.resume) resume_from = policy::newest_checkpoint(paths.checkpoints);
   if (!resume_from && opt.init.empty())
-    throw Error(opt.resume ? "learner: --resume found no checkpoint in " + paths.checkpoints + " and no --init was given"
-                           : "learner: --init <SFT checkpoint> is required (or --resume)");
+    throw Error(opt.resume
+                    ? "learner: --resume found no checkpoint in " + paths.checkpoints + " and no --init was given"
+                    : "learner: --init <SFT checkpoint> is required (or --resume)");
   Model m;
   m.net = policy::load_policy(resume_from ? *resume_from : opt.init);
   m.net = apply_exploration_std(m.net, lc.exploration_std, resume_from.has_value());
@@ -96,8 +97,10 @@ Model open_model(const LearnerConfig& lc, const TrainOptions& opt, const Paths& 
   std::vector<torch::Tensor> params;
   for (const auto& p : m.net->parameters())
     if (p.requires_grad()) params.push_back(p);
-  m.optimizer = std::make_unique<torch::optim::AdamW>(
-      params, torch::optim::AdamWOptions(lc.lr).betas({lc.adam_beta1, lc.adam_beta2}).eps(lc.adam_eps).weight_decay(lc.weight_decay));
+  m.optimizer = std::make_unique<torch::optim::AdamW>(params, torch::optim::AdamWOptions(lc.lr)
+                                                                  .betas({lc.adam_beta1, lc.adam_beta2})
+                                                                  .eps(lc.adam_eps)
+                                                                  .weight_decay(lc.weight_decay));
   if (resume_from) {
     m.state = RunState::restored(policy::load_checkpoint(*resume_from, m.net, m.optimizer.get(), chash));
     spdlog::info("resumed from {} (step {}, policy version {})", *resume_from, m.state.step, m.state.version);
@@ -140,8 +143,10 @@ std::map<std::string, HindsightGroup> collect_answers(Inbox& inbox, const std::v
     inbox.poll(st.version, 100ms);
   }
   for (const auto& id : missing)
-    spdlog::error("step {}: no hindsight answer for group {} within {} s: it trains without one (is lfh-relabeler "
-                  "running on experiment '{}'?)", st.step + 1, id, timeout_s, config.experiment);
+    spdlog::error(
+        "step {}: no hindsight answer for group {} within {} s: it trains without one (is lfh-relabeler "
+        "running on experiment '{}'?)",
+        st.step + 1, id, timeout_s, config.experiment);
   std::map<std::string, HindsightGroup> answers;
   for (const auto& g : groups) {
     HindsightGroup h;
@@ -153,12 +158,12 @@ std::map<std::string, HindsightGroup> collect_answers(Inbox& inbox, const std::v
 // Step 6: the terminal's line for a step.
 void log_step(const StepRecord& r, const LearnerConfig& lc, double seconds_per_step) {
   const std::string eta = lc.steps ? fmt::format(", ETA {:.0f} s", seconds_per_step * double(lc.steps - r.step)) : "";
-  spdlog::info("step {}{} | rollouts {} | success {:.2f} | kept {}/{} (grpo {}, hindsight {}){} | loss {:.4f} "
-               "| wait {:.1f} s, compute {:.1f} s{}",
-               r.step, lc.steps ? "/" + std::to_string(lc.steps) : "", r.rollouts, r.train_success(), r.groups_kept,
-               r.groups, r.groups_grpo, r.groups_hindsight,
-               r.hindsight_run ? " | relabel " + nlohmann::json(r.relabel).dump() : "", r.update.loss, r.wait_s,
-               r.compute_s, eta);
+  spdlog::info(
+      "step {}{} | rollouts {} | success {:.2f} | kept {}/{} (grpo {}, hindsight {}){} | loss {:.4f} "
+      "| wait {:.1f} s, compute {:.1f} s{}",
+      r.step, lc.steps ? "/" + std::to_string(lc.steps) : "", r.rollouts, r.train_success(), r.groups_kept, r.groups,
+      r.groups_grpo, r.groups_hindsight, r.hindsight_run ? " | relabel " + nlohmann::json(r.relabel).dump() : "",
+      r.update.loss, r.wait_s, r.compute_s, eta);
 }
 
 }  // namespace
@@ -178,7 +183,8 @@ std::string config_hash(const Config& config) {
   j["grad_clip"] = c.grad_clip;
   j["clip"] = {c.clip_low, c.clip_high, c.dual_clip, c.log_ratio_limit};
   j["kl_beta"] = c.kl_beta;
-  j["hindsight"] = {c.hindsight_lambda, c.hindsight_cap, double(c.auto_cap), double(c.auto_cap_steps), c.auto_cap_quantile};
+  j["hindsight"] = {c.hindsight_lambda, c.hindsight_cap, double(c.auto_cap), double(c.auto_cap_steps),
+                    c.auto_cap_quantile};
   j["seed"] = c.seed;
   return fnv1a64_hex(j.dump());
 }
@@ -193,15 +199,26 @@ int train(const Config& config, const TrainOptions& opt) {
   RunState& st = model.state;
   spdlog::info("policy: {} parameters, architecture {}; algorithm {}{}, B={} groups/step, lag {}",
                policy::parameter_count(*net), net->architecture().hash(), lc.algorithm,
-               use_hindsight ? " (relabel mode " + config.relabeler.mode + ")" : "", lc.groups_per_step, lc.max_version_lag);
+               use_hindsight ? " (relabel mode " + config.relabeler.mode + ")" : "", lc.groups_per_step,
+               lc.max_version_lag);
+
+  if (opt.resume) {
+    // A run killed past its newest checkpoint is about to do those steps again: one line each.
+    if (const int n = cut_jsonl(paths.metrics, "step", st.step))
+      spdlog::warn("{}: cut back to step {} ({} later line(s) of a run killed past its checkpoint)", paths.metrics,
+                   st.step, n);
+    if (const int n = cut_jsonl(paths.eval, "version", static_cast<int64_t>(st.version)))
+      spdlog::warn("{}: cut back to version {} ({} later line(s))", paths.eval, st.version, n);
+  }
 
   Domain domain(config.transport);
   Participant participant(domain, config.experiment);
   Heartbeat heartbeat(participant, config.experiment, "learner", opt.learner_id);
   Writer<PolicyWeights> weights_writer(participant);
-  std::filesystem::create_directories(std::filesystem::path(paths.metrics).parent_path());
+  if (const auto dir = std::filesystem::path(paths.metrics).parent_path(); !dir.empty())
+    std::filesystem::create_directories(dir);
   EvalBook eval(opt.eval_every, opt.eval_episodes, paths.eval);
-  Inbox inbox(participant, lc, relabel_mode_from_string(config.relabeler.mode), eval);
+  Inbox inbox(participant, config, net->architecture(), eval);
   std::ofstream metrics(paths.metrics, std::ios::app);
   if (!metrics) throw Error("learner: cannot open metrics file " + paths.metrics);
 
@@ -213,8 +230,8 @@ int train(const Config& config, const TrainOptions& opt) {
   };
   int64_t last_checkpoint_step = st.step;
   const auto checkpoint = [&] {
-    const std::string where = policy::save_checkpoint(paths.checkpoints, st.meta(net->architecture(), chash), net,
-                                                      model.optimizer.get());
+    const std::string where =
+        policy::save_checkpoint(paths.checkpoints, st.meta(net->architecture(), chash), net, model.optimizer.get());
     last_checkpoint_step = st.step;
     spdlog::info("checkpoint {}", where);
   };
@@ -232,7 +249,8 @@ int train(const Config& config, const TrainOptions& opt) {
     heartbeat.set_state(ProcessState::Waiting);
     const std::vector<TrajectoryGroup> groups = wait_for_groups(inbox, st, lc);
     if (groups.empty()) break;
-    const auto answers = use_hindsight ? collect_answers(inbox, groups, st, config) : std::map<std::string, HindsightGroup>{};
+    const auto answers =
+        use_hindsight ? collect_answers(inbox, groups, st, config) : std::map<std::string, HindsightGroup>{};
     const double wait_s = seconds_since(t_wait);
     heartbeat.set_state(ProcessState::Running);
 
@@ -259,6 +277,8 @@ int train(const Config& config, const TrainOptions& opt) {
     rec.rollouts = st.rollouts;
     rec.dropped_stale = inbox.dropped_stale();
     rec.refused = inbox.refused();
+    rec.foreign = inbox.foreign();
+    rec.malformed = inbox.malformed();
     rec.update = us;
     rec.cap = st.cap;
     rec.wait_s = wait_s;

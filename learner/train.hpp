@@ -11,9 +11,9 @@
 namespace lfh::learner {
 
 struct TrainOptions {
-  std::string init;             // SFT checkpoint (ignored when resuming from a checkpoint)
-  std::string checkpoint_dir;   // default runs/<experiment>/checkpoints
-  std::string metrics;          // default runs/<experiment>/metrics.jsonl
+  std::string init;            // SFT checkpoint (ignored when resuming from a checkpoint)
+  std::string checkpoint_dir;  // default runs/<experiment>/checkpoints
+  std::string metrics;         // default runs/<experiment>/metrics.jsonl
   bool resume = false;
   std::string learner_id = "learner0";
   // Frozen-policy evaluation through EVAL actors (`lfh-actor --eval --eval-every M`, mean
@@ -22,8 +22,8 @@ struct TrainOptions {
   // eval_every 0: EVAL groups are ignored; otherwise eval_episodes must be > 0 (lfh-learner checks).
   int eval_every = 0;
   int eval_episodes = 0;
-  std::string eval_metrics;      // default: eval.jsonl beside the metrics
-  double eval_timeout_s = 300;   // after the last step, how long to wait for its evaluation
+  std::string eval_metrics;     // default: eval.jsonl beside the metrics
+  double eval_timeout_s = 300;  // after the last step, how long to wait for its evaluation
 };
 
 // Hash of the settings that shape the update: the learner's (not steps, checkpoint period,

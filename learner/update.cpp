@@ -21,8 +21,8 @@ struct MicroTerms {
 
 torch::Tensor zero_like_loss(const torch::Tensor& t) { return t.sum() * 0.0; }
 
-MicroTerms forward_micro(policy::PolicyNet& net, const StepBatch& b, const torch::Tensor& rows,
-                         const UpdateOptions& o, policy::PolicyNet* reference) {
+MicroTerms forward_micro(policy::PolicyNet& net, const StepBatch& b, const torch::Tensor& rows, const UpdateOptions& o,
+                         policy::PolicyNet* reference) {
   MicroTerms m;
   const auto features = net->stem(b.frames.index_select(0, rows));
   const auto proprio = b.proprio.index_select(0, rows);
@@ -56,9 +56,11 @@ MicroTerms forward_micro(policy::PolicyNet& net, const StepBatch& b, const torch
     {
       torch::NoGradGuard ng;
       const auto r = m.orig_rows;
-      ref_lp = (*reference)->log_prob((*reference)->mean(b.frames.index_select(0, r), b.orig_tokens.index_select(0, r),
-                                                         b.proprio.index_select(0, r)),
-                                      b.actions.index_select(0, r));
+      ref_lp = (*reference)
+                   ->log_prob((*reference)
+                                  ->mean(b.frames.index_select(0, r), b.orig_tokens.index_select(0, r),
+                                         b.proprio.index_select(0, r)),
+                              b.actions.index_select(0, r));
     }
     m.kl = k3_kl(m.orig_lp, ref_lp);
   }
@@ -199,7 +201,8 @@ UpdateStats update(policy::PolicyNet& net, torch::optim::Optimizer& optimizer, c
   return st;
 }
 
-LossReport evaluate(policy::PolicyNet& net, const StepBatch& b, const UpdateOptions& o, policy::PolicyNet* reference) {
+LossReport loss_report(policy::PolicyNet& net, const StepBatch& b, const UpdateOptions& o,
+                       policy::PolicyNet* reference) {
   LossReport rep;
   if (b.rows == 0) return rep;
   torch::NoGradGuard ng;

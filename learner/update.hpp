@@ -29,20 +29,20 @@ struct UpdateOptions {
   double lambda = 1.0;
   double cap = 1e9;
   double kl_beta = 0;
-  double grad_clip = 1.0;   // 0: off
+  double grad_clip = 1.0;  // 0: off
 };
 
 struct UpdateStats {
   int optimizer_steps = 0;
   int micro_batches = 0;
   double loss_grpo = 0, loss_hindsight = 0, loss_hindsight_capped = 0, kl = 0, loss = 0;  // means over micro batches
-  double clip_frac_grpo = 0, clip_frac_hindsight = 0, dual_clip_frac = 0;  // over samples
-  double cap_bind_frac = 0;                 // micro batches where L_H > c
-  double ratio_grpo_max_dev_first = 0;      // max |r - 1| of original samples in the first micro batch
+  double clip_frac_grpo = 0, clip_frac_hindsight = 0, dual_clip_frac = 0;                 // over samples
+  double cap_bind_frac = 0;                                                               // micro batches where L_H > c
+  double ratio_grpo_max_dev_first = 0;  // max |r - 1| of original samples in the first micro batch
   double ratio_hindsight_q10 = 0, ratio_hindsight_q50 = 0, ratio_hindsight_q90 = 0;
-  double grad_norm = 0;                     // mean pre-clip norm over optimizer steps
+  double grad_norm = 0;                                // mean pre-clip norm over optimizer steps
   double grad_norm_grpo = 0, grad_norm_hindsight = 0;  // of each term alone, first micro batch
-  std::vector<double> hindsight_losses;     // uncapped, per micro batch with hindsight samples
+  std::vector<double> hindsight_losses;                // uncapped, per micro batch with hindsight samples
 };
 
 // The update's options from the learner config, with hindsight cap `cap` (the configured one,
@@ -66,7 +66,7 @@ struct LossReport {
   std::vector<SampleTerm> samples;
 };
 // Every loss term of the batch taken as one micro batch, without touching the network.
-LossReport evaluate(policy::PolicyNet& net, const StepBatch& batch, const UpdateOptions& options,
-                    policy::PolicyNet* reference);
+LossReport loss_report(policy::PolicyNet& net, const StepBatch& batch, const UpdateOptions& options,
+                       policy::PolicyNet* reference);
 
 }  // namespace lfh::learner

@@ -75,7 +75,8 @@ std::optional<std::string> newest_checkpoint(const std::string& dir) {
 std::string resolve_checkpoint(const std::string& path) {
   if (fs::exists(fs::path(path) / "meta.json")) return path;
   if (auto n = newest_checkpoint(path)) return *n;
-  throw Error("checkpoint '" + path + "': neither a checkpoint (no meta.json) nor a directory holding step_* checkpoints");
+  throw Error("checkpoint '" + path +
+              "': neither a checkpoint (no meta.json) nor a directory holding step_* checkpoints");
 }
 
 CheckpointMeta read_checkpoint_meta(const std::string& path) {
@@ -109,8 +110,8 @@ CheckpointMeta load_checkpoint(const std::string& path, PolicyNet& net, torch::o
     throw Error("checkpoint " + path + ": architecture " + theirs + " differs from the configured network's " + mine +
                 " (another network shape or vocabulary)");
   if (!config_hash.empty() && m.config_hash != config_hash)
-    throw Error("checkpoint " + path + ": written with learner config " + m.config_hash + ", this run has " + config_hash +
-                " (algorithm or update settings changed; start a new experiment or restore the config)");
+    throw Error("checkpoint " + path + ": written with learner config " + m.config_hash + ", this run has " +
+                config_hash + " (algorithm or update settings changed; start a new experiment or restore the config)");
   decode_parameters(read_bytes(fs::path(path) / "policy.lfhw"), *net);
   if (optimizer) {
     if (!fs::exists(fs::path(path) / "optimizer.pt"))

@@ -15,16 +15,16 @@
 namespace lfh::policy {
 
 struct CheckpointMeta {
-  uint64_t version = 0;       // policy version of the saved weights
-  int64_t step = 0;           // learner steps done
-  std::string architecture;   // Architecture JSON
-  std::string config_hash;    // of the learner settings that shape the update ("" : SFT)
-  std::string rng_state;      // the learner's std::mt19937_64
-  int64_t rollouts = 0;       // trajectories consumed so far
-  double cap = 0;             // the hindsight cap in force
-  bool cap_fixed = true;      // false while auto_cap is still collecting
+  uint64_t version = 0;      // policy version of the saved weights
+  int64_t step = 0;          // learner steps done
+  std::string architecture;  // Architecture JSON
+  std::string config_hash;   // of the learner settings that shape the update ("" : SFT)
+  std::string rng_state;     // the learner's std::mt19937_64
+  int64_t rollouts = 0;      // trajectories consumed so far
+  double cap = 0;            // the hindsight cap in force
+  bool cap_fixed = true;     // false while auto_cap is still collecting
   std::vector<double> early_hindsight_losses;
-  std::string kind = "rl";    // "sft", "init" (untrained, lfh-learner init) or "rl"
+  std::string kind = "rl";  // "sft", "init" (untrained, lfh-learner init) or "rl"
 };
 
 // Returns the checkpoint's directory.

@@ -52,8 +52,9 @@ void Inference::act(const std::vector<const uint8_t*>& frames, const std::vector
   torch::NoGradGuard ng;
   const int64_t B = static_cast<int64_t>(frames.size());
   const int64_t side = image_size(), A = action_dim();
-  if (static_cast<int64_t>(proprio.size()) != B) throw Error("policy inference: " + std::to_string(B) + " frames, " +
-                                                             std::to_string(proprio.size()) + " proprio rows");
+  if (static_cast<int64_t>(proprio.size()) != B)
+    throw Error("policy inference: " + std::to_string(B) + " frames, " + std::to_string(proprio.size()) +
+                " proprio rows");
   if (!noise.empty() && static_cast<int64_t>(noise.size()) != B * A)
     throw Error("policy inference: noise has " + std::to_string(noise.size()) + " values for " + std::to_string(B * A));
   if (instruction != impl_->instruction || !impl_->tokens.defined()) {

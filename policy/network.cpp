@@ -105,8 +105,8 @@ void Architecture::validate() const {
   if (encoder != "gru" && encoder != "bag") bad("encoder '" + encoder + "' is not gru or bag");
   if (proprio_dim != 4) bad("proprio_dim must be 4 (grip x, y, z, opening), not " + std::to_string(proprio_dim));
   if (action_dim < 1) bad("action_dim must be >= 1");
-  if (!(log_std >= log_std_min)) bad("log_std " + std::to_string(log_std) + " is below its floor log_std_min " +
-                                     std::to_string(log_std_min));
+  if (!(log_std >= log_std_min))
+    bad("log_std " + std::to_string(log_std) + " is below its floor log_std_min " + std::to_string(log_std_min));
   if (vocabulary.empty()) bad("vocabulary is empty");
   if (!std::is_sorted(vocabulary.begin(), vocabulary.end()) ||
       std::adjacent_find(vocabulary.begin(), vocabulary.end()) != vocabulary.end())
@@ -201,13 +201,14 @@ torch::Tensor PolicyNetImpl::encode_instruction(const torch::Tensor& tokens) {
   }
   // Words are packed at the front and padding follows, so the GRU's output at the last word has
   // read exactly the instruction, in order; the padding after it cannot reach it.
-  const auto out = std::get<0>(gru_->forward(words_->forward(tokens)));        // [B, L, lang]
+  const auto out = std::get<0>(gru_->forward(words_->forward(tokens)));            // [B, L, lang]
   const auto last = (mask.squeeze(-1).sum(1).to(torch::kInt64) - 1).clamp_min(0);  // [B]
   const auto idx = last.view({-1, 1, 1}).expand({-1, 1, out.size(2)});
   return torch::relu(lang_fc_->forward(out.gather(1, idx).squeeze(1)));
 }
 
-torch::Tensor PolicyNetImpl::head(const torch::Tensor& features, const torch::Tensor& lang, const torch::Tensor& proprio) {
+torch::Tensor PolicyNetImpl::head(const torch::Tensor& features, const torch::Tensor& lang,
+                                  const torch::Tensor& proprio) {
   auto x = features;
   for (size_t b = 0; b < film_convs_->size(); ++b) {
     const auto gb = film_params_[b]->as<torch::nn::Linear>()->forward(lang).chunk(2, 1);
@@ -222,7 +223,8 @@ torch::Tensor PolicyNetImpl::head(const torch::Tensor& features, const torch::Te
   return mean_fc_->forward(h);
 }
 
-torch::Tensor PolicyNetImpl::mean(const torch::Tensor& frames, const torch::Tensor& tokens, const torch::Tensor& proprio) {
+torch::Tensor PolicyNetImpl::mean(const torch::Tensor& frames, const torch::Tensor& tokens,
+                                  const torch::Tensor& proprio) {
   return head(stem(frames), encode_instruction(tokens), proprio);
 }
 
@@ -237,8 +239,10 @@ torch::Tensor PolicyNetImpl::log_prob(const torch::Tensor& mean, const torch::Te
 void quiet_action_head(PolicyNet& net, double scale) {
   torch::NoGradGuard no_grad;
   for (auto& p : net->named_parameters())
-    if (p.key() == "mean_fc.weight") p.value().mul_(scale);
-    else if (p.key() == "mean_fc.bias") p.value().zero_();
+    if (p.key() == "mean_fc.weight")
+      p.value().mul_(scale);
+    else if (p.key() == "mean_fc.bias")
+      p.value().zero_();
 }
 
 int64_t parameter_count(const torch::nn::Module& m) {

@@ -46,8 +46,8 @@ void apply_weights(const PolicyWeights& w, PolicyNet& net) {
   check_checksum(w);
   const std::string mine = net->architecture().hash();
   if (w.architecture_hash != mine)
-    throw Error("policy weights version " + std::to_string(w.version) + " from " + w.learner_id +
-                ": architecture " + w.architecture_hash + " differs from this network's " + mine +
+    throw Error("policy weights version " + std::to_string(w.version) + " from " + w.learner_id + ": architecture " +
+                w.architecture_hash + " differs from this network's " + mine +
                 " (another network shape or vocabulary)");
   decode_parameters(w.parameters, *net);
 }

@@ -75,7 +75,8 @@ std::vector<uint8_t> encode_parameters(const torch::nn::Module& module) {
 void decode_parameters(const std::vector<uint8_t>& bytes, torch::nn::Module& module) {
   Cursor c{bytes};
   const uint8_t* magic = c.take(4, "the magic");
-  if (std::memcmp(magic, kMagic, 4) != 0) throw Error("policy weights: not an lfh parameter blob (bad magic at offset 0)");
+  if (std::memcmp(magic, kMagic, 4) != 0)
+    throw Error("policy weights: not an lfh parameter blob (bad magic at offset 0)");
   const uint32_t version = c.get<uint32_t>("the format version");
   if (version != kFormatVersion)
     throw Error("policy weights: format version " + std::to_string(version) + ", this build reads " +
@@ -95,7 +96,8 @@ void decode_parameters(const std::vector<uint8_t>& bytes, torch::nn::Module& mod
     int64_t numel = 1;
     for (auto& d : shape) {
       d = c.get<int64_t>("a dimension");
-      if (d < 0 || d > (int64_t{1} << 32)) throw Error("policy weights: tensor '" + name + "' has dimension " + std::to_string(d));
+      if (d < 0 || d > (int64_t{1} << 32))
+        throw Error("policy weights: tensor '" + name + "' has dimension " + std::to_string(d));
       numel *= d;
     }
     const uint8_t* data = c.take(static_cast<size_t>(numel) * sizeof(float), "the data of '" + name + "'");
@@ -109,8 +111,11 @@ void decode_parameters(const std::vector<uint8_t>& bytes, torch::nn::Module& mod
     copies.emplace_back(it->second, src);
     targets.erase(it);
   }
-  if (!targets.empty()) throw Error("policy weights: tensor '" + targets.begin()->first + "' of this network is missing");
-  if (c.i != bytes.size()) throw Error("policy weights: " + std::to_string(bytes.size() - c.i) + " trailing bytes at offset " + std::to_string(c.i));
+  if (!targets.empty())
+    throw Error("policy weights: tensor '" + targets.begin()->first + "' of this network is missing");
+  if (c.i != bytes.size())
+    throw Error("policy weights: " + std::to_string(bytes.size() - c.i) + " trailing bytes at offset " +
+                std::to_string(c.i));
   torch::NoGradGuard no_grad;
   for (auto& [dst, src] : copies) dst.copy_(src.to(dst.dtype()));
 }

@@ -37,13 +37,8 @@ EvalReport evaluate(const std::vector<TrajectoryGroup>& groups, Backend& backend
     r.nothing_tn += !said_nothing && !was_nothing;
     if (said_nothing) continue;
     ++r.instructions;
-    tasks::Goal goal;
-    try {
-      goal = tasks::parse(p.instruction, {g.scene_objects, g.fixture_joints});
-      ++r.valid_instructions;
-    } catch (const Error&) {
-      continue;  // not judgeable: counted as invalid
-    }
+    if (grammar_error(g, p.instruction)) continue;  // the relabeler's rule: invalid, not judged
+    ++r.valid_instructions;
     const Scores truth_scores = truth.score(g, p.instruction);
     const Scores scores = backend.score(g, p.instruction);
     if (truth_scores.failed || scores.failed) {
@@ -63,7 +58,10 @@ nlohmann::ordered_json to_json(const EvalReport& r) {
   j["backend_failed"] = r.failed;
   j["nothing"] = {{"precision", ratio(r.nothing_tp, r.nothing_tp + r.nothing_fp)},
                   {"recall", ratio(r.nothing_tp, r.nothing_tp + r.nothing_fn)},
-                  {"tp", r.nothing_tp}, {"fp", r.nothing_fp}, {"fn", r.nothing_fn}, {"tn", r.nothing_tn}};
+                  {"tp", r.nothing_tp},
+                  {"fp", r.nothing_fp},
+                  {"fn", r.nothing_fn},
+                  {"tn", r.nothing_tn}};
   j["instructions"] = r.instructions;
   j["instruction_validity"] = ratio(r.valid_instructions, r.instructions);
   j["instruction_truth"] = ratio(r.true_instructions, r.valid_instructions);

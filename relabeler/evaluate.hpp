@@ -14,8 +14,8 @@
 namespace lfh::relabeler {
 
 struct EvalReport {
-  int groups = 0;                  // groups with an anchor
-  int failed = 0;                  // backend failures (no answer)
+  int groups = 0;  // groups with an anchor
+  int failed = 0;  // backend failures (no answer)
   // "nothing": positive = the backend says nothing happened.
   int nothing_tp = 0, nothing_fp = 0, nothing_fn = 0, nothing_tn = 0;
   int instructions = 0, valid_instructions = 0, true_instructions = 0;  // true: the anchor achieved it

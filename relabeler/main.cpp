@@ -17,7 +17,7 @@
 #include "common/error.hpp"
 #include "common/heartbeat.hpp"
 #include "common/process.hpp"
-#include "common/recorded.hpp"
+#include "common/read_recording.hpp"
 #include "common/shutdown.hpp"
 #include "common/topics.hpp"
 #include "relabeler/evaluate.hpp"
@@ -51,10 +51,11 @@ void log_stats(const relabeler::ServiceStats& s, Heartbeat& hb) {
   hb.set_counter("queries", static_cast<double>(s.queries));
   hb.set_counter("latency_p50_s", s.latency_p50);
   hb.set_counter("latency_p90_s", s.latency_p90);
-  spdlog::info("groups {} answered {} | {} | queue {} in flight {} dropped {} | latency p50 {:.3f} p90 {:.3f} p99 "
-               "{:.3f} s | queries {}",
-               s.submitted, s.answered, outcomes.empty() ? "-" : outcomes, s.queue_depth, s.in_flight, s.dropped,
-               s.latency_p50, s.latency_p90, s.latency_p99, s.queries);
+  spdlog::info(
+      "groups {} answered {} | {} | queue {} in flight {} dropped {} | latency p50 {:.3f} p90 {:.3f} p99 "
+      "{:.3f} s | queries {}",
+      s.submitted, s.answered, outcomes.empty() ? "-" : outcomes, s.queue_depth, s.in_flight, s.dropped, s.latency_p50,
+      s.latency_p90, s.latency_p99, s.queries);
 }
 
 // The anchor's rollout captioned with g and g' (and both rewards), like the paper's figure.
@@ -80,22 +81,30 @@ int serve(const Config& config, const std::string& id, int video_every, const st
   Writer<HindsightGroup> answers(participant);
   std::atomic<int> relabeled{0};
   if (video_every > 0) std::filesystem::create_directories(video_dir);
-  relabeler::Service service(*backend, rules, config.relabeler.concurrency, config.relabeler.queue, "relabeler" + id,
-                             [&](const HindsightGroup& h, const TrajectoryGroup& g) {
-                               answers.write(h);
-                               if (video_every > 0 && h.status == HindsightStatus::Relabeled &&
-                                   relabeled++ % video_every == 0)
-                                 write_hindsight_video(video_dir, h, g);
-                             });
+  relabeler::Service service(
+      *backend, rules, config.relabeler.concurrency, config.relabeler.queue, "relabeler" + id,
+      [&](const HindsightGroup& h, const TrajectoryGroup& g) {
+        answers.write(h);
+        if (video_every > 0 && h.status == HindsightStatus::Relabeled && relabeled++ % video_every == 0)
+          write_hindsight_video(video_dir, h, g);
+      });
   spdlog::info("relabeling TRAIN groups of experiment '{}': mode {}, selection {} (eta {}), backend {}, concurrency {}",
                config.experiment, config.relabeler.mode, config.relabeler.selection, config.relabeler.eta,
                backend->name(), config.relabeler.concurrency);
   heartbeat.set_state(ProcessState::Running);
   auto last = std::chrono::steady_clock::now();
-  uint64_t last_answered = 0;
+  uint64_t last_answered = 0, foreign = 0;
   while (!shutdown::requested()) {
-    for (auto& g : groups.take(200ms, 16))
+    for (auto& g : groups.take(200ms, 16)) {
+      if (g.experiment != config.experiment) {
+        if (++foreign == 1 || foreign % 100 == 0)
+          spdlog::error("group {} belongs to experiment '{}', not '{}': not relabeled (a stray publisher?); {} so far",
+                        g.group_id, g.experiment, config.experiment, foreign);
+        heartbeat.set_counter("foreign", static_cast<double>(foreign));
+        continue;
+      }
       if (g.kind == GroupKind::Train) service.submit(std::move(g));
+    }
     if (std::chrono::steady_clock::now() - last > 10s) {
       const auto s = service.stats();
       if (s.answered != last_answered || s.queue_depth) log_stats(s, heartbeat);
@@ -122,8 +131,10 @@ int body(int argc, char** argv) {
   ev->add_option("--out", out, "also write the report as JSON here");
   std::string video_dir;
   int video_every = 0;
-  app.add_option("--video-every", video_every, "write the anchor's rollout, captioned with g and g', every N relabeled groups");
-  app.add_option("--video-dir", video_dir, "where the hindsight videos go (default runs/<experiment>/hindsight_videos)");
+  app.add_option("--video-every", video_every,
+                 "write the anchor's rollout, captioned with g and g', every N relabeled groups");
+  app.add_option("--video-dir", video_dir,
+                 "where the hindsight videos go (default runs/<experiment>/hindsight_videos)");
   add_config_flag(app, po, "--mode", "relabeler.mode", "lfh, rephrase-only, reward-only or random-reward");
   add_config_flag(app, po, "--selection", "relabeler.selection", "threshold, all or random");
   add_config_flag(app, po, "--eta", "relabeler.eta", "threshold selection: groups with mean reward below eta");
@@ -138,6 +149,7 @@ int body(int argc, char** argv) {
     f.hindsight = false;
     Recorded r = read_recording(recording, f);
     if (r.problem) spdlog::warn("{}: {}; evaluating the {} groups before it", recording, *r.problem, r.groups.size());
+    if (r.groups.empty()) throw Error(recording + ": no TrajectoryGroups: nothing to evaluate the backend on");
     const auto report = relabeler::evaluate(r.groups, *backend, truth, config.relabeler.seed);
     const auto j = relabeler::to_json(report);
     std::cout << relabeler::to_text(report);

@@ -91,7 +91,8 @@ OpenAiBackend::OpenAiBackend(OpenAiConfig c) : config_(std::move(c)) {
   }
 }
 
-std::string OpenAiBackend::chat_body(const std::string& prompt, const std::vector<std::pair<const char*, std::string>>& media) const {
+std::string OpenAiBackend::chat_body(const std::string& prompt,
+                                     const std::vector<std::pair<const char*, std::string>>& media) const {
   nlohmann::ordered_json content = nlohmann::json::array();
   content.push_back({{"type", "text"}, {"text", prompt}});
   for (const auto& [type, url] : media) content.push_back({{"type", type}, {type, {{"url", url}}}});
@@ -105,7 +106,8 @@ std::string OpenAiBackend::chat_body(const std::string& prompt, const std::vecto
 
 std::string OpenAiBackend::request_body(const std::string& prompt, const std::vector<const Image*>& frames) const {
   std::vector<std::pair<const char*, std::string>> media;
-  for (const Image* f : frames) media.emplace_back("image_url", "data:image/jpeg;base64," + base64(f->data.data(), f->data.size()));
+  for (const Image* f : frames)
+    media.emplace_back("image_url", "data:image/jpeg;base64," + base64(f->data.data(), f->data.size()));
   return chat_body(prompt, media);
 }
 
@@ -129,8 +131,10 @@ HttpResult OpenAiBackend::post(const std::string& body) const {
   curl_easy_setopt(c, CURLOPT_TIMEOUT_MS, static_cast<long>(config_.timeout_s * 1000));
   curl_easy_setopt(c, CURLOPT_NOSIGNAL, 1L);  // worker threads: no SIGALRM for timeouts
   const CURLcode rc = curl_easy_perform(c);
-  if (rc == CURLE_OK) curl_easy_getinfo(c, CURLINFO_RESPONSE_CODE, &r.status);
-  else r.error = curl_easy_strerror(rc);
+  if (rc == CURLE_OK)
+    curl_easy_getinfo(c, CURLINFO_RESPONSE_CODE, &r.status);
+  else
+    r.error = curl_easy_strerror(rc);
   curl_slist_free_all(headers);
   curl_easy_cleanup(c);
   return r;
@@ -161,7 +165,8 @@ bool OpenAiBackend::chat(const std::string& body, std::string* response, std::st
       return true;
     }
     const bool retry = r.status == 0 || r.status == 429 || r.status >= 500;
-    const std::string what = r.status == 0 ? r.error : "HTTP " + std::to_string(r.status) + ": " + r.body.substr(0, 200);
+    const std::string what =
+        r.status == 0 ? r.error : "HTTP " + std::to_string(r.status) + ": " + r.body.substr(0, 200);
     if (!retry || attempt >= config_.retries) {
       *error = config_.base_url + ": " + what + (attempt ? " (after " + std::to_string(attempt) + " retries)" : "");
       return false;
@@ -182,9 +187,9 @@ Proposal OpenAiBackend::propose(const TrajectoryGroup& g, int anchor) {
   std::vector<const Image*> pick;
   const size_t n = frames.size(), m = std::min<size_t>(n, static_cast<size_t>(config_.max_frames));
   for (size_t i = 0; i < m; ++i) pick.push_back(&frames[m == 1 ? 0 : i * (n - 1) / (m - 1)]);
-  const std::string prompt = fill(propose_template_, {{"instruction", g.instruction},
-                                                      {"objects", object_list(g)},
-                                                      {"max_words", std::to_string(config_.max_words)}});
+  const std::string prompt = fill(
+      propose_template_,
+      {{"instruction", g.instruction}, {"objects", object_list(g)}, {"max_words", std::to_string(config_.max_words)}});
   Proposal p;
   std::string body, err, request;
   try {
@@ -200,7 +205,8 @@ Proposal OpenAiBackend::propose(const TrajectoryGroup& g, int anchor) {
     return p;
   }
   try {
-    const auto vocab = config_.check_words ? tasks::vocabulary({g.scene_objects, g.fixture_joints}) : std::vector<std::string>{};
+    const auto vocab =
+        config_.check_words ? tasks::vocabulary({g.scene_objects, g.fixture_joints}) : std::vector<std::string>{};
     p = parse_proposal(parse_chat_response(body), vocab, config_.max_words);
   } catch (const Error& e) {
     p.kind = Proposal::Kind::Failed;

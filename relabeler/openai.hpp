@@ -16,9 +16,9 @@
 namespace lfh::relabeler {
 
 struct HttpResult {
-  long status = 0;       // 0: no HTTP answer (connection error, timeout)
+  long status = 0;  // 0: no HTTP answer (connection error, timeout)
   std::string body;
-  std::string error;     // curl's message when status is 0
+  std::string error;  // curl's message when status is 0
 };
 
 class OpenAiBackend : public Backend {

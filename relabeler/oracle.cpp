@@ -16,7 +16,9 @@ using tasks::Direction;
 using tasks::Goal;
 using tasks::Pred;
 
-std::string where(const TrajectoryGroup& g, size_t i) { return "group " + g.group_id + " trajectory " + std::to_string(i); }
+std::string where(const TrajectoryGroup& g, size_t i) {
+  return "group " + g.group_id + " trajectory " + std::to_string(i);
+}
 
 tasks::WorldState initial_world(const TrajectoryGroup& g, size_t i) {
   const auto& t = g.trajectories.at(i);
@@ -43,14 +45,21 @@ std::set<std::string> touched(const TrajectoryGroup& g, size_t i) {
 
 int salience(Pred p) {
   switch (p) {
-    case Pred::In: return 6;
-    case Pred::On: return 5;
+    case Pred::In:
+      return 6;
+    case Pred::On:
+      return 5;
     case Pred::Open:
-    case Pred::Closed: return 4;
-    case Pred::Lifted: return 3;
-    case Pred::Pushed: return 2;
-    case Pred::Near: return 1;
-    default: return 0;
+    case Pred::Closed:
+      return 4;
+    case Pred::Lifted:
+      return 3;
+    case Pred::Pushed:
+      return 2;
+    case Pred::Near:
+      return 1;
+    default:
+      return 0;
   }
 }
 
@@ -131,8 +140,8 @@ Proposal OracleBackend::propose(const TrajectoryGroup& g, int anchor) {
   }
   p.kind = Proposal::Kind::Instruction;
   p.instruction = tasks::describe(goals.front());
-  p.reasoning = "touched " + touched_list + "; achieved " + std::to_string(goals.size()) + " nameable goal(s), the most salient: " +
-                p.instruction;
+  p.reasoning = "touched " + touched_list + "; achieved " + std::to_string(goals.size()) +
+                " nameable goal(s), the most salient: " + p.instruction;
   return p;
 }
 

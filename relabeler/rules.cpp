@@ -86,6 +86,15 @@ HindsightGroup failed_answer(const TrajectoryGroup& g, const Rules& r, const std
   return h;
 }
 
+std::optional<std::string> grammar_error(const TrajectoryGroup& g, const std::string& instruction) {
+  try {
+    tasks::parse(instruction, {g.scene_objects, g.fixture_joints});
+    return std::nullopt;
+  } catch (const Error& e) {
+    return std::string(e.what());
+  }
+}
+
 HindsightGroup relabel(const TrajectoryGroup& g, Backend& backend, const Rules& r, const std::string& relabeler_id) {
   HindsightGroup h = skeleton(g, r, backend.name(), relabeler_id);
   if (!selected(g, r)) {
@@ -97,6 +106,11 @@ HindsightGroup relabel(const TrajectoryGroup& g, Backend& backend, const Rules& 
     h.error = why;
     h.queries += queries;
     return h;
+  };
+  const auto ungrammatical = [&](const std::string& instruction) -> std::optional<std::string> {
+    if (auto e = grammar_error(g, instruction))
+      return "the proposal '" + instruction + "' is not an instruction of the task grammar for this scene: " + *e;
+    return std::nullopt;
   };
   switch (r.mode) {
     case RelabelMode::RandomReward: {
@@ -119,6 +133,7 @@ HindsightGroup relabel(const TrajectoryGroup& g, Backend& backend, const Rules& 
     case RelabelMode::RephraseOnly: {
       Proposal p = backend.rephrase(g);
       if (p.kind != Proposal::Kind::Instruction) return fail(p.error.empty() ? "no rephrasing" : p.error, p.queries);
+      if (auto e = ungrammatical(p.instruction)) return fail(*e, p.queries);
       h.instruction = p.instruction;
       h.reasoning = p.reasoning;
       h.rewards = env_rewards(g);
@@ -126,7 +141,8 @@ HindsightGroup relabel(const TrajectoryGroup& g, Backend& backend, const Rules& 
       h.status = HindsightStatus::Relabeled;
       return h;
     }
-    case RelabelMode::Lfh: break;
+    case RelabelMode::Lfh:
+      break;
   }
   h.anchor_index = choose_anchor(g, r.seed);
   if (h.anchor_index < 0) {
@@ -143,6 +159,7 @@ HindsightGroup relabel(const TrajectoryGroup& g, Backend& backend, const Rules& 
     return h;
   }
   h.instruction = p.instruction;
+  if (auto e = ungrammatical(p.instruction)) return fail(*e, 0);
   if (tasks::normalize(p.instruction) == tasks::normalize(g.instruction)) {
     h.status = HindsightStatus::SameInstruction;  // already in the GRPO term: no reward queries
     return h;
@@ -152,7 +169,8 @@ HindsightGroup relabel(const TrajectoryGroup& g, Backend& backend, const Rules& 
   if (s.failed) return fail(s.error, 0);
   if (s.rewards.size() != g.trajectories.size())
     return fail("the backend scored " + std::to_string(s.rewards.size()) + " of " +
-                std::to_string(g.trajectories.size()) + " trajectories", 0);
+                    std::to_string(g.trajectories.size()) + " trajectories",
+                0);
   if (!s.reasoning.empty()) h.reasoning += "\n" + s.reasoning;
   h.rewards = std::move(s.rewards);
   h.status = HindsightStatus::Relabeled;

@@ -4,6 +4,7 @@
 // relabels the same way whatever the arrival order.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "common/config.hpp"
@@ -33,6 +34,11 @@ int choose_anchor(const TrajectoryGroup& g, uint64_t seed);
 Proposal grammar_rephrase(const TrajectoryGroup& g);
 
 // The complete answer for one TRAIN group (every field but created_ns and latency_s).
+// Why `instruction` is not a sentence of the task grammar about the group's scene (its objects and
+// fixtures), or nothing when it is: the one rule for which proposals become relabels and which
+// answers `evaluate` counts as valid.
+std::optional<std::string> grammar_error(const TrajectoryGroup& g, const std::string& instruction);
+
 HindsightGroup relabel(const TrajectoryGroup& g, Backend& backend, const Rules& r, const std::string& relabeler_id);
 
 // The answer for a group dropped from a full queue or left when the service stops.

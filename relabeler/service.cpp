@@ -15,15 +15,19 @@ namespace {
 // q-quantile of values sorted ascending (nearest rank below).
 double percentile(const std::vector<double>& sorted, double q) {
   if (sorted.empty()) return 0;
-  return sorted[static_cast<size_t>(std::min<double>(sorted.size() - 1, std::floor(q * static_cast<double>(sorted.size()))))];
+  return sorted[static_cast<size_t>(
+      std::min<double>(sorted.size() - 1, std::floor(q * static_cast<double>(sorted.size()))))];
 }
 
 }  // namespace
 
 Service::Service(Backend& backend, Rules rules, int concurrency, int queue_limit, std::string relabeler_id,
                  Publish publish)
-    : backend_(backend), rules_(std::move(rules)), queue_limit_(static_cast<size_t>(std::max(1, queue_limit))),
-      id_(std::move(relabeler_id)), publish_(std::move(publish)) {
+    : backend_(backend),
+      rules_(std::move(rules)),
+      queue_limit_(static_cast<size_t>(std::max(1, queue_limit))),
+      id_(std::move(relabeler_id)),
+      publish_(std::move(publish)) {
   for (int i = 0; i < std::max(1, concurrency); ++i) workers_.emplace_back([this] { work(); });
 }
 

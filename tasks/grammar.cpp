@@ -19,7 +19,7 @@ std::vector<std::string> words(const std::string& s) {
 
 // The template words, besides object and fixture names.
 const std::set<std::string>& grammar_words() {
-  static const std::set<std::string> w = {"pick", "up",   "lift",  "the",  "put",  "place",   "on",   "in",
+  static const std::set<std::string> w = {"pick", "up",   "lift",  "the",  "put",  "place",   "on",    "in",
                                           "into", "onto", "move",  "near", "push", "left",    "right", "forward",
                                           "back", "open", "close", "to",   "of",   "towards", "next"};
   return w;
@@ -37,9 +37,7 @@ struct Cursor {
     return false;
   }
   bool done() const { return i == w.size(); }
-  [[noreturn]] void fail(const std::string& why) const {
-    throw Error("instruction '" + text + "': " + why);
-  }
+  [[noreturn]] void fail(const std::string& why) const { throw Error("instruction '" + text + "': " + why); }
   // "the" + the longest scene name that matches here.
   std::string name(const std::vector<std::string>& names, const char* kind) {
     if (!eat("the")) fail("expected 'the' before the " + std::string(kind) + " at word " + std::to_string(i + 1));
@@ -73,24 +71,36 @@ Direction direction_word(const std::string& w) {
 
 const char* to_string(Pred p) {
   switch (p) {
-    case Pred::Lifted: return "Lifted";
-    case Pred::On: return "On";
-    case Pred::In: return "In";
-    case Pred::Near: return "Near";
-    case Pred::Pushed: return "Pushed";
-    case Pred::Open: return "Open";
-    case Pred::Closed: return "Closed";
+    case Pred::Lifted:
+      return "Lifted";
+    case Pred::On:
+      return "On";
+    case Pred::In:
+      return "In";
+    case Pred::Near:
+      return "Near";
+    case Pred::Pushed:
+      return "Pushed";
+    case Pred::Open:
+      return "Open";
+    case Pred::Closed:
+      return "Closed";
   }
   return "?";
 }
 
 const char* to_string(Direction d) {
   switch (d) {
-    case Direction::Left: return "left";
-    case Direction::Right: return "right";
-    case Direction::Forward: return "forward";
-    case Direction::Back: return "back";
-    case Direction::None: return "";
+    case Direction::Left:
+      return "left";
+    case Direction::Right:
+      return "right";
+    case Direction::Forward:
+      return "forward";
+    case Direction::Back:
+      return "back";
+    case Direction::None:
+      return "";
   }
   return "?";
 }
@@ -99,8 +109,10 @@ std::string normalize(const std::string& text) {
   std::string s;
   for (char c : text) {
     const unsigned char u = static_cast<unsigned char>(c);
-    if (std::isalnum(u)) s += static_cast<char>(std::tolower(u));
-    else if (std::isspace(u) || c == '-' || c == '_') s += ' ';
+    if (std::isalnum(u))
+      s += static_cast<char>(std::tolower(u));
+    else if (std::isspace(u) || c == '-' || c == '_')
+      s += ' ';
     // other punctuation is dropped
   }
   std::string out;
@@ -137,9 +149,12 @@ Goal parse(const std::string& instruction, const SceneVocabulary& scene) {
     g.object = c.name(scene.objects, "object");
   } else if (c.eat("put") || c.eat("place")) {
     g.object = c.name(scene.objects, "object");
-    if (c.eat("on") || c.eat("onto")) g.pred = Pred::On;
-    else if (c.eat("in") || c.eat("into")) g.pred = Pred::In;
-    else c.fail("expected 'on' or 'in' at word " + std::to_string(c.i + 1));
+    if (c.eat("on") || c.eat("onto"))
+      g.pred = Pred::On;
+    else if (c.eat("in") || c.eat("into"))
+      g.pred = Pred::In;
+    else
+      c.fail("expected 'on' or 'in' at word " + std::to_string(c.i + 1));
     g.target = c.name(scene.objects, "object");
   } else if (c.eat("move")) {
     g.pred = Pred::Near;
@@ -171,26 +186,40 @@ Goal parse(const std::string& instruction, const SceneVocabulary& scene) {
 
 std::string describe(const Goal& g) {
   switch (g.pred) {
-    case Pred::Lifted: return "pick up the " + g.object;
-    case Pred::On: return "put the " + g.object + " on the " + g.target;
-    case Pred::In: return "put the " + g.object + " in the " + g.target;
-    case Pred::Near: return "move the " + g.object + " near the " + g.target;
-    case Pred::Pushed: return "push the " + g.object + " " + to_string(g.direction);
-    case Pred::Open: return "open the " + g.object;
-    case Pred::Closed: return "close the " + g.object;
+    case Pred::Lifted:
+      return "pick up the " + g.object;
+    case Pred::On:
+      return "put the " + g.object + " on the " + g.target;
+    case Pred::In:
+      return "put the " + g.object + " in the " + g.target;
+    case Pred::Near:
+      return "move the " + g.object + " near the " + g.target;
+    case Pred::Pushed:
+      return "push the " + g.object + " " + to_string(g.direction);
+    case Pred::Open:
+      return "open the " + g.object;
+    case Pred::Closed:
+      return "close the " + g.object;
   }
   return "";
 }
 
 std::string paraphrase(const Goal& g) {
   switch (g.pred) {
-    case Pred::Lifted: return "lift the " + g.object;
-    case Pred::On: return "place the " + g.object + " onto the " + g.target;
-    case Pred::In: return "place the " + g.object + " into the " + g.target;
-    case Pred::Near: return "move the " + g.object + " next to the " + g.target;
-    case Pred::Pushed: return "push the " + g.object + " towards the " + to_string(g.direction);
-    case Pred::Open: return "open the " + g.object;
-    case Pred::Closed: return "close the " + g.object;
+    case Pred::Lifted:
+      return "lift the " + g.object;
+    case Pred::On:
+      return "place the " + g.object + " onto the " + g.target;
+    case Pred::In:
+      return "place the " + g.object + " into the " + g.target;
+    case Pred::Near:
+      return "move the " + g.object + " next to the " + g.target;
+    case Pred::Pushed:
+      return "push the " + g.object + " towards the " + to_string(g.direction);
+    case Pred::Open:
+      return "open the " + g.object;
+    case Pred::Closed:
+      return "close the " + g.object;
   }
   return "";
 }

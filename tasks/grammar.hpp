@@ -20,8 +20,8 @@ enum class Direction { None, Left, Right, Forward, Back };  // robot frame: left
 
 struct Goal {
   Pred pred = Pred::Lifted;
-  std::string object;           // x, or the fixture for Open/Closed
-  std::string target;           // y for On/In/Near
+  std::string object;  // x, or the fixture for Open/Closed
+  std::string target;  // y for On/In/Near
   Direction direction = Direction::None;
   bool operator==(const Goal&) const = default;
 };

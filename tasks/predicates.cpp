@@ -33,11 +33,16 @@ struct All {
 
 Vec3 unit(Direction d) {
   switch (d) {
-    case Direction::Left: return {0, 1, 0};
-    case Direction::Right: return {0, -1, 0};
-    case Direction::Forward: return {1, 0, 0};
-    case Direction::Back: return {-1, 0, 0};
-    case Direction::None: break;
+    case Direction::Left:
+      return {0, 1, 0};
+    case Direction::Right:
+      return {0, -1, 0};
+    case Direction::Forward:
+      return {1, 0, 0};
+    case Direction::Back:
+      return {-1, 0, 0};
+    case Direction::None:
+      break;
   }
   throw Error("predicate: Pushed needs a direction");
 }
@@ -98,8 +103,10 @@ Judgement judge(const Goal& g, const WorldState& i, const WorldState& f, const T
       a.need(position(f, g.object)[2] - position(i, g.object)[2] - t.lifted_height);
       return a.result();
     }
-    case Pred::On: return placed(g, f, receptacle(t.on, g.target, "on"));
-    case Pred::In: return placed(g, f, receptacle(t.in, g.target, "in"));
+    case Pred::On:
+      return placed(g, f, receptacle(t.on, g.target, "on"));
+    case Pred::In:
+      return placed(g, f, receptacle(t.in, g.target, "in"));
     case Pred::Near: {
       All a;
       a.need(t.near_distance - horizontal(position(f, g.object), position(f, g.target)));

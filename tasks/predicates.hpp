@@ -29,11 +29,11 @@ struct Receptacle {
 };
 
 struct Thresholds {
-  double lifted_height = 0.05;     // m above the start
-  double near_distance = 0.10;     // m, horizontal
-  double pushed_distance = 0.05;   // m along the direction
-  double table_tolerance = 0.02;   // m of height change that still counts as "on the table"
-  double open_position = 0.08;     // fixture joint, m (drawer) or rad
+  double lifted_height = 0.05;    // m above the start
+  double near_distance = 0.10;    // m, horizontal
+  double pushed_distance = 0.05;  // m along the direction
+  double table_tolerance = 0.02;  // m of height change that still counts as "on the table"
+  double open_position = 0.08;    // fixture joint, m (drawer) or rad
   double closed_position = 0.02;
   std::map<std::string, Receptacle> on;  // what can be put on (e.g. plate, bowl)
   std::map<std::string, Receptacle> in;  // what can be put in (e.g. bowl, drawer)

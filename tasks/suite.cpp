@@ -1,5 +1,6 @@
 #include "tasks/suite.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <random>
@@ -33,7 +34,8 @@ std::array<double, 3> three_numbers(const std::vector<std::string>& v, const std
 }  // namespace
 
 InitialState Suite::initial_state(const Task& task, int k) const {
-  std::mt19937_64 rng(mix(mix(seed, fnv1a64(reinterpret_cast<const uint8_t*>(task.id.data()), task.id.size())), static_cast<uint64_t>(k)));
+  std::mt19937_64 rng(mix(mix(seed, fnv1a64(reinterpret_cast<const uint8_t*>(task.id.data()), task.id.size())),
+                          static_cast<uint64_t>(k)));
   std::uniform_real_distribution<double> xy(-jitter, jitter), yaw(-yaw_jitter, yaw_jitter);
   InitialState s = layout;
   for (auto& [name, p] : s.objects) {  // map order: deterministic
@@ -61,13 +63,15 @@ Suite load_suite(const std::string& path, const SceneVocabulary& scene) {
   for (const auto& name : layout.keys()) {
     if (std::find(scene.objects.begin(), scene.objects.end(), name) == scene.objects.end())
       throw config::ConfigError(path + ": 'layout." + name + "': not an object of the scene");
-    s.layout.objects[name] = three_numbers(layout.get_string_list(name, {}), path + ": 'layout." + name + "'", "[x, y, yaw]");
+    s.layout.objects[name] =
+        three_numbers(layout.get_string_list(name, {}), path + ": 'layout." + name + "'", "[x, y, yaw]");
   }
   layout.finish();
   const auto gripper = root.get_string_list("gripper", {});
   if (!gripper.empty()) {
     const auto g = three_numbers(gripper, path + ": 'gripper'", "[x, y, z] of the grip site");
-    if (g[2] < 0.01 || g[2] > 0.5) throw config::ConfigError(path + ": 'gripper': z must be in [0.01, 0.5] m above the table");
+    if (g[2] < 0.01 || g[2] > 0.5)
+      throw config::ConfigError(path + ": 'gripper': z must be in [0.01, 0.5] m above the table");
     s.layout.gripper = g;
   }
   s.layout.gripper_closed = root.get_bool("gripper_closed", false);
@@ -114,8 +118,16 @@ void check_layout(const Suite& suite, const std::map<std::string, double>& footp
 }
 
 std::string suite_path(const std::string& s) {
-  if (std::filesystem::exists(s)) return s;
-  return std::string(LFH_TASKS_DIR) + "/suites/" + s + ".yaml";
+  if (std::filesystem::is_regular_file(s)) return s;
+  const std::string named = std::string(LFH_TASKS_DIR) + "/suites/" + s + ".yaml";
+  if (std::filesystem::is_regular_file(named)) return named;
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(LFH_TASKS_DIR) + "/suites"))
+    if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  std::string known;
+  for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+  throw config::ConfigError("unknown suite '" + s + "': no such file, and no " + named + " (suites: " + known + ")");
 }
 
 }  // namespace lfh::tasks

@@ -50,7 +50,8 @@ struct Suite {
 
 Suite load_suite(const std::string& path, const SceneVocabulary& scene);
 
-// A suite argument: an existing YAML path, or the name of one in tasks/suites.
+// A suite argument: an existing YAML path, or the name of one in tasks/suites. Throws
+// config::ConfigError naming the known suites for anything else.
 std::string suite_path(const std::string& name_or_path);
 
 // Refuses a layout whose jittered initial states could put two objects' footprints (radius by

@@ -27,7 +27,8 @@ int body(int argc, char** argv) {
 
   lfh::Config c;
   try {
-    c = po.config_path.empty() ? lfh::parse_config("", "<defaults>", po.sets) : lfh::load_config(po.config_path, po.sets);
+    c = po.config_path.empty() ? lfh::parse_config("", "<defaults>", po.sets)
+                               : lfh::load_config(po.config_path, po.sets);
     if (!po.experiment.empty()) {
       lfh::check_experiment_id(po.experiment);
       c.experiment = po.experiment;

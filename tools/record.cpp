@@ -15,7 +15,8 @@ std::vector<lfh::TopicId> parse_topics(const std::vector<std::string>& names) {
   for (const auto& n : names) {
     const auto id = lfh::topic_from_name(n);
     if (!id)
-      throw lfh::Error("--topics: unknown topic '" + n + "' (known: TrajectoryGroup, HindsightGroup, PolicyWeights, Status)");
+      throw lfh::Error("--topics: unknown topic '" + n +
+                       "' (known: TrajectoryGroup, HindsightGroup, PolicyWeights, Status)");
     ids.push_back(*id);
   }
   return ids;

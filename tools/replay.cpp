@@ -18,7 +18,8 @@ int body(int argc, char** argv) {
   int wait_ms = 10000;
   bool fast = false;
   app.add_option("recording", ro.path, "MCAP file to replay")->required();
-  app.add_option("--rate", ro.rate, "speed factor against the recorded time (1 = as recorded)")->check(CLI::PositiveNumber);
+  app.add_option("--rate", ro.rate, "speed factor against the recorded time (1 = as recorded)")
+      ->check(CLI::PositiveNumber);
   app.add_flag("--fast", fast, "as fast as the readers take it (ignores recorded timing)");
   app.add_option("--topics", topics, "topics to replay (default: all in the file)")->delimiter(',');
   app.add_option("--wait-readers", ro.wait_readers, "readers each topic must have before publishing starts");

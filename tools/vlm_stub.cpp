@@ -65,7 +65,8 @@ std::string request_text(const std::string& body) {
     std::string out;
     for (const auto& m : j.at("messages")) {
       const auto& c = m.at("content");
-      if (c.is_string()) out += c.get<std::string>() + "\n";
+      if (c.is_string())
+        out += c.get<std::string>() + "\n";
       else
         for (const auto& part : c) {
           if (part.contains("text")) out += part["text"].get<std::string>() + "\n";
@@ -116,7 +117,8 @@ int body(int argc, char** argv) {
           break;
         }
     }
-    if (latency_ms + rule.delay_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(latency_ms + rule.delay_ms));
+    if (latency_ms + rule.delay_ms > 0)
+      std::this_thread::sleep_for(std::chrono::milliseconds(latency_ms + rule.delay_ms));
     ++served;
     if (!found) {
       res.status = 400;
@@ -135,8 +137,10 @@ int body(int argc, char** argv) {
                                 {"choices", {{{"index", 0}, {"message", msg}, {"finish_reason", "stop"}}}}};
     res.set_content(out.dump(), "application/json");
   });
-  if (port == 0) port = server.bind_to_any_port(host.c_str());
-  else if (!server.bind_to_port(host.c_str(), port)) throw Error("lfh-vlm-stub: cannot bind " + host + ":" + std::to_string(port));
+  if (port == 0)
+    port = server.bind_to_any_port(host.c_str());
+  else if (!server.bind_to_port(host.c_str(), port))
+    throw Error("lfh-vlm-stub: cannot bind " + host + ":" + std::to_string(port));
   if (port <= 0) throw Error("lfh-vlm-stub: cannot bind a port on " + host);
   std::printf("listening on http://%s:%d/v1\n", host.c_str(), port);
   std::fflush(stdout);

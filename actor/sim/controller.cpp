@@ -17,7 +17,8 @@ constexpr double kMaxJointStep = 0.15;  // rad per IK update: bounds what one up
 Controller::Controller(const Model& model, ControllerConfig config) : m_(model.get()), config_(config) {
   const double period = 1.0 / config_.control_hz;
   substeps_ = static_cast<int>(std::lround(period / m_->opt.timestep));
-  if (substeps_ < 1) throw Error("controller: control_hz " + std::to_string(config_.control_hz) + " is above the physics rate");
+  if (substeps_ < 1)
+    throw Error("controller: control_hz " + std::to_string(config_.control_hz) + " is above the physics rate");
   site_ = mj_name2id(m_, mjOBJ_SITE, "grip");
   if (site_ < 0) throw Error("controller: the model has no 'grip' site");
   finger_qpos_[0] = m_->jnt_qposadr[model.joint("finger_left")];
@@ -116,13 +117,15 @@ void Controller::update_ik(Sim& sim) {
   }
   e.tail<3>() = er;
   const double lambda2 = config_.ik_damping * config_.ik_damping;
-  const Eigen::Matrix<double, 7, 6> Jpinv = J.transpose() * (J * J.transpose() + lambda2 * Eigen::Matrix<double, 6, 6>::Identity()).inverse();
+  const Eigen::Matrix<double, 7, 6> Jpinv =
+      J.transpose() * (J * J.transpose() + lambda2 * Eigen::Matrix<double, 6, 6>::Identity()).inverse();
   Eigen::Matrix<double, 7, 1> q, home;
   for (int j = 0; j < 7; ++j) {
     q[j] = d->qpos[arm_qpos_[j]];
     home[j] = q_home_[j];
   }
-  Eigen::Matrix<double, 7, 1> dq = Jpinv * e + (Eigen::Matrix<double, 7, 7>::Identity() - Jpinv * J) * (0.2 * (home - q));
+  Eigen::Matrix<double, 7, 1> dq =
+      Jpinv * e + (Eigen::Matrix<double, 7, 7>::Identity() - Jpinv * J) * (0.2 * (home - q));
   const double biggest = dq.cwiseAbs().maxCoeff();
   if (biggest > kMaxJointStep) dq *= kMaxJointStep / biggest;
   for (int j = 0; j < 7; ++j) {

@@ -14,9 +14,9 @@
 namespace lfh::sim {
 
 struct ControllerConfig {
-  double control_hz = 10;          // actions per simulated second
-  double max_delta = 0.03;         // m per control step at |action| = 1
-  int ik_every = 10;               // physics steps between IK updates
+  double control_hz = 10;   // actions per simulated second
+  double max_delta = 0.03;  // m per control step at |action| = 1
+  int ik_every = 10;        // physics steps between IK updates
   double ik_damping = 0.05;
   std::array<double, 3> workspace_min = {-0.35, -0.40, 0.01};  // grip site bounds, m
   std::array<double, 3> workspace_max = {0.35, 0.40, 0.50};

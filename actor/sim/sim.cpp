@@ -80,8 +80,8 @@ bool Sim::step(int n) {
       }
     for (int k = 0; k < m->nq; ++k)
       if (!std::isfinite(d_->qpos[k]) || std::abs(d_->qpos[k]) > 1e3) {
-        instability_ = "qpos[" + std::to_string(k) + "] = " + std::to_string(d_->qpos[k]) +
-                       " at t=" + std::to_string(d_->time);
+        instability_ =
+            "qpos[" + std::to_string(k) + "] = " + std::to_string(d_->qpos[k]) + " at t=" + std::to_string(d_->time);
         return false;
       }
   }

@@ -107,11 +107,12 @@ TEST_CASE("the same seed gives the same groups", "[actor]") {
 
 TEST_CASE("lfh-actor refuses a bad suite with the file and the task", "[actor]") {
   const std::string path = test::scratch_dir() + "/bad_suite.yaml";
-  std::ofstream(path) << "suite: bad\nlayout: {red cube: [0, 0, 0]}\ntasks:\n  t: {instruction: pick up the red toaster}\n";
+  std::ofstream(path)
+      << "suite: bad\nlayout: {red cube: [0, 0, 0]}\ntasks:\n  t: {instruction: pick up the red toaster}\n";
   std::string out, err;
-  const int rc = test::run({test::bin("lfh-actor"), "--domain", "33", "--demos", "--groups", "1", "--suite", path,
-                            "--wait-readers", "0"},
-                           &out, &err, 60s);
+  const int rc = test::run(
+      {test::bin("lfh-actor"), "--domain", "33", "--demos", "--groups", "1", "--suite", path, "--wait-readers", "0"},
+      &out, &err, 60s);
   CHECK(rc == 1);
   CHECK_THAT(err, Contains("bad_suite.yaml") && Contains("task 't'") && Contains("unknown word 'toaster'"));
 }
@@ -163,7 +164,7 @@ TEST_CASE("lfh-actor runs a checkpoint: TRAIN groups whose log-probs the learner
   const lfh::policy::Tokenizer tok(net->architecture());
   const auto batch = learner::build_batch(copy, {}, tok, net->architecture());
   REQUIRE(batch.orig_samples > 0);
-  const auto rep = learner::evaluate(net, batch, learner::UpdateOptions{}, nullptr);
+  const auto rep = learner::loss_report(net, batch, learner::UpdateOptions{}, nullptr);
   double worst = 0;
   for (const auto& s : rep.samples) worst = std::max(worst, std::abs(s.ratio - 1.0));
   CHECK(worst < 1e-5);
@@ -213,7 +214,8 @@ TEST_CASE("actor.max_steps caps policy rollouts, not demonstrations", "[actor][p
   // A placement demo takes ~55 control steps; cut at the cap, SFT would clone half a plan.
   const std::string config = test::scratch_dir() + "/capped.yaml";
   std::ofstream(config) << "actor:\n  max_steps: 6\n";
-  const auto demos = run_actor(35, "cap.demos", {"--config", config, "--demos", "--groups", "2", "--k", "1", "--seed", "5"}, 2);
+  const auto demos =
+      run_actor(35, "cap.demos", {"--config", config, "--demos", "--groups", "2", "--k", "1", "--seed", "5"}, 2);
   REQUIRE(demos.size() == 2);
   for (const auto& g : demos) {
     INFO(g.task_id);
@@ -221,7 +223,8 @@ TEST_CASE("actor.max_steps caps policy rollouts, not demonstrations", "[actor][p
     CHECK(g.trajectories[0].steps.size() > 6);
   }
   const std::string ckpt = policy_checkpoint("cap", 1);
-  const auto rollouts = run_actor(35, "cap.policy", {"--config", config, "--checkpoint", ckpt, "--groups", "1", "--k", "2"}, 1);
+  const auto rollouts =
+      run_actor(35, "cap.policy", {"--config", config, "--checkpoint", ckpt, "--groups", "1", "--k", "2"}, 1);
   REQUIRE(rollouts.size() == 1);
   for (const auto& t : rollouts[0].trajectories) CHECK(t.steps.size() <= 6);
 }

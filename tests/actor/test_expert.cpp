@@ -17,15 +17,17 @@ using namespace lfh::actor;
 
 namespace {
 
-std::shared_ptr<const sim::Model> scene() {
-  static auto m = std::make_shared<const sim::Model>(std::string(LFH_SIM_ASSETS) + "/tabletop.xml");
-  return m;
+const actor::Tabletop& tabletop() {
+  static const actor::Tabletop t = actor::load_tabletop();
+  return t;
 }
+
+std::shared_ptr<const sim::Model> scene() { return tabletop().model; }
 
 Env make_env(int max_steps) {
   EnvSpec spec;
   spec.max_steps = max_steps;
-  return Env(scene(), spec, tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml"));
+  return Env(scene(), spec, tabletop().thresholds);
 }
 
 // Seeded starts from the training suite's layout.
@@ -94,15 +96,15 @@ TEST_CASE("a NaN action is refused and an out-of-range one clipped", "[expert][e
 TEST_CASE("the experts solve every task of every suite from its seeded initial states", "[expert][suite]") {
   // A small seeded sample here; lfh-bench actor sweeps every initial state.
   constexpr int kSample = 6;
-  for (const char* name : {"train", "heldout_task", "heldout_push", "heldout_push_wide", "heldout_position", "close_start",
-                           "drawer", "pretrain", "heldout_compose"}) {
+  for (const char* name : {"train", "heldout_task", "heldout_push", "heldout_push_wide", "heldout_position",
+                           "close_start", "drawer", "pretrain", "heldout_compose"}) {
     Env env = make_env(40);
     const auto suite = tasks::load_suite(std::string(LFH_TASKS_DIR) + "/suites/" + name + ".yaml", env.vocabulary());
     CHECK_NOTHROW(tasks::check_layout(suite, Env::footprints()));
     for (const auto& task : suite.tasks) {
       EnvSpec spec;
       spec.max_steps = task.max_steps;
-      Env e(scene(), spec, tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml"));
+      Env e(scene(), spec, tabletop().thresholds);
       int ok = 0;
       for (int k = 0; k < kSample; ++k) {
         Observation obs = e.reset(suite.initial_state(task, k), task.goal);
@@ -123,8 +125,9 @@ TEST_CASE("suite files with bad tasks are refused at load, naming file and task"
   Env env = make_env(40);
   const std::string path = test::scratch_dir() + "/suite.yaml";
   std::ofstream(path) << "suite: s\nlayout: {red cube: [0, 0, 0]}\ntasks:\n  t1: {instruction: pick up the toaster}\n";
-  CHECK_THROWS_WITH(tasks::load_suite(path, env.vocabulary()),
-                    Catch::Contains("suite.yaml") && Catch::Contains("task 't1'") && Catch::Contains("unknown word 'toaster'"));
+  CHECK_THROWS_WITH(tasks::load_suite(path, env.vocabulary()), Catch::Contains("suite.yaml") &&
+                                                                   Catch::Contains("task 't1'") &&
+                                                                   Catch::Contains("unknown word 'toaster'"));
   std::ofstream(path) << "suite: s\nlayout: {teapot: [0, 0, 0]}\ntasks:\n  t1: {instruction: pick up the red cube}\n";
   CHECK_THROWS_WITH(tasks::load_suite(path, env.vocabulary()), Catch::Contains("'layout.teapot': not an object"));
   std::ofstream(path) << "suite: s\ntasks:\n  t1: {instruction: pick up the red cube, max_step: 3}\n";
@@ -176,10 +179,12 @@ TEST_CASE("a bad gripper start is refused at load, naming the key", "[suite]") {
   Env env = make_env(20);
   const std::string path = test::scratch_dir() + "/gripper.yaml";
   std::ofstream(path) << "suite: s\ngripper: [0, 0]\ntasks:\n  t1: {instruction: pick up the red cube}\n";
-  CHECK_THROWS_WITH(tasks::load_suite(path, env.vocabulary()), Catch::Contains("gripper.yaml") && Catch::Contains("'gripper'"));
+  CHECK_THROWS_WITH(tasks::load_suite(path, env.vocabulary()),
+                    Catch::Contains("gripper.yaml") && Catch::Contains("'gripper'"));
   std::ofstream(path) << "suite: s\ngripper: [0, 0, 0.9]\ntasks:\n  t1: {instruction: pick up the red cube}\n";
   CHECK_THROWS_WITH(tasks::load_suite(path, env.vocabulary()), Catch::Contains("z must be in"));
   std::ofstream(path) << "suite: s\ngripper: [2.0, 0, 0.1]\ntasks:\n  t1: {instruction: pick up the red cube}\n";
   const auto far = tasks::load_suite(path, env.vocabulary());
-  CHECK_THROWS_WITH(env.reset(far.initial_state(far.tasks[0], 0), far.tasks[0].goal), Catch::Contains("cannot start at"));
+  CHECK_THROWS_WITH(env.reset(far.initial_state(far.tasks[0], 0), far.tasks[0].goal),
+                    Catch::Contains("cannot start at"));
 }

@@ -33,8 +33,8 @@ bool reddish(Rgb p) { return p.r > 110 && p.r > 2 * p.g && p.r > 2 * p.b; }
 TEST_CASE("the tabletop scene loads with the arm, gripper, objects and drawer", "[sim]") {
   const mjModel* m = scene()->get();
   CHECK(m->nu == 8);  // 7 arm joints + the gripper
-  for (const char* b : {"link1", "link7", "hand", "finger_left", "finger_right", "red cube", "green cube",
-                        "blue cube", "bowl", "plate", "mug", "drawer"})
+  for (const char* b : {"link1", "link7", "hand", "finger_left", "finger_right", "red cube", "green cube", "blue cube",
+                        "bowl", "plate", "mug", "drawer"})
     CHECK_NOTHROW(scene()->body(b));
   CHECK(scene()->camera("agentview") >= 0);
   // The FR3's joint limits (Franka's datasheet).
@@ -63,8 +63,8 @@ TEST_CASE("from the home keyframe the arm holds and the objects rest on the tabl
   s.body_pose(cube, p1, q);
   CHECK(p1[2] == Approx(0.02).margin(0.003));
   CHECK(std::hypot(p1[0] - p0[0], p1[1] - p0[1]) < 0.005);
-  const double drift = std::hypot(std::hypot(d->site_xpos[0] - grip0[0], d->site_xpos[1] - grip0[1]),
-                                  d->site_xpos[2] - grip0[2]);
+  const double drift =
+      std::hypot(std::hypot(d->site_xpos[0] - grip0[0], d->site_xpos[1] - grip0[1]), d->site_xpos[2] - grip0[2]);
   CHECK(drift < 0.02);
   // The gripper hangs above the table in front of the base.
   CHECK(d->site_xpos[2] > 0.1);

@@ -43,8 +43,7 @@ logging:
 
 TEST_CASE("an unknown key names the file, the line, the key and the known keys", "[config]") {
   CHECK_THROWS_WITH(parse_config("experiment: a\ntransport:\n  domain_idd: 3\n", "my.yaml"),
-                    Contains("my.yaml:3:3") && Contains("unknown key 'transport.domain_idd'") &&
-                        Contains("domain_id"));
+                    Contains("my.yaml:3:3") && Contains("unknown key 'transport.domain_idd'") && Contains("domain_id"));
   CHECK_THROWS_WITH(parse_config("experimnt: a\n", "my.yaml"),
                     Contains("my.yaml:1:1") && Contains("unknown key 'experimnt' at the top level"));
 }
@@ -114,6 +113,11 @@ TEST_CASE("the configs shipped in launch_scripts/configs load", "[config]") {
   const Config cluster = load_config(dir + "cluster.example.yaml");
   CHECK(cluster.transport.peers.size() == 3);
   CHECK(cluster.transport.domain_id == 7);
+  const Config compose = load_config(dir + "compose.yaml");
+  CHECK(compose.learner.groups_per_step == 8);
+  CHECK(compose.actor.groups_per_version == compose.learner.groups_per_step);
+  CHECK(compose.actor.suite == "heldout_compose");
+  CHECK(load_config(dir + "pretrain.yaml").learner.sft.epochs == 20);
 }
 
 TEST_CASE("the policy, learner and actor sections are read and checked", "[config]") {
@@ -130,7 +134,8 @@ learner:
 actor:
   k: 4
   suite: heldout_task
-)", "roles.yaml");
+)",
+                                "roles.yaml");
   CHECK(c.policy.image_size == 32);
   CHECK(c.policy.stem_channels == std::vector<int64_t>{8, 16});
   CHECK(c.learner.algorithm == "grpo");
@@ -154,8 +159,8 @@ actor:
 TEST_CASE("--set assignments apply on top of the file and are validated like it", "[config][set]") {
   const std::string file = "learner:\n  steps: 30\n  lr: 0.001\nactor:\n  suite: train\n";
   const Config c = parse_config(file, "base.yaml",
-                                {"learner.steps=7", "transport.peers=[10.0.0.1, 10.0.0.2]", "relabeler.oracle.unsure_band=0.1",
-                                 "actor.suite=heldout_push", "policy.encoder=bag"});
+                                {"learner.steps=7", "transport.peers=[10.0.0.1, 10.0.0.2]",
+                                 "relabeler.oracle.unsure_band=0.1", "actor.suite=heldout_push", "policy.encoder=bag"});
   CHECK(c.learner.steps == 7);
   CHECK(c.learner.lr == 0.001);  // untouched
   CHECK(c.transport.peers == std::vector<std::string>{"10.0.0.1", "10.0.0.2"});
@@ -209,7 +214,21 @@ TEST_CASE("dump_config writes every setting and reads back to the same config", 
 
 TEST_CASE("a relabel may not be longer than the policy's instructions", "[config]") {
   CHECK(parse_config("", "d.yaml").relabeler.openai.max_words <= parse_config("", "d.yaml").policy.max_words);
-  CHECK_THROWS_WITH(parse_config("relabeler: {openai: {max_words: 20}}\n", "w.yaml"),
-                    Contains("w.yaml") && Contains("'relabeler.openai.max_words' (20)") && Contains("'policy.max_words' (12)"));
-  CHECK(parse_config("policy: {max_words: 20}\nrelabeler: {openai: {max_words: 20}}\n", "w.yaml").relabeler.openai.max_words == 20);
+  CHECK_THROWS_WITH(
+      parse_config("relabeler: {openai: {max_words: 20}}\n", "w.yaml"),
+      Contains("w.yaml") && Contains("'relabeler.openai.max_words' (20)") && Contains("'policy.max_words' (12)"));
+  CHECK(parse_config("policy: {max_words: 20}\nrelabeler: {openai: {max_words: 20}}\n", "w.yaml")
+            .relabeler.openai.max_words == 20);
+}
+
+TEST_CASE("a key given twice, an empty file and a directory are refused by name", "[config]") {
+  CHECK_THROWS_WITH(parse_config("learner:\n  steps: 3\n  steps: 4\n", "dup.yaml"),
+                    Contains("dup.yaml:3:") && Contains("'learner.steps' is given twice (first at line 2)"));
+  CHECK_THROWS_WITH(parse_config("experiment: a\nexperiment: b\n", "dup.yaml"),
+                    Contains("'experiment' is given twice"));
+  const std::string dir = test::scratch_dir();
+  CHECK_THROWS_WITH(load_config(dir), Contains(dir) && Contains("is a directory"));
+  std::ofstream(dir + "/empty.yaml") << "  \n\n";
+  CHECK_THROWS_WITH(load_config(dir + "/empty.yaml"), Contains("empty.yaml: the config file is empty"));
+  CHECK(parse_config("", "<defaults>").experiment == "default");  // no file: the defaults, on purpose
 }

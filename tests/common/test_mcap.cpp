@@ -1,6 +1,8 @@
 // The MCAP writer and reader: round trips, chunking, compression, and every way a file can be bad.
 #include <catch2/catch.hpp>
+#include <sys/resource.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -187,8 +189,8 @@ TEST_CASE("a file of random bytes is refused with a clear error", "[mcap]") {
     mcap::Reader r(path);
     FAIL("random bytes were accepted");
   } catch (const Error& e) {
-    CHECK_THAT(e.what(), Catch::Contains("not an MCAP file") && Catch::Contains("offset 0") &&
-                             Catch::Contains("random.bin"));
+    CHECK_THAT(e.what(),
+               Catch::Contains("not an MCAP file") && Catch::Contains("offset 0") && Catch::Contains("random.bin"));
   }
   CHECK_THROWS_WITH(mcap::Reader(path_of("does-not-exist.mcap")), Catch::Contains("cannot open"));
 }
@@ -204,4 +206,78 @@ TEST_CASE("random bytes after a valid header end the stream with an error, not a
   mcap::Reader r(path);
   read_all(r);
   CHECK(r.problem());
+}
+
+namespace {
+
+// The file offset of the first Chunk record (opcode 0x06), walking the records from the magic.
+uint64_t first_chunk_offset(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::vector<char> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  for (uint64_t at = 8; at + 9 <= bytes.size();) {
+    uint64_t len = 0;
+    std::memcpy(&len, bytes.data() + at + 1, 8);
+    if (bytes[at] == 0x06) return at;
+    at += 9 + len;
+  }
+  FAIL("no chunk in " << path);
+  return 0;
+}
+
+long max_rss_kib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss;
+}
+
+}  // namespace
+
+TEST_CASE("a zstd chunk's claimed size is checked before it is allocated", "[mcap]") {
+  mcap::WriterOptions o;
+  o.zstd = true;
+  const std::string good = path_of("claim.mcap");
+  write_file(good, 4, 1000, o, false);
+  const uint64_t chunk = first_chunk_offset(good);
+  for (uint64_t claim : {uint64_t{3} << 30, uint64_t{1} << 62}) {
+    INFO("claimed " << claim);
+    const std::string bad = path_of("claim-bad.mcap");
+    std::filesystem::copy_file(good, bad, std::filesystem::copy_options::overwrite_existing);
+    {
+      std::fstream f(bad, std::ios::binary | std::ios::in | std::ios::out);
+      f.seekp(static_cast<std::streamoff>(chunk + 9 + 16));  // opcode, length, start and end time
+      f.write(reinterpret_cast<const char*>(&claim), 8);
+    }
+    const long rss_before = max_rss_kib();
+    mcap::Reader r(bad);
+    CHECK(read_all(r).empty());
+    REQUIRE(r.problem());
+    CHECK_THAT(*r.problem(), Catch::Contains("claim-bad.mcap") && Catch::Contains("offset " + std::to_string(chunk)) &&
+                                 Catch::Contains("claims " + std::to_string(claim)));
+    CHECK(max_rss_kib() - rss_before < 100 * 1024);  // nothing near the claim was allocated
+  }
+  // A chunk whose frame agrees with its header but exceeds the reader's ceiling is refused too.
+  mcap::Reader small(good, 1000);
+  CHECK(read_all(small).empty());
+  REQUIRE(small.problem());
+  CHECK_THAT(*small.problem(), Catch::Contains("above the reader's ceiling of 1000"));
+  // And within the ceiling the same file reads whole.
+  mcap::Reader whole(good);
+  CHECK(read_all(whole).size() == 4);
+}
+
+TEST_CASE("a record of an opcode the reader does not know is skipped, as the specification says", "[mcap]") {
+  const std::string good = path_of("known.mcap"), odd = path_of("unknown-op.mcap");
+  write_file(good, 4, 100, {}, true);
+  std::ifstream in(good, std::ios::binary);
+  std::vector<char> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  uint64_t header_len = 0;
+  std::memcpy(&header_len, bytes.data() + 9, 8);
+  const size_t after_header = 8 + 9 + header_len;
+  const std::vector<char> unknown = {char(0x90), 5, 0, 0, 0, 0, 0, 0, 0, 'h', 'e', 'l', 'l', 'o'};
+  bytes.insert(bytes.begin() + static_cast<long>(after_header), unknown.begin(), unknown.end());
+  std::ofstream(odd, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  mcap::Reader r(odd);
+  CHECK(read_all(r).size() == 4);
+  CHECK_FALSE(r.problem());
+  CHECK(r.complete());
 }

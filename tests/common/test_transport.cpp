@@ -39,8 +39,8 @@ bool wait_for_output(test::Process& p, const std::string& text, std::chrono::mil
 
 TEST_CASE("every topic type round-trips through a second process, a 16 MiB group included", "[transport]") {
   const uint32_t domain = 11;
-  test::Process peer({test::bin("lfh-test-peer"), "--domain", std::to_string(domain), "echo", "--in", "rt.in",
-                      "--out", "rt.out", "--count", "5"});
+  test::Process peer({test::bin("lfh-test-peer"), "--domain", std::to_string(domain), "echo", "--in", "rt.in", "--out",
+                      "rt.out", "--count", "5"});
   Domain d(test::on_domain(domain));
   Participant pin(d, "rt.in"), pout(d, "rt.out");
   Writer<TrajectoryGroup> wg(pin);
@@ -89,8 +89,8 @@ TEST_CASE("every topic type round-trips through a second process, a 16 MiB group
 
 TEST_CASE("a late-joining PolicyWeights reader gets the newest version and only that", "[transport]") {
   const uint32_t domain = 12;
-  test::Process peer({test::bin("lfh-test-peer"), "--domain", std::to_string(domain), "weights", "--experiment",
-                      "late", "--versions", "5", "--hold-ms", "15000"});
+  test::Process peer({test::bin("lfh-test-peer"), "--domain", std::to_string(domain), "weights", "--experiment", "late",
+                      "--versions", "5", "--hold-ms", "15000"});
   REQUIRE(wait_for_output(peer, "published 5", 20s));
   Domain d(test::on_domain(domain));
   Participant p(d, "late");
@@ -122,11 +122,11 @@ TEST_CASE("two experiments on one domain do not see each other's samples", "[tra
   REQUIRE(b.size() == 4);
   for (const auto& g : a) {
     CHECK(g.experiment == "iso.a");
-    CHECK((g.seed >= 100 && g.seed < 103));
+    CHECK((g.initial_state >= 100 && g.initial_state < 103));
   }
   for (const auto& g : b) {
     CHECK(g.experiment == "iso.b");
-    CHECK((g.seed >= 200 && g.seed < 204));
+    CHECK((g.initial_state >= 200 && g.initial_state < 204));
   }
 }
 
@@ -147,7 +147,7 @@ TEST_CASE("a sample of another schema version is skipped with one clear error", 
   spdlog::set_default_logger(previous);
 
   REQUIRE(got.size() == 3);  // groups 1, 3, 5 carry the right version
-  for (const auto& g : got) CHECK(g.seed % 2 == 1);
+  for (const auto& g : got) CHECK(g.initial_state % 2 == 1);
   CHECK(r.schema_mismatches() == 3);
   const auto lines = sink->last_formatted();
   size_t errors = 0;

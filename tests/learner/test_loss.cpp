@@ -13,7 +13,6 @@
 using namespace lfh;
 using namespace lfh::learner;
 
-
 TEST_CASE("group advantages use the sample standard deviation", "[loss]") {
   // mean 0.25; sample std sqrt((0.75^2 + 3 * 0.25^2) / 3) = 0.5
   const auto a = group_advantages({1, 0, 0, 0});
@@ -56,7 +55,8 @@ TEST_CASE("separate low and high clip, dual clip and the log-ratio clamp", "[los
   c.eps_low = 0.1;
   c.eps_high = 0.3;
   const auto old_lp = torch::zeros({2});
-  const auto s = clipped_surrogate(torch::tensor({std::log(2.f), std::log(0.5f)}), old_lp, torch::tensor({1.f, -1.f}), c);
+  const auto s =
+      clipped_surrogate(torch::tensor({std::log(2.f), std::log(0.5f)}), old_lp, torch::tensor({1.f, -1.f}), c);
   // -min(2, 1.3) = -1.3 ; -min(-0.5, -0.9) = 0.9
   CHECK(s.loss.item<double>() == Catch::Detail::Approx((-1.3 + 0.9) / 2).epsilon(1e-6));
 
@@ -95,7 +95,7 @@ TEST_CASE("original ratios are 1 at theta_old: the learner sees what the actor's
   const policy::Tokenizer tok(net->architecture());
   const StepBatch b = build_batch({g}, {}, tok, net->architecture());
   REQUIRE(b.orig_samples == 20);
-  const LossReport rep = evaluate(net, b, UpdateOptions{}, nullptr);
+  const LossReport rep = loss_report(net, b, UpdateOptions{}, nullptr);
   REQUIRE(rep.samples.size() == 20);
   for (const auto& s : rep.samples) CHECK(s.ratio == Catch::Detail::Approx(1.0).margin(1e-5));
 }
@@ -115,7 +115,7 @@ TEST_CASE("the hindsight ratio is pi(a|o,g') over the recorded pi_old(a|o,g)", "
   const StepBatch b = build_batch({group}, {{"g1", h}}, tok, net->architecture());
   CHECK(b.orig_samples == 0);  // all-zero rewards: no GRPO samples
   REQUIRE(b.hind_samples == 16);
-  const LossReport rep = evaluate(net, b, UpdateOptions{}, nullptr);
+  const LossReport rep = loss_report(net, b, UpdateOptions{}, nullptr);
   const auto under_g2 = test::logprobs_under(net, group, 0, g2);
   const auto under_g = test::logprobs_under(net, group, 0, g);
   int checked = 0;

@@ -16,7 +16,8 @@ using namespace lfh;
 
 namespace {
 
-int successes(const std::string& ckpt, actor::EnvPool& pool, const tasks::Suite& suite, const tasks::Task& task, int n) {
+int successes(const std::string& ckpt, actor::EnvPool& pool, const tasks::Suite& suite, const tasks::Task& task,
+              int n) {
   auto inf = policy::Inference::from_checkpoint(ckpt);
   int ok = 0;
   for (int i = 0; i < n; ++i) {
@@ -37,10 +38,10 @@ std::string save(policy::PolicyNet& net, const std::string& dir) {
 }  // namespace
 
 TEST_CASE("SFT lowers the BC loss and raises success on its task", "[sft][slow]") {
-  auto model = std::make_shared<const sim::Model>(std::string(LFH_SIM_ASSETS) + "/tabletop.xml");
+  const actor::Tabletop scene = actor::load_tabletop();
   actor::EnvSpec spec;
   spec.image_size = 32;
-  actor::EnvPool pool(model, spec, tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml"), 1);
+  actor::EnvPool pool(scene.model, spec, scene.thresholds, 1);
   const auto suite = tasks::load_suite(tasks::suite_path("train"), pool.env(0).vocabulary());
   const tasks::Task& task = suite.tasks.at(4);  // push_red_fwd: BC learns it from a few demos
   REQUIRE(task.id == "push_red_fwd");
@@ -120,12 +121,15 @@ TEST_CASE("SFT clones only the demonstrations whose expert succeeded", "[sft]") 
   torch::NoGradGuard ng;
   const auto frame = torch::full({1, 16, 16, 3}, 90, torch::kUInt8);
   const auto tokens = policy::Tokenizer(net->architecture()).encode("push the red cube left");
-  const auto mean = net->mean(frame, torch::tensor(tokens).unsqueeze(0), torch::tensor({0.f, 0.f, 0.1f, 0.08f}).unsqueeze(0));
+  const auto mean =
+      net->mean(frame, torch::tensor(tokens).unsqueeze(0), torch::tensor({0.f, 0.f, 0.1f, 0.08f}).unsqueeze(0));
   INFO("mean action x " << mean[0][0].item<float>());
   CHECK(mean[0][0].item<float>() > 0.4f);
 
-  const std::vector<TrajectoryGroup> failures = {synthetic_demo("a", false, 3, 0.f), synthetic_demo("b", false, 3, 0.f)};
-  CHECK_THROWS_WITH(learner::run_sft(net, failures, sc, 1), Catch::Contains("none of the 2 demonstration trajectories succeeded"));
+  const std::vector<TrajectoryGroup> failures = {synthetic_demo("a", false, 3, 0.f),
+                                                 synthetic_demo("b", false, 3, 0.f)};
+  CHECK_THROWS_WITH(learner::run_sft(net, failures, sc, 1),
+                    Catch::Contains("none of the 2 demonstration trajectories succeeded"));
 }
 
 TEST_CASE("SFT's shift augmentation moves each frame by at most its pad, edges repeated", "[sft]") {

@@ -66,7 +66,8 @@ TEST_CASE("an all-zero group gives exactly zero GRPO gradient; relabeled, it rai
 
   const auto lp_success_before = test::logprobs_under(net, group, 0, g2).mean().item<double>();
   const auto lp_fail_before = test::logprobs_under(net, group, 1, g2).mean().item<double>();
-  const StepBatch hind = build_batch({group}, {{"z", test::relabeled(group, g2, {1, 0, 0, 0})}}, tok, net->architecture());
+  const StepBatch hind =
+      build_batch({group}, {{"z", test::relabeled(group, g2, {1, 0, 0, 0})}}, tok, net->architecture());
   REQUIRE(hind.hind_samples == 24);
   const UpdateStats st2 = update(net, opt, hind, small_update(), rng, nullptr);
   CHECK(st2.optimizer_steps == 4);  // 24 samples per epoch in global batches of 16: 2 per epoch
@@ -89,8 +90,8 @@ TEST_CASE("lambda scales and the cap stops the hindsight gradient", "[update]") 
   policy::PolicyNet net(test::tiny_architecture());
   const auto group = test::sampled_group(net, "c", "pick up the red cube", {0, 0, 0, 0}, 4, 5);
   const policy::Tokenizer tok(net->architecture());
-  const StepBatch hind =
-      build_batch({group}, {{"c", test::relabeled(group, "push the green cube left", {1, 0, 0, 0})}}, tok, net->architecture());
+  const StepBatch hind = build_batch({group}, {{"c", test::relabeled(group, "push the green cube left", {1, 0, 0, 0})}},
+                                     tok, net->architecture());
   auto opt = make_optimizer(net);
   std::mt19937_64 rng(1);
   UpdateOptions o = small_update();
@@ -113,8 +114,8 @@ TEST_CASE("checkpoint then resume gives the same next update as an uninterrupted
   const auto g2 = test::sampled_group(net, "b", "pick up the blue cube", {0, 1, 0, 0}, 5, 2);
   const policy::Tokenizer tok(net->architecture());
   const auto b1 = build_batch({g1}, {}, tok, net->architecture());
-  const auto b2 = build_batch({g2}, {{"b", test::relabeled(g2, "push the red cube left", {1, 1, 0, 0})}}, tok,
-                              net->architecture());
+  const auto b2 =
+      build_batch({g2}, {{"b", test::relabeled(g2, "push the red cube left", {1, 1, 0, 0})}}, tok, net->architecture());
   auto opt = make_optimizer(net);
   std::mt19937_64 rng(99);
   update(net, opt, b1, small_update(), rng, nullptr);

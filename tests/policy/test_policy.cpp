@@ -6,9 +6,11 @@
 #include <cmath>
 
 #include "common/error.hpp"
+#include "policy/checkpoint.hpp"
 #include "policy/inference.hpp"
 #include "policy/network.hpp"
 #include "policy/weights.hpp"
+#include "tasks/suite.hpp"
 #include "tests/support/fixtures.hpp"
 
 using namespace lfh;
@@ -22,9 +24,9 @@ TEST_CASE("the tokenizer maps grammar words, pads, and marks unknown words", "[p
   const auto ids = tok.encode("Pick up the RED cube!");
   REQUIRE(ids.size() == 10);
   // vocabulary sorted: blue cube green left on pick plate push put red the up -> ids from 2
-  CHECK(ids[0] == 2 + 5);  // pick
-  CHECK(ids[1] == 2 + 11); // up
-  CHECK(ids[3] == 2 + 9);  // red
+  CHECK(ids[0] == 2 + 5);   // pick
+  CHECK(ids[1] == 2 + 11);  // up
+  CHECK(ids[3] == 2 + 9);   // red
   CHECK(ids[5] == 0);
   CHECK(tok.unknown_words("pick up the purple cube") == 1);
   CHECK(tok.encode("pick up the purple cube")[3] == 1);
@@ -53,20 +55,21 @@ TEST_CASE("the ordered encoder tells instructions apart that differ only in word
   REQUIRE(a.encoder == "gru");
   PolicyNet net(a);
   const Tokenizer tok(a);
-  const auto codes = net->encode_instruction(
-      tok.encode_batch({"put the red cube on the plate", "put the plate on the red cube", "put the red cube on the plate"}));
+  const auto codes = net->encode_instruction(tok.encode_batch(
+      {"put the red cube on the plate", "put the plate on the red cube", "put the red cube on the plate"}));
   CHECK((codes[0] - codes[1]).abs().max().item<float>() > 1e-3);
   CHECK((codes[0] - codes[2]).abs().max().item<float>() == 0.0f);
   // Padding after the last word does not reach the code: one instruction alone and in a batch
   // with a longer one encode the same.
   const auto alone = net->encode_instruction(tok.encode_batch({"push the red cube left"}));
-  const auto mixed = net->encode_instruction(tok.encode_batch({"put the red cube on the plate", "push the red cube left"}));
+  const auto mixed =
+      net->encode_instruction(tok.encode_batch({"put the red cube on the plate", "push the red cube left"}));
   CHECK(torch::allclose(alone[0], mixed[1], 1e-6, 1e-6));
   // The legacy bag of words cannot: same words, same length, same code.
   a.encoder = "bag";
   PolicyNet bag(a);
-  const auto bag_codes = bag->encode_instruction(
-      tok.encode_batch({"put the red cube on the plate", "put the plate on the red cube"}));
+  const auto bag_codes =
+      bag->encode_instruction(tok.encode_batch({"put the red cube on the plate", "put the plate on the red cube"}));
   CHECK(torch::allclose(bag_codes[0], bag_codes[1], 1e-6, 1e-6));
 }
 
@@ -93,7 +96,8 @@ TEST_CASE("log_prob is the exact diagonal Gaussian density with the floored log-
   double expect = 0;
   const double sd = std::exp(-1.0);
   const float m[4] = {0.1f, -0.2f, 0.3f, 0.0f}, x[4] = {0.5f, -0.2f, 0.0f, 1.0f};
-  for (int k = 0; k < 4; ++k) expect += -0.5 * std::pow((x[k] - m[k]) / sd, 2) - std::log(sd) - 0.5 * std::log(2 * M_PI);
+  for (int k = 0; k < 4; ++k)
+    expect += -0.5 * std::pow((x[k] - m[k]) / sd, 2) - std::log(sd) - 0.5 * std::log(2 * M_PI);
   CHECK(net->log_prob(mean, act).item<double>() == Catch::Detail::Approx(expect).epsilon(1e-5));
   {
     torch::NoGradGuard ng;
@@ -115,7 +119,8 @@ TEST_CASE("the instruction changes the action through FiLM; the stem does not se
   const auto frames = torch::randint(0, 255, {2, 16, 16, 3}).to(torch::kUInt8);
   const auto proprio = torch::zeros({2, 4});
   const auto m1 = net->mean(frames, tok.encode_batch({"pick up the red cube", "pick up the red cube"}), proprio);
-  const auto m2 = net->mean(frames, tok.encode_batch({"push the green cube left", "push the green cube left"}), proprio);
+  const auto m2 =
+      net->mean(frames, tok.encode_batch({"push the green cube left", "push the green cube left"}), proprio);
   CHECK((m1 - m2).abs().max().item<double>() > 1e-3);
   const auto s = net->stem(frames);
   CHECK(s.sizes() == std::vector<int64_t>({2, 8, 4, 4}));
@@ -165,4 +170,18 @@ TEST_CASE("inference samples mean + std * noise and records that action's log-pr
     expect += -0.5 * noise[k] * noise[k] - std::log(sd) - 0.5 * std::log(2 * M_PI);
   }
   CHECK(lp[0] == Catch::Detail::Approx(expect).epsilon(1e-5));
+}
+
+TEST_CASE("the shipped base policy loads, reads its instructions in order and knows every held-out word", "[policy]") {
+  CheckpointMeta meta;
+  PolicyNet net = load_policy(std::string(LFH_SOURCE_DIR) + "/data/base_policy", &meta);
+  CHECK(meta.kind == "sft");
+  CHECK(net->architecture().encoder == "gru");
+  const Tokenizer tok(net->architecture());
+  const tasks::SceneVocabulary scene{{"red cube", "green cube", "blue cube", "bowl", "plate", "mug"}, {"drawer"}};
+  for (const char* suite : {"pretrain", "heldout_compose"})
+    for (const auto& t : tasks::load_suite(tasks::suite_path(suite), scene).tasks) {
+      INFO(suite << "/" << t.id);
+      CHECK(tok.unknown_words(t.instruction) == 0);
+    }
 }

@@ -10,7 +10,7 @@
 #include <map>
 
 #include "common/dds.hpp"
-#include "common/recorded.hpp"
+#include "common/read_recording.hpp"
 #include "common/topics.hpp"
 #include "relabeler/oracle.hpp"
 #include "relabeler/rules.hpp"
@@ -89,7 +89,8 @@ TEST_CASE("lfh-relabeler answers each replayed group once, as the rules do in-pr
     w.write(g);
   }
   std::map<std::string, std::vector<HindsightGroup>> got;
-  for (auto t = std::chrono::steady_clock::now(); got.size() < groups.size() && std::chrono::steady_clock::now() - t < 60s;)
+  for (auto t = std::chrono::steady_clock::now();
+       got.size() < groups.size() && std::chrono::steady_clock::now() - t < 60s;)
     for (auto& h : r.take(200ms)) got[h.group_id].push_back(h);
   for (auto& h : r.take(500ms)) got[h.group_id].push_back(h);
   REQUIRE(got.size() == groups.size());

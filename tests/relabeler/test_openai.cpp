@@ -74,8 +74,8 @@ struct Stub {
   std::string url;
   Stub() {
     std::ofstream(dir + "/script.json") << kScript;
-    proc = std::make_unique<test::Process>(std::vector<std::string>{test::bin("lfh-vlm-stub"), "--script",
-                                                                    dir + "/script.json", "--log", log});
+    proc = std::make_unique<test::Process>(
+        std::vector<std::string>{test::bin("lfh-vlm-stub"), "--script", dir + "/script.json", "--log", log});
     for (int i = 0; i < 100 && url.empty(); ++i) {
       const std::string out = proc->out();
       if (const auto p = out.find("http://"); p != std::string::npos) url = out.substr(p, out.find('\n', p) - p);

@@ -114,7 +114,8 @@ TEST_CASE("selection by threshold, all, and random fraction", "[relabeler]") {
   r.selection = "random";
   r.fraction = 0.3;
   int taken = 0;
-  for (int i = 0; i < 1000; ++i) taken += selected(group("r" + std::to_string(i), "pick up the red cube", {"idle"}, {0}), r);
+  for (int i = 0; i < 1000; ++i)
+    taken += selected(group("r" + std::to_string(i), "pick up the red cube", {"idle"}, {0}), r);
   CHECK(taken > 240);
   CHECK(taken < 360);
 }
@@ -122,7 +123,8 @@ TEST_CASE("selection by threshold, all, and random fraction", "[relabeler]") {
 TEST_CASE("the anchor is uniform among failures and fixed by seed and group id", "[relabeler]") {
   std::map<int, int> seen;
   for (int i = 0; i < 600; ++i) {
-    const auto g = group("a" + std::to_string(i), "pick up the red cube", {"idle", "lift_red", "idle", "idle"}, {0, 1, 0, 0});
+    const auto g =
+        group("a" + std::to_string(i), "pick up the red cube", {"idle", "lift_red", "idle", "idle"}, {0, 1, 0, 0});
     const int a = choose_anchor(g, 7);
     CHECK(a != 1);
     CHECK(choose_anchor(g, 7) == a);
@@ -154,7 +156,8 @@ TEST_CASE("the oracle names the anchor's most salient achievement and scores the
   CHECK(relabel(g2, oracle, r, "r").instruction == "put the red cube on the plate");
   const auto g3 = group("o3", "pick up the green cube", {"touch_red", "idle"}, {0, 0});
   for (int i = 0; i < 2; ++i) {
-    const auto h3 = relabel(group("o3" + std::to_string(i), "pick up the green cube", {"touch_red", "idle"}, {0, 0}), oracle, r, "r");
+    const auto h3 = relabel(group("o3" + std::to_string(i), "pick up the green cube", {"touch_red", "idle"}, {0, 0}),
+                            oracle, r, "r");
     CHECK(h3.status == HindsightStatus::Nothing);
     CHECK(h3.rewards.empty());
   }
@@ -192,6 +195,27 @@ TEST_CASE("same-instruction skip spends no reward queries; backend failures are 
   CHECK(relabel(ok, b, r, "r").status == HindsightStatus::NotSelected);
 }
 
+TEST_CASE("a proposal the task grammar cannot parse is a failed answer, and costs no reward query", "[relabeler]") {
+  ScriptedBackend b;
+  Rules r;
+  auto g = group("s", "pick up the red cube", {"idle", "idle"}, {0, 0});
+  g.fixture_joints = {"drawer"};  // a fixture of the scene, which no one picks up
+  b.next.kind = Proposal::Kind::Instruction;
+  for (const char* bad :
+       {"the red the cube push", "pick up the drawer", "push the red cube sideways", "pick up the teapot"}) {
+    INFO(bad);
+    b.next.instruction = bad;
+    const int scores_before = b.scores;
+    const auto h = relabel(g, b, r, "r");
+    CHECK(h.status == HindsightStatus::BackendFailed);
+    CHECK_THAT(h.error, Catch::Contains("is not an instruction of the task grammar for this scene"));
+    CHECK(b.scores == scores_before);
+    // The same rule as evaluate's: no grammar error means parseable, and the other way round.
+    CHECK(grammar_error(g, bad).has_value());
+  }
+  CHECK_FALSE(grammar_error(g, "push the green cube left").has_value());
+}
+
 TEST_CASE("ablation modes: rephrase-only, reward-only, random-reward", "[relabeler]") {
   OracleBackend oracle(thresholds(), {}, 1);
   const auto g = group("m", "pick up the red cube", {"lift_red", "idle", "idle", "lift_red_barely"}, {0, 0, 0, 0});
@@ -225,7 +249,8 @@ TEST_CASE("the service answers every group once, also on queue overflow and shut
       std::lock_guard lk(mu);
       answers[h.group_id].push_back(h.status);
     });
-    for (int i = 0; i < 10; ++i) s.submit(group("q" + std::to_string(i), "pick up the red cube", {"idle", "idle"}, {0, 0}));
+    for (int i = 0; i < 10; ++i)
+      s.submit(group("q" + std::to_string(i), "pick up the red cube", {"idle", "idle"}, {0, 0}));
     // 2 in flight at most, 3 waiting: at least 5 of the 10 were dropped from the full queue.
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     s.stop();

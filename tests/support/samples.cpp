@@ -32,7 +32,7 @@ TrajectoryGroup make_group(uint64_t seed, int k, int steps, size_t frame_bytes) 
   g.instruction = "pick up the red cube";
   g.scene_objects = {"red cube", "green cube", "bowl"};
   g.fixture_joints = {"drawer"};
-  g.seed = seed;
+  g.initial_state = seed;
   g.created_ns = static_cast<int64_t>(seed * 1000);
   for (int i = 0; i < k; ++i) {
     Trajectory t;

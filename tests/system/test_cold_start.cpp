@@ -35,15 +35,16 @@ using namespace lfh;
 // Small enough for two cores (~2.5 min): 16 px frames, K = 8, 20 control steps.
 constexpr int kK = 8;
 constexpr int kGroupsPerStep = 4;
-constexpr int kSteps = 12;      // LfH learner steps: ~0.9 success after them (0.5 asserted)
-constexpr int kGrpoSteps = 4;   // enough to show the update leaves GRPO's network untouched
+constexpr int kSteps = 12;     // LfH learner steps: ~0.9 success after them (0.5 asserted)
+constexpr int kGrpoSteps = 4;  // enough to show the update leaves GRPO's network untouched
 constexpr int kEpochs = 4;
 constexpr double kLr = 3e-3;
 constexpr uint64_t kSeed = 5;
 
 struct Setup {
-  std::shared_ptr<const sim::Model> model = std::make_shared<const sim::Model>(std::string(LFH_SIM_ASSETS) + "/tabletop.xml");
-  tasks::Thresholds thresholds = tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml");
+  actor::Tabletop scene = actor::load_tabletop();
+  std::shared_ptr<const sim::Model> model = scene.model;
+  tasks::Thresholds thresholds = scene.thresholds;
   actor::EnvSpec spec = [] {
     actor::EnvSpec s;
     s.image_size = 16;
@@ -83,8 +84,8 @@ std::unique_ptr<policy::Inference> inference_of(policy::PolicyNet& net, uint64_t
   return policy::Inference::from_weights(policy::make_weights(net, version, "cold-start", "test"));
 }
 
-TrajectoryGroup roll(Setup& s, actor::EnvPool& pool, policy::Inference& inf, const tasks::Task& task, int init, uint64_t noise_seed,
-                     bool explore, const std::string& id) {
+TrajectoryGroup roll(Setup& s, actor::EnvPool& pool, policy::Inference& inf, const tasks::Task& task, int init,
+                     uint64_t noise_seed, bool explore, const std::string& id) {
   TrajectoryGroup g;
   g.experiment = "cold-start";
   g.group_id = id;
@@ -92,9 +93,9 @@ TrajectoryGroup roll(Setup& s, actor::EnvPool& pool, policy::Inference& inf, con
   g.policy_version = inf.version();
   g.task_id = s.suite.name + "/" + task.id;
   g.instruction = task.instruction;
-  g.seed = static_cast<uint64_t>(init);
-  pool.rollout(task, s.suite.initial_state(task, init), actor::network_policy(inf, task.instruction, noise_seed, explore),
-                 s.rollout, g);
+  g.initial_state = static_cast<uint64_t>(init);
+  pool.rollout(task, s.suite.initial_state(task, init),
+               actor::network_policy(inf, task.instruction, noise_seed, explore), s.rollout, g);
   return g;
 }
 
@@ -154,12 +155,12 @@ RunResult train(Setup& s, policy::PolicyNet& net, bool hindsight, int steps) {
     }
     r.groups_kept += batch.groups_kept();
     r.relabeled += relabeled;
-    spdlog::info("cold start {} step {}: kept {}/{}, relabeled {}, hindsight samples {}, L_H {:.4f}, clipped {:.2f}, "
-                 "r~ q10/50/90 {:.2f}/{:.2f}/{:.2f}, {:.1f} s",
-                 hindsight ? "lfh" : "grpo", step, batch.groups_kept(), kGroupsPerStep, relabeled, batch.hind_samples,
-                 st.loss_hindsight, st.clip_frac_hindsight, st.ratio_hindsight_q10, st.ratio_hindsight_q50,
-                 st.ratio_hindsight_q90,
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    spdlog::info(
+        "cold start {} step {}: kept {}/{}, relabeled {}, hindsight samples {}, L_H {:.4f}, clipped {:.2f}, "
+        "r~ q10/50/90 {:.2f}/{:.2f}/{:.2f}, {:.1f} s",
+        hindsight ? "lfh" : "grpo", step, batch.groups_kept(), kGroupsPerStep, relabeled, batch.hind_samples,
+        st.loss_hindsight, st.clip_frac_hindsight, st.ratio_hindsight_q10, st.ratio_hindsight_q50,
+        st.ratio_hindsight_q90, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   return r;
 }
@@ -196,8 +197,10 @@ TEST_CASE("cold start: LfH learns what hindsight names where GRPO's gradient is 
   const double sr0 = success_when_commanded(s, init, most);
   const double sr_grpo = success_when_commanded(s, grpo, most);
   const double sr_lfh = success_when_commanded(s, lfh, most);
-  spdlog::info("cold start: hindsight named '{}' in {} groups; success when commanded it: initial {:.3f}, GRPO {:.3f}, LfH {:.3f}",
-               most, h.named.at(most), sr0, sr_grpo, sr_lfh);
+  spdlog::info(
+      "cold start: hindsight named '{}' in {} groups; success when commanded it: initial {:.3f}, GRPO {:.3f}, LfH "
+      "{:.3f}",
+      most, h.named.at(most), sr0, sr_grpo, sr_lfh);
   CHECK(sr0 == 0.0);
   CHECK(sr_grpo == sr0);
   CHECK(sr_lfh >= 0.5);

@@ -11,12 +11,17 @@
 #include <csignal>
 #include <fstream>
 #include <set>
+#include <thread>
 
+#include "common/dds.hpp"
 #include "common/mcap.hpp"
-#include "common/recorded.hpp"
-#include "policy/checkpoint.hpp"
+#include "common/read_recording.hpp"
+#include "common/topics.hpp"
 #include "learner/sft.hpp"
+#include "policy/checkpoint.hpp"
+#include "policy/weights.hpp"
 #include "tests/support/process.hpp"
+#include "tests/support/samples.hpp"
 
 using namespace lfh;
 using namespace std::chrono_literals;
@@ -65,8 +70,8 @@ std::vector<float> advantages(const std::vector<float>& r) {
 // per-sample terms and from the recording's own rewards: an independent check of the math.
 void check_loss_report(const std::string& cfg, const std::string& rec, const std::string& ckpt) {
   std::string out, err;
-  const int rc = test::run({test::bin("lfh-learner"), "--config", cfg, "loss", "--batch", rec, "--checkpoint", ckpt, "--json",
-                            "--log-level", "warn"},
+  const int rc = test::run({test::bin("lfh-learner"), "--config", cfg, "loss", "--batch", rec, "--checkpoint", ckpt,
+                            "--json", "--log-level", "warn"},
                            &out, &err, 120s);
   INFO(err);
   REQUIRE(rc == 0);
@@ -85,7 +90,8 @@ void check_loss_report(const std::string& cfg, const std::string& rec, const std
   int n_g = 0, n_h = 0;
   std::set<double> seen_adv;
   for (const auto& s : j["samples"]) {
-    const double ratio = std::exp(std::clamp(s["new_logprob"].get<double>() - s["old_logprob"].get<double>(), -20.0, 20.0));
+    const double ratio =
+        std::exp(std::clamp(s["new_logprob"].get<double>() - s["old_logprob"].get<double>(), -20.0, 20.0));
     CHECK(s["ratio"].get<double>() == Catch::Detail::Approx(ratio).epsilon(1e-4));
     const std::string id = s["group_id"];
     const auto& table = s["hindsight"].get<bool>() ? hadv : adv;
@@ -116,8 +122,8 @@ TEST_CASE("learner, relabeler and actor train over DDS and stop cleanly", "[e2e]
   std::ofstream(cfg) << kConfig;
   const Config config = load_config(cfg);
   torch::manual_seed(1);
-  policy::PolicyNet net(learner::architecture_for(config.policy, {"red cube", "green cube", "blue cube", "bowl", "plate", "mug"},
-                                                  {"drawer"}));
+  policy::PolicyNet net(learner::architecture_for(
+      config.policy, {"red cube", "green cube", "blue cube", "bowl", "plate", "mug"}, {"drawer"}));
   policy::CheckpointMeta m;
   m.kind = "sft";
   m.architecture = net->architecture().to_json();
@@ -125,12 +131,13 @@ TEST_CASE("learner, relabeler and actor train over DDS and stop cleanly", "[e2e]
   const std::string metrics = dir + "/metrics.jsonl", ckpts = dir + "/checkpoints";
 
   const std::string rec = dir + "/batch.mcap";
-  test::Process recorder({test::bin("lfh-record"), "--config", cfg, "-o", rec, "--topics", "TrajectoryGroup,HindsightGroup"});
+  test::Process recorder(
+      {test::bin("lfh-record"), "--config", cfg, "-o", rec, "--topics", "TrajectoryGroup,HindsightGroup"});
   test::Process relabeler({test::bin("lfh-relabeler"), "--config", cfg});
   test::Process actor({test::bin("lfh-actor"), "--config", cfg, "--video-every", "0"});
   // An evaluating actor beside the training one: mean action, every version, 2 episodes each.
-  test::Process eval_actor({test::bin("lfh-actor"), "--config", cfg, "--id", "1", "--eval", "--eval-every", "1", "--k", "1",
-                            "--groups-per-version", "2", "--video-every", "0"});
+  test::Process eval_actor({test::bin("lfh-actor"), "--config", cfg, "--id", "1", "--eval", "--eval-every", "1", "--k",
+                            "1", "--groups-per-version", "2", "--video-every", "0"});
   {
     test::Process learner({test::bin("lfh-learner"), "--config", cfg, "train", "--init", init, "--metrics", metrics,
                            "--checkpoint-dir", ckpts, "--eval-every", "1", "--eval-episodes", "2"});
@@ -195,6 +202,12 @@ TEST_CASE("learner, relabeler and actor train over DDS and stop cleanly", "[e2e]
   REQUIRE(recorder.wait(30s) == 0);
   check_loss_report(cfg, rec, init);
 
+  // The actor killed and started again with the same command: its groups must still be new to
+  // the learner (their ids once started again from the first and were ignored as duplicates).
+  actor.signal(SIGKILL);
+  actor.wait(30s);
+  test::Process actor2({test::bin("lfh-actor"), "--config", cfg, "--video-every", "0"});
+
   // Resume: continues at step 4 from the newest checkpoint, republishes its weights at once.
   std::ofstream(cfg, std::ios::app) << "";
   {
@@ -204,21 +217,86 @@ TEST_CASE("learner, relabeler and actor train over DDS and stop cleanly", "[e2e]
     std::ofstream(cfg4) << text;
     test::Process learner({test::bin("lfh-learner"), "--config", cfg4, "train", "--resume", "--metrics", metrics,
                            "--checkpoint-dir", ckpts});
+    // Strangers on the partition while it runs: a group of another experiment, a group of this
+    // one the policy cannot take (another frame size), weights of another experiment. Each is
+    // refused and counted; none stops a process.
+    {
+      Domain d(config.transport);
+      Participant p(d, config.experiment);
+      Writer<TrajectoryGroup> groups(p);
+      Writer<PolicyWeights> weights(p);
+      REQUIRE(groups.wait_for_readers(2, 60s));   // the relabeler and the learner
+      REQUIRE(weights.wait_for_readers(1, 60s));  // the actor
+      TrajectoryGroup stray = test::make_group(7, 4, 2, 32 * 32 * 3);
+      stray.experiment = "other";
+      stray.group_id = "stray-1";
+      groups.write(stray);
+      TrajectoryGroup odd = test::make_group(8, 4, 2, 16 * 16 * 3);  // 16 px frames for a 32 px policy
+      odd.experiment = config.experiment;
+      odd.group_id = "odd-1";
+      odd.policy_version = 3;
+      groups.write(odd);
+      weights.write(policy::make_weights(net, 99, "other", "stray-learner"));
+      REQUIRE(groups.flush(10s));
+      REQUIRE(weights.flush(10s));
+    }
     const int rc = learner.wait(180s);
     INFO(learner.err());
     REQUIRE(rc == 0);
     CHECK_THAT(learner.err(), Contains("resumed from") && Contains("step 3"));
+    CHECK_THAT(learner.err(), Contains("group stray-1 belongs to experiment 'other', not 'e2e'"));
+    CHECK_THAT(learner.err(), Contains("group odd-1 trajectory 0 step 0: the policy frame is not raw RGB 32x32"));
   }
   lines = read_metrics(metrics);
   REQUIRE(lines.size() == 4);
   CHECK(lines[3]["step"] == 4);
+  CHECK(lines[3]["foreign"].get<int>() >= 1);
+  CHECK(lines[3]["malformed"].get<int>() >= 1);
   CHECK(lines[3]["version"] == 4);
   CHECK(lines[3]["cap"].get<double>() == cap);  // the cap state came back with the checkpoint
 
-  actor.signal(SIGINT);
+  // Killed without a word past its newest checkpoint, then resumed: the metrics are cut back to
+  // the checkpoint's step, so every step has exactly one line (they were repeated before).
+  {
+    const std::string cfg0 = dir + "/e2e0.yaml";
+    std::string text = kConfig;
+    text.replace(text.find("steps: 3"), 8, "steps: 0");
+    std::ofstream(cfg0) << text;
+    test::Process learner({test::bin("lfh-learner"), "--config", cfg0, "train", "--resume", "--metrics", metrics,
+                           "--checkpoint-dir", ckpts});
+    for (int i = 0; i < 900 && read_metrics(metrics).size() < 7; ++i) std::this_thread::sleep_for(200ms);
+    REQUIRE(read_metrics(metrics).size() >= 7);  // step 7: its checkpoint is step 6's, one behind
+    learner.signal(SIGKILL);
+    learner.wait(30s);
+  }
+  const auto newest = policy::newest_checkpoint(ckpts);
+  REQUIRE(newest);
+  policy::CheckpointMeta killed_at;
+  policy::load_policy(*newest, &killed_at);
+  const size_t had = read_metrics(metrics).size();
+  REQUIRE(static_cast<int64_t>(had) > killed_at.step);
+  {
+    const std::string cfg9 = dir + "/e2e9.yaml";
+    std::string text = kConfig;
+    text.replace(text.find("steps: 3"), 8, "steps: " + std::to_string(had + 1));
+    std::ofstream(cfg9) << text;
+    test::Process learner({test::bin("lfh-learner"), "--config", cfg9, "train", "--resume", "--metrics", metrics,
+                           "--checkpoint-dir", ckpts});
+    const int rc = learner.wait(180s);
+    INFO(learner.err());
+    REQUIRE(rc == 0);
+    CHECK_THAT(learner.err(), Contains("metrics.jsonl: cut back to step " + std::to_string(killed_at.step)));
+  }
+  lines = read_metrics(metrics);
+  REQUIRE(lines.size() == had + 1);
+  for (size_t i = 0; i < lines.size(); ++i) CHECK(lines[i]["step"] == i + 1);
+
+  actor2.signal(SIGINT);
   relabeler.signal(SIGINT);
-  CHECK(actor.wait(30s) == 0);
+  CHECK(actor2.wait(30s) == 0);
   CHECK(relabeler.wait(30s) == 0);
+  CHECK_THAT(actor2.err(), Contains("refused PolicyWeights version 99 from stray-learner of experiment 'other'"));
+  CHECK_THAT(relabeler.err(), Contains("group stray-1 belongs to experiment 'other'"));
   CHECK_THAT(relabeler.err(), Contains("RELABELED"));
 }
 
@@ -228,9 +306,10 @@ TEST_CASE("lfh-learner init writes an untrained checkpoint for RL from scratch, 
   const std::string out = dir + "/init";
   std::string so, err;
   // A recording of the scene (the fixture's DEMO groups) gives the vocabulary.
-  int rc = test::run({test::bin("lfh-learner"), "init", "--scene-from", std::string(LFH_SOURCE_DIR) + "/tests/data/heldout_noisy_demos.mcap",
-                      "--out", out, "--seed", "3"},
-                     &so, &err, 60s);
+  int rc =
+      test::run({test::bin("lfh-learner"), "init", "--scene-from",
+                 std::string(LFH_SOURCE_DIR) + "/tests/data/heldout_noisy_demos.mcap", "--out", out, "--seed", "3"},
+                &so, &err, 60s);
   INFO(err);
   REQUIRE(rc == 0);
   policy::CheckpointMeta meta;
@@ -251,8 +330,9 @@ TEST_CASE("lfh-learner init writes an untrained checkpoint for RL from scratch, 
 
 TEST_CASE("lfh-learner train refuses --eval-every without --eval-episodes before it starts", "[e2e][eval]") {
   std::string out, err;
-  const int rc = test::run({test::bin("lfh-learner"), "--domain", "52", "train", "--init", "/nonexistent", "--eval-every", "2"},
-                           &out, &err, 60s);
+  const int rc =
+      test::run({test::bin("lfh-learner"), "--domain", "52", "train", "--init", "/nonexistent", "--eval-every", "2"},
+                &out, &err, 60s);
   CHECK(rc == 1);
   CHECK_THAT(err, Contains("--eval-every needs --eval-episodes"));
 }

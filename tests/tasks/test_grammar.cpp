@@ -18,7 +18,9 @@ Thresholds thresholds() { return load_thresholds(std::string(LFH_TASKS_DIR) + "/
 
 WorldState table() {
   WorldState s;
-  s.objects = {{"red cube", {0, 0, 0.02}}, {"green cube", {0.05, 0.15, 0.02}}, {"bowl", {0.2, -0.2, 0.005}},
+  s.objects = {{"red cube", {0, 0, 0.02}},
+               {"green cube", {0.05, 0.15, 0.02}},
+               {"bowl", {0.2, -0.2, 0.005}},
                {"plate", {0.2, 0.2, 0.006}}};
   s.fixtures = {{"drawer", 0.0}};
   return s;
@@ -27,10 +29,10 @@ WorldState table() {
 
 TEST_CASE("every template parses and describes back", "[grammar]") {
   const std::vector<Goal> goals = {
-      {Pred::Lifted, "red cube", "", Direction::None},   {Pred::On, "green cube", "plate", Direction::None},
-      {Pred::In, "blue cube", "bowl", Direction::None},  {Pred::Near, "mug", "plate", Direction::None},
-      {Pred::Pushed, "red cube", "", Direction::Left},   {Pred::Pushed, "mug", "", Direction::Back},
-      {Pred::Open, "drawer", "", Direction::None},       {Pred::Closed, "drawer", "", Direction::None}};
+      {Pred::Lifted, "red cube", "", Direction::None},  {Pred::On, "green cube", "plate", Direction::None},
+      {Pred::In, "blue cube", "bowl", Direction::None}, {Pred::Near, "mug", "plate", Direction::None},
+      {Pred::Pushed, "red cube", "", Direction::Left},  {Pred::Pushed, "mug", "", Direction::Back},
+      {Pred::Open, "drawer", "", Direction::None},      {Pred::Closed, "drawer", "", Direction::None}};
   for (const auto& g : goals) {
     INFO(describe(g));
     CHECK(parse(describe(g), kScene) == g);
@@ -56,7 +58,8 @@ TEST_CASE("bad instructions name the word and where it is", "[grammar]") {
 
 TEST_CASE("the vocabulary holds every word the grammar can say", "[grammar]") {
   const auto v = vocabulary(kScene);
-  for (const char* w : {"pick", "cube", "red", "drawer", "left", "mug"}) CHECK(std::binary_search(v.begin(), v.end(), w));
+  for (const char* w : {"pick", "cube", "red", "drawer", "left", "mug"})
+    CHECK(std::binary_search(v.begin(), v.end(), w));
   CHECK(std::is_sorted(v.begin(), v.end()));
 }
 

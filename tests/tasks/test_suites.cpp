@@ -66,3 +66,10 @@ TEST_CASE("the held-out compositions are posed in the pretraining scene", "[suit
   // Other seeds: the held-out initial states are not the pretraining ones.
   CHECK(held.seed != pre.seed);
 }
+
+TEST_CASE("an unknown suite is named as one, with the suites there are", "[suites]") {
+  CHECK_THROWS_WITH(suite_path("heldout_nosuch"), Catch::Contains("unknown suite 'heldout_nosuch'") &&
+                                                      Catch::Contains("heldout_compose") &&
+                                                      Catch::Contains("pretrain"));
+  CHECK(suite_path("pretrain").find("suites/pretrain.yaml") != std::string::npos);
+}

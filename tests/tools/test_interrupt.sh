@@ -2,7 +2,9 @@
 # A signal before a process has done what its command line asked for is not a finished job:
 # lfh-record before --count, lfh-actor before --groups and lfh-learner sft before its last
 # epoch stop cleanly but exit 130, so that a launcher never takes half a demonstration file or
-# half a behaviour cloning for the whole (the SFT writes no checkpoint at all).
+# half a behaviour cloning for the whole (the SFT writes no checkpoint at all). And a command
+# that cannot do its job says so before it starts: K = 1 for training, a recording with nothing
+# to report; a metrics path without a directory part is fine.
 # Usage: test_interrupt.sh BIN_DIR SOURCE_DIR
 set -euo pipefail
 bin="$1" src="$2"
@@ -57,4 +59,21 @@ interrupt "${pids[-1]}"
 [ "$rc" = 130 ] || fail "lfh-learner sft interrupted exited $rc"
 grep -q "interrupted after [0-9]* of 1000 epochs; no checkpoint written" "$dir/sft.log" || fail "sft: $(tail -2 "$dir/sft.log")"
 [ ! -e "$dir/sft/step_000000" ] || fail "an interrupted SFT wrote a checkpoint"
+# Refused before anything runs, by name.
+said=$("$bin/lfh-actor" "${common[@]}" --k 1 2>&1) && fail "lfh-actor trained with K = 1"
+[[ "$said" == *"actor.k is 1: a training group needs K >= 2"* ]] || fail "unclear K = 1 refusal: $said"
+"$bin/lfh-record" "${common[@]}" -o "$dir/nothing.mcap" --duration 0.5 2> /dev/null || true
+said=$("$bin/lfh-learner" "${common[@]}" loss --batch "$dir/nothing.mcap" --checkpoint "$dir/sft1" 2>&1) &&
+  fail "lfh-learner loss reported on an empty recording"
+[[ "$said" == *"nothing.mcap: no TRAIN TrajectoryGroups"* ]] || fail "unclear empty loss report: $said"
+said=$("$bin/lfh-relabeler" "${common[@]}" evaluate --recording "$dir/nothing.mcap" 2>&1) &&
+  fail "lfh-relabeler evaluate reported on an empty recording"
+[[ "$said" == *"nothing.mcap: no TrajectoryGroups"* ]] || fail "unclear empty evaluate: $said"
+
+# --metrics with no directory part: the learner starts (it once failed creating "").
+(cd "$dir" && exec "$bin/lfh-learner" "${common[@]}" train --init "$dir/sft1" --metrics m.jsonl 2> "$dir/m.log") &
+pids+=($!)
+wait_for "$dir/m.log" "published policy version 0"
+interrupt "${pids[-1]}"
+[ "$rc" = 0 ] || fail "the learner with --metrics m.jsonl exited $rc: $(tail -3 "$dir/m.log")"
 echo "test_interrupt: passed"

@@ -25,8 +25,15 @@ const std::string kStreams = "TrajectoryGroup,HindsightGroup,PolicyWeights";
 
 std::vector<std::string> record_cmd(uint32_t domain, const std::string& exp, const std::string& out,
                                     const std::string& extra_count) {
-  std::vector<std::string> v = {test::bin("lfh-record"), "--domain", std::to_string(domain), "--experiment", exp,
-                                "-o", out, "--topics", kStreams};
+  std::vector<std::string> v = {test::bin("lfh-record"),
+                                "--domain",
+                                std::to_string(domain),
+                                "--experiment",
+                                exp,
+                                "-o",
+                                out,
+                                "--topics",
+                                kStreams};
   if (!extra_count.empty()) {
     v.push_back("--count");
     v.push_back(extra_count);
@@ -127,9 +134,9 @@ TEST_CASE("record -> replay -> record gives byte-identical payloads and timestam
   const std::string b = path_of("b.mcap");
   test::Process rec(record_cmd(domain, "rec.b", b, std::to_string(f.published.total())));
   std::string out, err;
-  const int rc = test::run({test::bin("lfh-replay"), "--domain", std::to_string(domain), "--experiment", "rec.b",
-                            f.path, "--fast"},
-                           &out, &err, 60s);
+  const int rc = test::run(
+      {test::bin("lfh-replay"), "--domain", std::to_string(domain), "--experiment", "rec.b", f.path, "--fast"}, &out,
+      &err, 60s);
   INFO(err);
   REQUIRE(rc == 0);
   REQUIRE(rec.wait(30s) == 0);
@@ -243,7 +250,8 @@ TEST_CASE("a file of random bytes is refused by lfh-replay with a clear error", 
   for (int i = 0; i < 10000; ++i) o.put(static_cast<char>(rng()));
   o.close();
   std::string out, err;
-  const int rc = test::run({test::bin("lfh-replay"), "--domain", "25", "--experiment", "rec.noise", path}, &out, &err, 30s);
+  const int rc =
+      test::run({test::bin("lfh-replay"), "--domain", "25", "--experiment", "rec.noise", path}, &out, &err, 30s);
   CHECK(rc == 1);
   CHECK_THAT(err, Contains("noise.mcap") && Contains("not an MCAP file") && Contains("offset 0"));
 }
@@ -316,8 +324,9 @@ TEST_CASE("lfh-status shows the heartbeat of a running process, and nothing for 
   const uint32_t domain = 27;
   test::Process rec(record_cmd(domain, "stat", path_of("status.mcap"), ""));
   std::string out, err;
-  int rc = test::run({test::bin("lfh-status"), "--domain", std::to_string(domain), "--experiment", "stat", "--wait", "3"},
-                     &out, &err, 30s);
+  int rc =
+      test::run({test::bin("lfh-status"), "--domain", std::to_string(domain), "--experiment", "stat", "--wait", "3"},
+                &out, &err, 30s);
   INFO(out << err);
   CHECK(rc == 0);
   CHECK_THAT(out, Contains("record") && Contains("running") && Contains(std::to_string(rec.pid())));

@@ -1,4 +1,4 @@
-#include "common/recorded.hpp"
+#include "common/read_recording.hpp"
 
 #include <spdlog/spdlog.h>
 

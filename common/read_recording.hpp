@@ -14,13 +14,13 @@ struct Recorded {
   std::vector<TrajectoryGroup> groups;
   std::vector<HindsightGroup> hindsight;
   std::vector<PolicyWeights> weights;
-  uint64_t skipped = 0;                 // other topics, other schema versions, other experiments
-  std::optional<std::string> problem;   // a cut or corrupt file: everything before it was read
+  uint64_t skipped = 0;                // other topics, other schema versions, other experiments
+  std::optional<std::string> problem;  // a cut or corrupt file: everything before it was read
 };
 
 struct ReadFilter {
-  std::string experiment;                // "" : any
-  std::optional<GroupKind> kind;         // for TrajectoryGroups
+  std::string experiment;         // "" : any
+  std::optional<GroupKind> kind;  // for TrajectoryGroups
   bool groups = true, hindsight = true, weights = false;
 };
 
