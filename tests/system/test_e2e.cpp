@@ -46,6 +46,14 @@ actor: {suite: heldout_task, k: 4, groups_per_version: 2, max_steps: 8}
 relabeler: {selection: all, mode: random-reward}   # hindsight rewards with variance from an untrained policy
 )";
 
+// kConfig with another learner.steps, written to `path`; returns the path.
+std::string config_with_steps(const std::string& path, const std::string& steps) {
+  std::string text = kConfig;
+  text.replace(text.find("steps: 3"), 8, "steps: " + steps);
+  std::ofstream(path) << text;
+  return path;
+}
+
 std::vector<nlohmann::json> read_metrics(const std::string& path) {
   std::vector<nlohmann::json> out;
   std::ifstream in(path);
@@ -211,10 +219,7 @@ TEST_CASE("learner, relabeler and actor train over DDS and stop cleanly", "[e2e]
   // Resume: continues at step 4 from the newest checkpoint, republishes its weights at once.
   std::ofstream(cfg, std::ios::app) << "";
   {
-    const std::string cfg4 = dir + "/e2e4.yaml";
-    std::string text = kConfig;
-    text.replace(text.find("steps: 3"), 8, "steps: 4");
-    std::ofstream(cfg4) << text;
+    const std::string cfg4 = config_with_steps(dir + "/e2e4.yaml", "4");
     test::Process learner({test::bin("lfh-learner"), "--config", cfg4, "train", "--resume", "--metrics", metrics,
                            "--checkpoint-dir", ckpts});
     // Strangers on the partition while it runs: a group of another experiment, a group of this
@@ -258,10 +263,7 @@ TEST_CASE("learner, relabeler and actor train over DDS and stop cleanly", "[e2e]
   // Killed without a word past its newest checkpoint, then resumed: the metrics are cut back to
   // the checkpoint's step, so every step has exactly one line (they were repeated before).
   {
-    const std::string cfg0 = dir + "/e2e0.yaml";
-    std::string text = kConfig;
-    text.replace(text.find("steps: 3"), 8, "steps: 0");
-    std::ofstream(cfg0) << text;
+    const std::string cfg0 = config_with_steps(dir + "/e2e0.yaml", "0");
     test::Process learner({test::bin("lfh-learner"), "--config", cfg0, "train", "--resume", "--metrics", metrics,
                            "--checkpoint-dir", ckpts});
     for (int i = 0; i < 900 && read_metrics(metrics).size() < 7; ++i) std::this_thread::sleep_for(200ms);
@@ -276,10 +278,7 @@ TEST_CASE("learner, relabeler and actor train over DDS and stop cleanly", "[e2e]
   const size_t had = read_metrics(metrics).size();
   REQUIRE(static_cast<int64_t>(had) > killed_at.step);
   {
-    const std::string cfg9 = dir + "/e2e9.yaml";
-    std::string text = kConfig;
-    text.replace(text.find("steps: 3"), 8, "steps: " + std::to_string(had + 1));
-    std::ofstream(cfg9) << text;
+    const std::string cfg9 = config_with_steps(dir + "/e2e9.yaml", std::to_string(had + 1));
     test::Process learner({test::bin("lfh-learner"), "--config", cfg9, "train", "--resume", "--metrics", metrics,
                            "--checkpoint-dir", ckpts});
     const int rc = learner.wait(180s);
