@@ -18,10 +18,6 @@ std::vector<float> rewards_of(const TrajectoryGroup& g) {
   return r;
 }
 
-std::string where(const TrajectoryGroup& g, size_t i, size_t s) {
-  return "group " + g.group_id + " trajectory " + std::to_string(i) + " step " + std::to_string(s);
-}
-
 }  // namespace
 
 int StepBatch::groups_kept() const {
@@ -72,12 +68,9 @@ StepBatch build_batch(const std::vector<TrajectoryGroup>& given, const std::map<
         }
       }
     }
+    // (Each step is checked as it is packed below.)
     if (u.grpo || u.hindsight)
-      for (size_t i = 0; i < g.trajectories.size(); ++i) {
-        const auto& steps = g.trajectories[i].steps;
-        for (size_t s = 0; s < steps.size(); ++s) check_step(steps[s], arch, where(g, i, s));
-        b.rows += static_cast<int64_t>(steps.size());
-      }
+      for (const auto& t : g.trajectories) b.rows += static_cast<int64_t>(t.steps.size());
     b.groups.push_back(std::move(u));
   }
 
@@ -105,7 +98,7 @@ StepBatch build_batch(const std::vector<TrajectoryGroup>& given, const std::map<
     const TrajectoryGroup& g = *groups[gi];
     for (size_t i = 0; i < g.trajectories.size(); ++i)
       for (size_t si = 0; si < g.trajectories[i].steps.size(); ++si) {
-        rows.put(row, g.trajectories[i].steps[si], arch, where(g, i, si));
+        rows.put(row, g.trajectories[i].steps[si], arch, step_where(g, i, si));
         row_group[row] = static_cast<int64_t>(gi);
         if (u.grpo) {
           omask[row] = true;

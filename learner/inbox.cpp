@@ -18,7 +18,7 @@ Inbox::Inbox(Participant& p, const Config& c, const policy::Architecture& arch, 
       arch_(arch),
       eval_(eval) {}
 
-bool Inbox::foreign(const std::string& experiment, const char* what, const std::string& id) {
+bool Inbox::refuse_foreign(const std::string& experiment, const char* what, const std::string& id) {
   if (experiment == experiment_) return false;
   ++foreign_;
   if (foreign_ == 1 || foreign_ % 100 == 0)
@@ -28,12 +28,9 @@ bool Inbox::foreign(const std::string& experiment, const char* what, const std::
   return true;
 }
 
-bool Inbox::malformed(const TrajectoryGroup& g) {
+bool Inbox::refuse_malformed(const TrajectoryGroup& g) {
   try {
-    for (size_t i = 0; i < g.trajectories.size(); ++i)
-      for (size_t s = 0; s < g.trajectories[i].steps.size(); ++s)
-        check_step(g.trajectories[i].steps[s], arch_,
-                   "group " + g.group_id + " trajectory " + std::to_string(i) + " step " + std::to_string(s));
+    check_group(g, arch_);
     return false;
   } catch (const Error& e) {
     ++malformed_;
@@ -78,10 +75,10 @@ bool Inbox::take_answer(const std::string& group_id, HindsightGroup& out) {
 }
 
 void Inbox::accept(TrajectoryGroup&& g, uint64_t version) {
-  if (foreign(g.experiment, "group", g.group_id)) return;
+  if (refuse_foreign(g.experiment, "group", g.group_id)) return;
   if (g.kind == GroupKind::Eval && eval_.enabled()) eval_.add(g);
   if (g.kind != GroupKind::Train) return;  // EVAL and DEMO groups are not training data
-  if (malformed(g)) return;
+  if (refuse_malformed(g)) return;
   if (consumed_.count(g.group_id) || pending_.count(g.group_id)) {
     spdlog::warn("group {} arrived twice; the second copy is ignored", g.group_id);
     return;
@@ -102,7 +99,7 @@ void Inbox::accept(TrajectoryGroup&& g, uint64_t version) {
 }
 
 void Inbox::accept(HindsightGroup&& h) {
-  if (foreign(h.experiment, "hindsight answer for", h.group_id)) return;
+  if (refuse_foreign(h.experiment, "hindsight answer for", h.group_id)) return;
   if (h.mode != mode_) {
     ++refused_;
     spdlog::error(

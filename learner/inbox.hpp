@@ -41,8 +41,9 @@ class Inbox {
  private:
   void accept(TrajectoryGroup&& g, uint64_t version);
   void accept(HindsightGroup&& h);
-  bool foreign(const std::string& experiment, const char* what, const std::string& id);
-  bool malformed(const TrajectoryGroup& g);
+  // True (logged, counted) for a sample to skip.
+  bool refuse_foreign(const std::string& experiment, const char* what, const std::string& id);
+  bool refuse_malformed(const TrajectoryGroup& g);
 
   Reader<TrajectoryGroup> groups_;
   Reader<HindsightGroup> hindsight_;

@@ -35,6 +35,16 @@ void check_step(const Step& s, const policy::Architecture& arch, const std::stri
                 std::to_string(arch.proprio_dim));
 }
 
+std::string step_where(const TrajectoryGroup& g, size_t trajectory, size_t step) {
+  return "group " + g.group_id + " trajectory " + std::to_string(trajectory) + " step " + std::to_string(step);
+}
+
+void check_group(const TrajectoryGroup& g, const policy::Architecture& arch) {
+  for (size_t i = 0; i < g.trajectories.size(); ++i)
+    for (size_t s = 0; s < g.trajectories[i].steps.size(); ++s)
+      check_step(g.trajectories[i].steps[s], arch, step_where(g, i, s));
+}
+
 void StepTensors::put(int64_t row, const Step& s, const policy::Architecture& arch, const std::string& where) {
   check_step(s, arch, where);
   const size_t fb = s.frame.data.size();

@@ -25,7 +25,11 @@ struct StepTensors {
   void put(int64_t row, const Step& s, const policy::Architecture& arch, const std::string& where);
 };
 
-// The checks put() makes, for callers that size a batch before they fill it.
+// The checks put() makes, for one step and for every step of a group (the error names the
+// group, trajectory and step): for callers that vet data before they keep it.
 void check_step(const Step& s, const policy::Architecture& arch, const std::string& where);
+void check_group(const TrajectoryGroup& g, const policy::Architecture& arch);
+// How put() and check_group() name a step in their errors.
+std::string step_where(const TrajectoryGroup& g, size_t trajectory, size_t step);
 
 }  // namespace lfh::learner

@@ -43,8 +43,7 @@ Samples to_samples(const std::vector<const TrajectoryGroup*>& groups, const poli
     for (size_t ti = 0; ti < g->trajectories.size(); ++ti) {
       if (!g->trajectories[ti].success) continue;
       for (size_t si = 0; si < g->trajectories[ti].steps.size(); ++si) {
-        rows.put(row, g->trajectories[ti].steps[si], arch,
-                 "demo group " + g->group_id + " trajectory " + std::to_string(ti) + " step " + std::to_string(si));
+        rows.put(row, g->trajectories[ti].steps[si], arch, "demo " + step_where(*g, ti, si));
         std::copy(ids.begin(), ids.end(), k + row * arch.max_words);
         ++row;
       }
