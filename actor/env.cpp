@@ -133,6 +133,7 @@ StepResult Env::step(const float* action, Observation* next) {
   } else if (steps_ >= max_steps_) {
     r.done = true;
     r.termination = "timeout";
+    if (spec_.progress_reward) r.reward = static_cast<float>(tasks::progress(goal_, initial_, w, thresholds_));
   }
   if (next) *next = observe(std::move(w));
   return r;

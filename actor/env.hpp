@@ -20,9 +20,10 @@ namespace lfh::actor {
 
 struct EnvSpec {
   std::string camera = "agentview";
-  int image_size = 64;    // policy frames, square
-  int max_steps = 40;     // control steps per episode
-  double settle_s = 0.1;  // physics time after a reset before the first observation
+  int image_size = 64;           // policy frames, square
+  int max_steps = 40;            // control steps per episode
+  double settle_s = 0.1;         // physics time after a reset before the first observation
+  bool progress_reward = false;  // an episode that fails ends with tasks::progress, not 0
   sim::ControllerConfig controller;
 };
 
@@ -47,7 +48,8 @@ struct Observation {
 
 struct StepResult {
   bool done = false;
-  float reward = 0.f;  // 1 when the goal holds (the episode then ends), else 0
+  float reward = 0.f;  // 1 when the goal holds (the episode then ends); else 0, or with
+                       // EnvSpec::progress_reward the goal's progress when the episode ends
   bool success = false;
   std::string termination;  // "success", "timeout", "unstable: ..."
   sim::ActionCheck check;   // what the env did to the action

@@ -188,6 +188,8 @@ int body(int argc, char** argv) {
   const actor::Tabletop scene = actor::load_tabletop();
   actor::EnvSpec spec;
   spec.image_size = o.image_size;
+  // The dense baseline's reward trains; evaluations and demonstrations count successes only.
+  spec.progress_reward = config.actor.reward == "progress" && !o.eval && !o.demos;
   actor::EnvPool pool(scene.model, spec, scene.thresholds, o.k);
   tasks::Suite suite = tasks::load_suite(tasks::suite_path(o.suite), pool.env(0).vocabulary());
   tasks::check_layout(suite, actor::Env::footprints());

@@ -96,8 +96,12 @@ LearnerConfig parse_learner(config::Node n) {
   l.hindsight_lambda = n.get_double("hindsight_lambda", l.hindsight_lambda, 0, 1000);
   l.hindsight_cap = n.get_double("hindsight_cap", l.hindsight_cap, -1e9, 1e9);
   l.auto_cap = n.get_bool("auto_cap", l.auto_cap);
+  l.auto_lambda = n.get_bool("auto_lambda", l.auto_lambda);
   l.auto_cap_steps = static_cast<int>(n.get_int("auto_cap_steps", l.auto_cap_steps, 1, 1000));
   l.auto_cap_quantile = n.get_double("auto_cap_quantile", l.auto_cap_quantile, 0, 1);
+  l.hindsight_ratio = n.get_enum("hindsight_ratio", l.hindsight_ratio, {"paper", "decoupled"});
+  l.hindsight_weight_cap = n.get_double("hindsight_weight_cap", l.hindsight_weight_cap, 0.01, 1000);
+  l.kl_hindsight = n.get_bool("kl_hindsight", l.kl_hindsight);
   l.exploration_std = n.get_double("exploration_std", l.exploration_std, 0, 10);
   l.steps = static_cast<int>(n.get_int("steps", l.steps, 0, 1 << 30));
   l.checkpoint_every = static_cast<int>(n.get_int("checkpoint_every", l.checkpoint_every, 1, 1 << 30));
@@ -117,6 +121,7 @@ ActorConfig parse_actor(config::Node n) {
   a.groups_per_version = static_cast<int>(n.get_int("groups_per_version", a.groups_per_version, 1, 1 << 20));
   a.max_steps = static_cast<int>(n.get_int("max_steps", a.max_steps, 0, 10000));
   a.relabel_every = static_cast<int>(n.get_int("relabel_every", a.relabel_every, 0, 10000));
+  a.reward = n.get_enum("reward", a.reward, {"sparse", "progress"});
   a.seed = static_cast<uint64_t>(n.get_int("seed", static_cast<int64_t>(a.seed), 0, INT64_MAX));
   n.finish();
   return a;
@@ -132,6 +137,11 @@ RelabelerConfig parse_relabeler(config::Node n) {
   r.seed = static_cast<uint64_t>(n.get_int("seed", static_cast<int64_t>(r.seed), 0, INT64_MAX));
   r.concurrency = static_cast<int>(n.get_int("concurrency", r.concurrency, 1, 1024));
   r.queue = static_cast<int>(n.get_int("queue", r.queue, 1, 1 << 20));
+  config::Node q = n.section("prompt");
+  r.prompt.objects = q.get_bool("objects", r.prompt.objects);
+  r.prompt.nothing = q.get_bool("nothing", r.prompt.nothing);
+  r.prompt.unsure = q.get_bool("unsure", r.prompt.unsure);
+  q.finish();
   config::Node o = n.section("oracle");
   r.oracle.unsure_band = o.get_double("unsure_band", r.oracle.unsure_band, 0, 1);
   r.oracle.wrong_rate = o.get_double("wrong_rate", r.oracle.wrong_rate, 0, 1);
@@ -256,21 +266,24 @@ void dump(YAML::Emitter& e, const LearnerConfig& l) {
       "adam_eps", l.adam_eps)("weight_decay", l.weight_decay)("grad_clip", l.grad_clip)("clip_low", l.clip_low)(
       "clip_high", l.clip_high)("dual_clip", l.dual_clip)("log_ratio_limit", l.log_ratio_limit)("kl_beta", l.kl_beta)(
       "hindsight_lambda", l.hindsight_lambda)("hindsight_cap", l.hindsight_cap)("auto_cap", l.auto_cap)(
-      "auto_cap_steps", l.auto_cap_steps)("auto_cap_quantile", l.auto_cap_quantile)(
-      "exploration_std", l.exploration_std)("steps", l.steps)("checkpoint_every", l.checkpoint_every)("seed", l.seed);
+      "auto_lambda", l.auto_lambda)("auto_cap_steps", l.auto_cap_steps)("auto_cap_quantile", l.auto_cap_quantile)(
+      "hindsight_ratio", l.hindsight_ratio)("hindsight_weight_cap", l.hindsight_weight_cap)(
+      "kl_hindsight", l.kl_hindsight)("exploration_std", l.exploration_std)("steps", l.steps)(
+      "checkpoint_every", l.checkpoint_every)("seed", l.seed);
   Out{o.key("sft")}("epochs", l.sft.epochs)("batch", l.sft.batch)("lr", l.sft.lr)("val_fraction", l.sft.val_fraction)(
       "augment_shift", l.sft.augment_shift);
 }
 
 void dump(YAML::Emitter& e, const ActorConfig& a) {
   Out{e}("suite", a.suite)("k", a.k)("groups_per_version", a.groups_per_version)("max_steps", a.max_steps)(
-      "relabel_every", a.relabel_every)("seed", a.seed);
+      "relabel_every", a.relabel_every)("reward", a.reward)("seed", a.seed);
 }
 
 void dump(YAML::Emitter& e, const RelabelerConfig& r) {
   Out o(e);
   o("mode", r.mode)("selection", r.selection)("eta", r.eta)("fraction", r.fraction)("backend", r.backend)(
       "seed", r.seed)("concurrency", r.concurrency)("queue", r.queue);
+  Out{o.key("prompt")}("objects", r.prompt.objects)("nothing", r.prompt.nothing)("unsure", r.prompt.unsure);
   Out{o.key("oracle")}("unsure_band", r.oracle.unsure_band)("wrong_rate", r.oracle.wrong_rate)("flip_rate",
                                                                                                r.oracle.flip_rate);
   const auto& a = r.openai;

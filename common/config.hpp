@@ -75,6 +75,18 @@ struct LearnerConfig {
   bool auto_cap = false;       // c := quantile of the first auto_cap_steps' hindsight losses
   int auto_cap_steps = 3;
   double auto_cap_quantile = 0.85;
+  // lambda := the median over the first auto_cap_steps steps of |grad L_GRPO| / |grad L_H| (the
+  // first micro batch's, before lambda), so the two terms pull about equally (appendix B's
+  // rule); hindsight_lambda is used until then.
+  bool auto_lambda = false;
+  // The hindsight ratio. paper: pi(a|o,g') / pi_old(a|o,g), clipped (the action was sampled
+  // under g, so at theta_old it is not 1). decoupled: the trust region is taken around
+  // pi_old(.|o,g') — ratio pi(a|o,g') / pi_old(a|o,g'), clipped — and the off-policy weight
+  // pi_old(a|o,g') / pi_old(a|o,g), detached and capped at hindsight_weight_cap, scales the
+  // advantage (decoupled PPO / V-trace style truncated importance sampling).
+  std::string hindsight_ratio = "paper";
+  double hindsight_weight_cap = 1.0;
+  bool kl_hindsight = false;  // the KL term also over hindsight samples, under g' (the paper's objective)
   // Exploration noise std per action component for a run started from its initial checkpoint
   // (0: the checkpoint's). A resumed run keeps its checkpoint's and refuses another value.
   double exploration_std = 0;
@@ -90,6 +102,9 @@ struct ActorConfig {
   int groups_per_version = 4;  // with lag 0: groups rolled per policy version, then wait
   int max_steps = 0;           // caps every task's episode length in policy rollouts (not demos); 0: the suite's
   int relabel_every = 5;       // control steps between relabeler frames of TRAIN groups (0: none)
+  // sparse: 1 on success, else 0. progress: a dense reward from the privileged state, 1 on
+  // success, else the share of the commanded predicate's initial margin closed, in [0, 1).
+  std::string reward = "sparse";
   uint64_t seed = 1;
 };
 
@@ -121,6 +136,16 @@ struct OpenAiConfig {
   std::string cassette_path;     // JSONL of request key -> response body
 };
 
+// The parts of the relabeling question that the ablations switch off. The VLM's prompts lose
+// the marked section ({?name} ... {/name}); the oracle answers as that VLM would: without the
+// Nothing option it guesses a goal where it would have said Nothing, without unsure it scores
+// 1 or 0 whatever its band. The object list has no oracle meaning (it names only the grammar).
+struct PromptParts {
+  bool objects = true;  // the scene's object list
+  bool nothing = true;  // the "Nothing" answer to the proposal
+  bool unsure = true;   // the "unsure" answer to the scoring
+};
+
 // lfh-relabeler: which groups it takes and how it answers (docs/ARCHITECTURE.md, relabeler).
 struct RelabelerConfig {
   std::string mode = "lfh";             // lfh | rephrase-only | reward-only | random-reward
@@ -131,6 +156,7 @@ struct RelabelerConfig {
   uint64_t seed = 1;               // anchors, random selection, noise: hash(seed, group_id)
   int concurrency = 8;             // backend calls in flight
   int queue = 64;                  // groups waiting; the oldest is answered BACKEND_FAILED when full
+  PromptParts prompt;
   OracleConfig oracle;
   OpenAiConfig openai;
 };

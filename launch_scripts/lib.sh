@@ -49,9 +49,12 @@ lfh_need_config() {
 # lfh_method METHOD: what a comparison method name means, or an exit (2) naming what is wrong
 # with it. Sets METHOD_SETS (--set KEY=VALUE pairs that every process of the method's runs
 # takes; each reads its own section) and RELABELER (1: the method runs a relabeler). LfH
-# variants chain options: lfh-lamX (hindsight_lambda), lfh-autocap, -etaX / -all / -random
-# (selection); grpo and lfh both take -dualX (dual_clip, on every term) and -stdX (exploration
-# noise std X from the initial checkpoint on).
+# variants chain options: lfh-lamX (hindsight_lambda), lfh-autocap, -etaX / -all / -random[X]
+# (selection; X the random fraction), -dec (the decoupled hindsight ratio) with -wcapX (its
+# weight cap), -klX (KL to the initial policy, beta X, on hindsight samples too), the prompt
+# ablations -noobjects / -nonothing / -nounsure; grpo and lfh both take -dualX (dual_clip, on
+# every term) and -stdX (exploration noise std X from the initial checkpoint on); grpo-dense is
+# GRPO on the dense progress reward (actor.reward = progress).
 lfh_method() {
   METHOD_SETS=(--set learner.algorithm=lfh)
   RELABELER=1
@@ -67,18 +70,28 @@ lfh_method() {
   local opts opt
   IFS=- read -ra opts <<< "${1#"$base"}"
   for opt in "${opts[@]}"; do
-    if [[ "$opt" =~ ^(eta|lam|dual|std) ]] && ! [[ "$opt" =~ ^(eta|lam|dual|std)[0-9]+(\.[0-9]+)?$ ]]; then
+    if [[ "$opt" =~ ^(eta|lam|dual|std|wcap|kl) ]] && ! [[ "$opt" =~ ^(eta|lam|dual|std|wcap|kl)[0-9]+(\.[0-9]+)?$ ]]; then
       echo "$(basename "$0" .sh): '$opt' in method '$1' needs a number (e.g. lam0.5)" >&2
       exit 2
     fi
-    if [ "$base" = grpo ] && [ -n "$opt" ] && [[ ! "$opt" =~ ^(std|dual) ]]; then
-      echo "$(basename "$0" .sh): '$opt' in method '$1' is an LfH option (grpo takes only stdX and dualX)" >&2
+    if [ "$base" = grpo ] && [ -n "$opt" ] && [[ ! "$opt" =~ ^(std|dual|dense$) ]]; then
+      echo "$(basename "$0" .sh): '$opt' in method '$1' is an LfH option (grpo takes only stdX, dualX and dense)" >&2
       exit 2
     fi
     case "$opt" in
       "") ;;
       eta[0-9]*) METHOD_SETS+=(--set relabeler.selection=threshold --set "relabeler.eta=${opt#eta}") ;;
       all | random) METHOD_SETS+=(--set "relabeler.selection=$opt") ;;
+      random[0-9]*)
+        [[ "$opt" =~ ^random(0?\.[0-9]+|1(\.0+)?)$ ]] || { echo "$(basename "$0" .sh): '$opt' in method '$1': the random fraction is a number in [0, 1] (e.g. random0.7)" >&2; exit 2; }
+        METHOD_SETS+=(--set relabeler.selection=random --set "relabeler.fraction=${opt#random}") ;;
+      dec) METHOD_SETS+=(--set learner.hindsight_ratio=decoupled) ;;
+      wcap[0-9]*) METHOD_SETS+=(--set "learner.hindsight_weight_cap=${opt#wcap}") ;;
+      kl[0-9]*) METHOD_SETS+=(--set "learner.kl_beta=${opt#kl}" --set learner.kl_hindsight=true) ;;
+      noobjects) METHOD_SETS+=(--set relabeler.prompt.objects=false) ;;
+      nonothing) METHOD_SETS+=(--set relabeler.prompt.nothing=false) ;;
+      nounsure) METHOD_SETS+=(--set relabeler.prompt.unsure=false) ;;
+      dense) METHOD_SETS+=(--set actor.reward=progress) ;;
       lam[0-9]*) METHOD_SETS+=(--set "learner.hindsight_lambda=${opt#lam}") ;;
       dual[0-9]*) METHOD_SETS+=(--set "learner.dual_clip=${opt#dual}") ;;
       autocap) METHOD_SETS+=(--set learner.auto_cap=true) ;;
@@ -173,7 +186,7 @@ lfh_sft() { lfh_once "$(dirname "$2")/.lock" lfh_sft_exists lfh_sft_now "$@"; }
 lfh_sft_exists() { [ -f "$2/step_000000/meta.json" ]; }
 lfh_sft_now() {
   echo "$(basename "$0" .sh): behaviour cloning (progress in $run_dir/logs/sft.log)"
-  LFH_TORCH_THREADS=2 "$bin/lfh-learner" "${common[@]}" --experiment "$experiment" sft --demos "$1" \
+  LFH_TORCH_THREADS="${LFH_TORCH_THREADS:-2}" "$bin/lfh-learner" "${common[@]}" --experiment "$experiment" sft --demos "$1" \
     --out "$2" --log-file "$run_dir/logs/sft.log"
 }
 
@@ -328,7 +341,7 @@ lfh_train_run_unlocked() {
   local llog="$logs/learner.log"
   touch "$llog"  # a resumed run appends: its earlier log stays
   lfh_follow "$rdir/metrics.jsonl" lfh_metrics_progress "$steps"
-  LFH_TORCH_THREADS=2 "$bin/lfh-learner" "${run[@]}" train --init "$init" \
+  LFH_TORCH_THREADS="${LFH_TORCH_THREADS:-2}" "$bin/lfh-learner" "${run[@]}" train --init "$init" \
     --checkpoint-dir "$rdir/checkpoints" --metrics "$rdir/metrics.jsonl" "${resume[@]}" 2>>"$llog" &
   learner_pid=$!
   # Liveness from the heartbeats: a process that stops sending them (hung, stopped, killed

@@ -114,7 +114,8 @@ int run_loss(const Config& config, const std::string& batch_path, const std::str
     for (auto& h : r.hindsight) answers[h.group_id] = h;
   const policy::Tokenizer tok(net->architecture());
   const learner::StepBatch b = learner::build_batch(r.groups, answers, tok, net->architecture());
-  learner::UpdateOptions o = learner::update_options(config.learner, config.learner.hindsight_cap);
+  learner::UpdateOptions o =
+      learner::update_options(config.learner, config.learner.hindsight_cap, config.learner.hindsight_lambda);
   o.kl_beta = 0;  // no reference policy here: the KL term is not part of this report
   const learner::LossReport rep = learner::loss_report(net, b, o, nullptr);
   if (json) {

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <sstream>
 
 #include "learner/loss.hpp"
@@ -12,11 +13,13 @@ RunState RunState::fresh(const LearnerConfig& c) {
   RunState s;
   s.cap = c.hindsight_cap;
   s.cap_fixed = !c.auto_cap;
+  s.lambda = c.hindsight_lambda;
+  s.lambda_fixed = !c.auto_lambda;
   s.rng.seed(c.seed);
   return s;
 }
 
-RunState RunState::restored(const policy::CheckpointMeta& m) {
+RunState RunState::restored(const policy::CheckpointMeta& m, const LearnerConfig& c) {
   RunState s;
   std::istringstream(m.rng_state) >> s.rng;
   s.version = m.version;
@@ -25,6 +28,9 @@ RunState RunState::restored(const policy::CheckpointMeta& m) {
   s.cap = m.cap;
   s.cap_fixed = m.cap_fixed;
   s.early_losses = m.early_hindsight_losses;
+  s.lambda = m.lambda >= 0 ? m.lambda : c.hindsight_lambda;
+  s.lambda_fixed = m.lambda >= 0 ? m.lambda_fixed : !c.auto_lambda;
+  s.early_grad_ratios = m.early_grad_ratios;
   return s;
 }
 
@@ -41,12 +47,26 @@ policy::CheckpointMeta RunState::meta(const policy::Architecture& arch, const st
   m.cap = cap;
   m.cap_fixed = cap_fixed;
   m.early_hindsight_losses = early_losses;
+  m.lambda = lambda;
+  m.lambda_fixed = lambda_fixed;
+  m.early_grad_ratios = early_grad_ratios;
   return m;
 }
 
 void RunState::advance(const UpdateStats& us, const LearnerConfig& c) {
   ++step;
   ++version;
+  if (!lambda_fixed) {
+    // grad_norm_hindsight is of lambda * min(L_H, c): divided by lambda, the term's own pull.
+    if (us.grad_norm_grpo > 0 && us.grad_norm_hindsight > 0 && lambda > 0)
+      early_grad_ratios.push_back(us.grad_norm_grpo / (us.grad_norm_hindsight / lambda));
+    if (step >= c.auto_cap_steps && !early_grad_ratios.empty()) {
+      lambda = std::clamp(quantile(early_grad_ratios, 0.5), 0.01, 100.0);
+      lambda_fixed = true;
+      spdlog::info("auto lambda: lambda = {:.4f}, the median |grad L_GRPO| / |grad L_H| of {} steps", lambda,
+                   early_grad_ratios.size());
+    }
+  }
   if (cap_fixed) return;
   early_losses.insert(early_losses.end(), us.hindsight_losses.begin(), us.hindsight_losses.end());
   if (step >= c.auto_cap_steps && !early_losses.empty()) {

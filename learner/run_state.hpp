@@ -21,16 +21,20 @@ struct RunState {
   double cap = 1e9;
   bool cap_fixed = true;  // false while the auto cap still collects early hindsight losses
   std::vector<double> early_losses;
+  double lambda = 1;
+  bool lambda_fixed = true;  // false while the auto lambda still collects gradient-norm ratios
+  std::vector<double> early_grad_ratios;
   std::mt19937_64 rng;
 
   // A run from its initial checkpoint.
   static RunState fresh(const LearnerConfig& c);
-  // A run resumed from a checkpoint's meta.
-  static RunState restored(const policy::CheckpointMeta& m);
+  // A run resumed from a checkpoint's meta (c gives lambda where an older meta has none).
+  static RunState restored(const policy::CheckpointMeta& m, const LearnerConfig& c);
   // The meta of a checkpoint of this state.
   policy::CheckpointMeta meta(const policy::Architecture& arch, const std::string& config_hash) const;
   // After an update: the next step and version; the auto cap collects the step's hindsight
-  // losses and fixes c at their quantile after auto_cap_steps steps (logged once).
+  // losses and fixes c at their quantile after auto_cap_steps steps (logged once); the auto
+  // lambda likewise with the step's gradient-norm ratio.
   void advance(const UpdateStats& us, const LearnerConfig& c);
 };
 

@@ -11,8 +11,8 @@ namespace lfh::learner {
 namespace {
 
 // What the relabeler named for each group it relabeled: the commanded instruction, the hindsight
-// one, and how many of the K rollouts achieved the latter (R~ >= 0.5), so that a run shows which
-// goals hindsight taught.
+// one, how many of the K rollouts achieved the latter (R~ >= 0.5) and how many the backend was
+// unsure of (R~ = 0.5), so that a run shows which goals hindsight taught and how often it abstained.
 nlohmann::ordered_json named_goals(const std::vector<TrajectoryGroup>& groups,
                                    const std::map<std::string, HindsightGroup>& answers) {
   auto out = nlohmann::ordered_json::array();
@@ -21,7 +21,11 @@ nlohmann::ordered_json named_goals(const std::vector<TrajectoryGroup>& groups,
     if (a == answers.end() || a->second.status != HindsightStatus::Relabeled) continue;
     const auto achieved =
         std::count_if(a->second.rewards.begin(), a->second.rewards.end(), [](float r) { return r >= 0.5f; });
-    out.push_back({{"instruction", g.instruction}, {"hindsight", a->second.instruction}, {"achieved", achieved}});
+    const auto unsure = std::count(a->second.rewards.begin(), a->second.rewards.end(), 0.5f);
+    out.push_back({{"instruction", g.instruction},
+                   {"hindsight", a->second.instruction},
+                   {"achieved", achieved},
+                   {"unsure", unsure}});
   }
   return out;
 }
@@ -111,9 +115,12 @@ nlohmann::ordered_json StepRecord::to_json() const {
   j["clip_frac_hindsight"] = us.clip_frac_hindsight;
   j["dual_clip_frac"] = us.dual_clip_frac;
   j["cap"] = cap;
+  j["lambda"] = lambda;
   j["cap_bind_frac"] = us.cap_bind_frac;
   j["ratio_grpo_max_dev_first"] = us.ratio_grpo_max_dev_first;
   j["ratio_hindsight_q"] = {us.ratio_hindsight_q10, us.ratio_hindsight_q50, us.ratio_hindsight_q90};
+  j["weight_hindsight_q"] = {us.weight_hindsight_q10, us.weight_hindsight_q50, us.weight_hindsight_q90};
+  j["weight_cap_frac"] = us.weight_cap_frac;
   j["grad_norm"] = us.grad_norm;
   j["grad_norm_grpo"] = us.grad_norm_grpo;
   j["grad_norm_hindsight"] = us.grad_norm_hindsight;

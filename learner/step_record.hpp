@@ -31,6 +31,7 @@ struct StepRecord {
   uint64_t foreign = 0, malformed = 0;  // samples of another experiment; groups the policy cannot take
   UpdateStats update;
   double cap = 0;
+  double lambda = 1;  // the hindsight weight in force
   double wait_s = 0, compute_s = 0, publish_s = 0, wall_s = 0;
 
   double train_success() const { return trajectories ? double(successes) / trajectories : 0.0; }

@@ -102,7 +102,7 @@ Model open_model(const LearnerConfig& lc, const TrainOptions& opt, const Paths& 
                                                                   .eps(lc.adam_eps)
                                                                   .weight_decay(lc.weight_decay));
   if (resume_from) {
-    m.state = RunState::restored(policy::load_checkpoint(*resume_from, m.net, m.optimizer.get(), chash));
+    m.state = RunState::restored(policy::load_checkpoint(*resume_from, m.net, m.optimizer.get(), chash), lc);
     spdlog::info("resumed from {} (step {}, policy version {})", *resume_from, m.state.step, m.state.version);
   } else {
     m.state = RunState::fresh(lc);
@@ -185,6 +185,10 @@ std::string config_hash(const Config& config) {
   j["kl_beta"] = c.kl_beta;
   j["hindsight"] = {c.hindsight_lambda, c.hindsight_cap, double(c.auto_cap), double(c.auto_cap_steps),
                     c.auto_cap_quantile};
+  // Added later: hashed only when set away from their defaults, so older runs still resume.
+  if (c.auto_lambda) j["auto_lambda"] = true;
+  if (c.hindsight_ratio != "paper") j["hindsight_ratio"] = {c.hindsight_ratio, c.hindsight_weight_cap};
+  if (c.kl_hindsight) j["kl_hindsight"] = true;
   j["seed"] = c.seed;
   return fnv1a64_hex(j.dump());
 }
@@ -257,7 +261,7 @@ int train(const Config& config, const TrainOptions& opt) {
     // 3. Build the batch; 4. update.
     const auto t_compute = Clock::now();
     const StepBatch batch = build_batch(groups, answers, tokenizer, net->architecture());
-    const UpdateStats us = update(net, *model.optimizer, batch, update_options(lc, st.cap), st.rng,
+    const UpdateStats us = update(net, *model.optimizer, batch, update_options(lc, st.cap, st.lambda), st.rng,
                                   model.reference ? &*model.reference : nullptr);
     st.advance(us, lc);
     const double compute_s = seconds_since(t_compute);
@@ -281,6 +285,7 @@ int train(const Config& config, const TrainOptions& opt) {
     rec.malformed = inbox.malformed();
     rec.update = us;
     rec.cap = st.cap;
+    rec.lambda = st.lambda;
     rec.wait_s = wait_s;
     rec.compute_s = compute_s;
     rec.publish_s = publish_s;

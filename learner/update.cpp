@@ -10,6 +10,15 @@
 namespace lfh::learner {
 namespace {
 
+// What the hindsight samples are measured against: pi_old(a|o,g) and their advantages as they
+// are (the paper's ratio), or pi_old(a|o,g') and advantages scaled by the capped off-policy
+// weight (decoupled). [N] tensors over the batch's rows.
+struct HindsightBase {
+  torch::Tensor old_logprob, adv;
+  std::vector<double> weights;  // decoupled: the uncapped weights of the hindsight samples
+  int64_t capped = 0;
+};
+
 // One micro batch's forward: every term and what the stats need.
 struct MicroTerms {
   torch::Tensor grpo, hindsight, hindsight_capped, kl, total;
@@ -21,16 +30,46 @@ struct MicroTerms {
 
 torch::Tensor zero_like_loss(const torch::Tensor& t) { return t.sum() * 0.0; }
 
+// log pi(a|o,g) of `rows` under `tokens`, without gradient.
+torch::Tensor logprob_of(policy::PolicyNet& net, const StepBatch& b, const torch::Tensor& rows,
+                         const torch::Tensor& tokens) {
+  torch::NoGradGuard ng;
+  return net->log_prob(
+      net->mean(b.frames.index_select(0, rows), tokens.index_select(0, rows), b.proprio.index_select(0, rows)),
+      b.actions.index_select(0, rows));
+}
+
+HindsightBase hindsight_base(policy::PolicyNet& net, const StepBatch& b, const UpdateOptions& o) {
+  HindsightBase hb{b.old_logprob, b.hind_adv, {}, 0};
+  if (!o.decoupled || b.hind_samples == 0) return hb;
+  const auto rows = b.hind_mask.nonzero().squeeze(1);
+  std::vector<torch::Tensor> parts;
+  for (int64_t at = 0; at < rows.numel(); at += o.micro_batch)
+    parts.push_back(
+        logprob_of(net, b, rows.slice(0, at, std::min<int64_t>(at + o.micro_batch, rows.numel())), b.hind_tokens));
+  const auto old_g2 = torch::cat(parts);
+  const auto log_w =
+      (old_g2 - b.old_logprob.index_select(0, rows)).clamp(-o.clip.log_ratio_limit, o.clip.log_ratio_limit);
+  const auto w = torch::exp(log_w);
+  const auto wc = w.clamp_max(o.weight_cap);
+  hb.old_logprob = b.old_logprob.clone().index_copy_(0, rows, old_g2);
+  hb.adv = b.hind_adv.clone().index_copy_(0, rows, b.hind_adv.index_select(0, rows) * wc);
+  const auto wd = w.to(torch::kFloat64).contiguous();
+  hb.weights.assign(wd.data_ptr<double>(), wd.data_ptr<double>() + wd.numel());
+  hb.capped = w.gt(o.weight_cap).sum().item<int64_t>();
+  return hb;
+}
+
 MicroTerms forward_micro(policy::PolicyNet& net, const StepBatch& b, const torch::Tensor& rows, const UpdateOptions& o,
-                         policy::PolicyNet* reference) {
+                         const HindsightBase& hb, policy::PolicyNet* reference) {
   MicroTerms m;
   const auto features = net->stem(b.frames.index_select(0, rows));
   const auto proprio = b.proprio.index_select(0, rows);
   const auto actions = b.actions.index_select(0, rows);
-  const auto old_lp = b.old_logprob.index_select(0, rows);
 
   const auto run = [&](const torch::Tensor& mask, const torch::Tensor& tokens, const torch::Tensor& adv,
-                       torch::Tensor& rows_out, torch::Tensor& lp_out, Surrogate& s) -> int64_t {
+                       const torch::Tensor& old_logprob, torch::Tensor& rows_out, torch::Tensor& lp_out,
+                       Surrogate& s) -> int64_t {
     const auto pos = mask.index_select(0, rows).nonzero().squeeze(1);
     rows_out = rows.index_select(0, pos);
     const int64_t n = pos.numel();
@@ -41,28 +80,28 @@ MicroTerms forward_micro(policy::PolicyNet& net, const StepBatch& b, const torch
     const auto lang = net->encode_instruction(tokens.index_select(0, rows_out));
     const auto mean = net->head(features.index_select(0, pos), lang, proprio.index_select(0, pos));
     lp_out = net->log_prob(mean, actions.index_select(0, pos));
-    s = clipped_surrogate(lp_out, old_lp.index_select(0, pos), adv.index_select(0, rows_out), o.clip);
+    s = clipped_surrogate(lp_out, old_logprob.index_select(0, rows_out), adv.index_select(0, rows_out), o.clip);
     return n;
   };
-  m.n_orig = run(b.orig_mask, b.orig_tokens, b.orig_adv, m.orig_rows, m.orig_lp, m.g);
-  m.n_hind = run(b.hind_mask, b.hind_tokens, b.hind_adv, m.hind_rows, m.hind_lp, m.h);
+  m.n_orig = run(b.orig_mask, b.orig_tokens, b.orig_adv, b.old_logprob, m.orig_rows, m.orig_lp, m.g);
+  m.n_hind = run(b.hind_mask, b.hind_tokens, hb.adv, hb.old_logprob, m.hind_rows, m.hind_lp, m.h);
   m.grpo = m.g.loss;
   m.hindsight = m.h.loss;
   m.hindsight_capped = m.n_hind ? capped_hindsight(m.hindsight, o.lambda, o.cap) : m.hindsight;
   m.kl = zero_like_loss(features);
-  if (o.kl_beta > 0 && m.n_orig > 0) {
+  const bool kl_hind = o.kl_hindsight && m.n_hind > 0;
+  if (o.kl_beta > 0 && (m.n_orig > 0 || kl_hind)) {
     if (!reference) throw Error("learner update: kl_beta > 0 needs a reference policy");
-    torch::Tensor ref_lp;
-    {
-      torch::NoGradGuard ng;
-      const auto r = m.orig_rows;
-      ref_lp = (*reference)
-                   ->log_prob((*reference)
-                                  ->mean(b.frames.index_select(0, r), b.orig_tokens.index_select(0, r),
-                                         b.proprio.index_select(0, r)),
-                              b.actions.index_select(0, r));
+    std::vector<torch::Tensor> lp, ref;
+    if (m.n_orig > 0) {
+      lp.push_back(m.orig_lp);
+      ref.push_back(logprob_of(*reference, b, m.orig_rows, b.orig_tokens));
     }
-    m.kl = k3_kl(m.orig_lp, ref_lp);
+    if (kl_hind) {  // under the instruction the sample is trained with
+      lp.push_back(m.hind_lp);
+      ref.push_back(logprob_of(*reference, b, m.hind_rows, b.hind_tokens));
+    }
+    m.kl = k3_kl(torch::cat(lp), torch::cat(ref));
   }
   m.total = m.grpo + m.hindsight_capped + o.kl_beta * m.kl;
   return m;
@@ -98,7 +137,7 @@ std::vector<std::pair<size_t, size_t>> spans(const std::vector<int64_t>& order, 
 
 }  // namespace
 
-UpdateOptions update_options(const LearnerConfig& c, double cap) {
+UpdateOptions update_options(const LearnerConfig& c, double cap, double lambda) {
   UpdateOptions o;
   o.epochs = c.epochs;
   o.micro_batch = c.micro_batch;
@@ -107,10 +146,13 @@ UpdateOptions update_options(const LearnerConfig& c, double cap) {
   o.clip.eps_high = c.clip_high;
   o.clip.dual_clip = c.dual_clip;
   o.clip.log_ratio_limit = c.log_ratio_limit;
-  o.lambda = c.hindsight_lambda;
+  o.lambda = lambda;
   o.cap = cap;
   o.kl_beta = c.kl_beta;
+  o.kl_hindsight = c.kl_hindsight;
   o.grad_clip = c.grad_clip;
+  o.decoupled = c.hindsight_ratio == "decoupled";
+  o.weight_cap = c.hindsight_weight_cap;
   return o;
 }
 
@@ -129,6 +171,13 @@ UpdateStats update(policy::PolicyNet& net, torch::optim::Optimizer& optimizer, c
     const auto sum = (om + hm).contiguous();
     std::copy(sum.data_ptr<int>(), sum.data_ptr<int>() + b.rows, samples.begin());
   }
+  const HindsightBase hb = hindsight_base(net, b, o);  // before any step: theta_old
+  if (!hb.weights.empty()) {
+    st.weight_hindsight_q10 = quantile(hb.weights, 0.1);
+    st.weight_hindsight_q50 = quantile(hb.weights, 0.5);
+    st.weight_hindsight_q90 = quantile(hb.weights, 0.9);
+    st.weight_cap_frac = static_cast<double>(hb.capped) / static_cast<double>(hb.weights.size());
+  }
   std::vector<int64_t> order(b.rows);
   double clipped_g = 0, clipped_h = 0, dual = 0, n_g = 0, n_h = 0, cap_binds = 0, hind_micro = 0;
   std::vector<double> hind_ratios;
@@ -141,7 +190,7 @@ UpdateStats update(policy::PolicyNet& net, torch::optim::Optimizer& optimizer, c
       optimizer.zero_grad();
       for (const auto& [mb, me] : micros) {
         const auto rows = torch::tensor(std::vector<int64_t>(order.begin() + mb, order.begin() + me));
-        MicroTerms m = forward_micro(net, b, rows, o, reference);
+        MicroTerms m = forward_micro(net, b, rows, o, hb, reference);
         if (first) {
           st.grad_norm_grpo = grad_norm_of(m.grpo, params);
           st.grad_norm_hindsight = grad_norm_of(m.hindsight_capped, params);
@@ -208,7 +257,8 @@ LossReport loss_report(policy::PolicyNet& net, const StepBatch& b, const UpdateO
   torch::NoGradGuard ng;
   net->eval();
   const auto rows = torch::arange(b.rows, torch::kInt64);
-  MicroTerms m = forward_micro(net, b, rows, o, reference);
+  const HindsightBase hb = hindsight_base(net, b, o);
+  MicroTerms m = forward_micro(net, b, rows, o, hb, reference);
   rep.loss_grpo = m.grpo.item<double>();
   rep.loss_hindsight = m.hindsight.item<double>();
   rep.loss_hindsight_capped = m.hindsight_capped.item<double>();
@@ -222,7 +272,7 @@ LossReport loss_report(policy::PolicyNet& net, const StepBatch& b, const UpdateO
       t.hindsight = hind;
       t.advantage = adv[t.row].item<double>();
       t.new_logprob = lp[k].item<double>();
-      t.old_logprob = b.old_logprob[t.row].item<double>();
+      t.old_logprob = (hind ? hb.old_logprob : b.old_logprob)[t.row].item<double>();
       t.ratio = s.ratio[k].item<double>();
       t.clipped = s.clipped[k].item<bool>();
       rep.samples.push_back(t);
@@ -233,7 +283,7 @@ LossReport loss_report(policy::PolicyNet& net, const StepBatch& b, const UpdateO
     rep.clip_frac_grpo = m.g.clipped.to(torch::kFloat64).mean().item<double>();
   }
   if (m.n_hind) {
-    add(m.hind_rows, m.hind_lp, m.h, b.hind_adv, true);
+    add(m.hind_rows, m.hind_lp, m.h, hb.adv, true);
     rep.clip_frac_hindsight = m.h.clipped.to(torch::kFloat64).mean().item<double>();
   }
   return rep;

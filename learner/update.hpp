@@ -29,7 +29,10 @@ struct UpdateOptions {
   double lambda = 1.0;
   double cap = 1e9;
   double kl_beta = 0;
-  double grad_clip = 1.0;  // 0: off
+  bool kl_hindsight = false;  // the KL term over hindsight samples too (under g')
+  double grad_clip = 1.0;     // 0: off
+  bool decoupled = false;     // learner.hindsight_ratio = decoupled (LearnerConfig says how)
+  double weight_cap = 1.0;    // caps the decoupled off-policy weight
 };
 
 struct UpdateStats {
@@ -40,14 +43,18 @@ struct UpdateStats {
   double cap_bind_frac = 0;                                                               // micro batches where L_H > c
   double ratio_grpo_max_dev_first = 0;  // max |r - 1| of original samples in the first micro batch
   double ratio_hindsight_q10 = 0, ratio_hindsight_q50 = 0, ratio_hindsight_q90 = 0;
+  // Decoupled only: the off-policy weight pi_old(a|o,g') / pi_old(a|o,g) before its cap, and
+  // the share of hindsight samples the cap bound.
+  double weight_hindsight_q10 = 0, weight_hindsight_q50 = 0, weight_hindsight_q90 = 0;
+  double weight_cap_frac = 0;
   double grad_norm = 0;                                // mean pre-clip norm over optimizer steps
   double grad_norm_grpo = 0, grad_norm_hindsight = 0;  // of each term alone, first micro batch
   std::vector<double> hindsight_losses;                // uncapped, per micro batch with hindsight samples
 };
 
-// The update's options from the learner config, with hindsight cap `cap` (the configured one,
-// or the auto cap in force).
-UpdateOptions update_options(const LearnerConfig& config, double cap);
+// The update's options from the learner config, with hindsight cap `cap` and weight `lambda`
+// (the configured ones, or the auto values in force).
+UpdateOptions update_options(const LearnerConfig& config, double cap, double lambda);
 
 // `reference` may be null (kl_beta must then be 0).
 UpdateStats update(policy::PolicyNet& net, torch::optim::Optimizer& optimizer, const StepBatch& batch,

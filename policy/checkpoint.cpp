@@ -51,6 +51,9 @@ std::string save_checkpoint(const std::string& dir, const CheckpointMeta& meta, 
   j["cap"] = meta.cap;
   j["cap_fixed"] = meta.cap_fixed;
   j["early_hindsight_losses"] = meta.early_hindsight_losses;
+  j["lambda"] = meta.lambda;
+  j["lambda_fixed"] = meta.lambda_fixed;
+  j["early_grad_ratios"] = meta.early_grad_ratios;
   const std::string text = j.dump(2) + "\n";
   const auto params = encode_parameters(*net);
   write_file(tmp / "policy.lfhw", params.data(), params.size());
@@ -95,6 +98,9 @@ CheckpointMeta read_checkpoint_meta(const std::string& path) {
     m.cap = j.at("cap").get<double>();
     m.cap_fixed = j.at("cap_fixed").get<bool>();
     m.early_hindsight_losses = j.at("early_hindsight_losses").get<std::vector<double>>();
+    m.lambda = j.value("lambda", -1.0);  // absent before auto_lambda existed
+    m.lambda_fixed = j.value("lambda_fixed", true);
+    m.early_grad_ratios = j.value("early_grad_ratios", std::vector<double>{});
     return m;
   } catch (const nlohmann::json::exception& e) {
     throw Error("checkpoint " + path + ": meta.json: " + e.what());

@@ -24,6 +24,9 @@ struct CheckpointMeta {
   double cap = 0;            // the hindsight cap in force
   bool cap_fixed = true;     // false while auto_cap is still collecting
   std::vector<double> early_hindsight_losses;
+  double lambda = -1;        // the hindsight lambda in force (< 0: the config's; older checkpoints)
+  bool lambda_fixed = true;  // false while auto_lambda is still collecting
+  std::vector<double> early_grad_ratios;
   std::string kind = "rl";  // "sft", "init" (untrained, lfh-learner init) or "rl"
 };
 

@@ -5,7 +5,7 @@ add_library(lfh_relabel SHARED rules.cpp oracle.cpp service.cpp evaluate.cpp vlm
 target_include_directories(lfh_relabel PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lfh_relabel PUBLIC lfh_common lfh_tasks nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE CURL::libcurl lfh_video)
-target_compile_definitions(lfh_relabel PRIVATE LFH_PROMPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/prompts")
+target_compile_definitions(lfh_relabel PUBLIC LFH_PROMPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/prompts")
 
 add_executable(lfh-relabeler main.cpp)
 target_link_libraries(lfh-relabeler PRIVATE lfh_relabel lfh_video)

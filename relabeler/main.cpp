@@ -34,8 +34,10 @@ using namespace std::chrono_literals;
 std::unique_ptr<relabeler::Backend> make_backend(const Config& c) {
   if (c.relabeler.backend == "oracle")
     return std::make_unique<relabeler::OracleBackend>(
-        tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml"), c.relabeler.oracle, c.relabeler.seed);
-  if (c.relabeler.backend == "openai") return std::make_unique<relabeler::OpenAiBackend>(c.relabeler.openai);
+        tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml"), c.relabeler.oracle, c.relabeler.seed,
+        c.relabeler.prompt);
+  if (c.relabeler.backend == "openai")
+    return std::make_unique<relabeler::OpenAiBackend>(c.relabeler.openai, c.relabeler.prompt);
   throw Error("relabeler: unknown backend '" + c.relabeler.backend + "'");
 }
 

@@ -67,11 +67,31 @@ std::string base64(const uint8_t* d, size_t n) {
   return out;
 }
 
-OpenAiBackend::OpenAiBackend(OpenAiConfig c) : config_(std::move(c)) {
+std::string prompt_sections(std::string t, const std::map<std::string, bool>& keep, const std::string& file) {
+  for (const auto& [name, on] : keep)
+    for (size_t open = t.find("{?" + name + "}"); open != std::string::npos; open = t.find("{?" + name + "}", open)) {
+      const std::string close_tag = "{/" + name + "}";
+      const size_t close = t.find(close_tag, open);
+      if (close == std::string::npos) throw Error("openai backend: " + file + ": {?" + name + "} is never closed");
+      if (on) {
+        t.erase(close, close_tag.size());
+        t.erase(open, name.size() + 3);
+      } else {
+        t.erase(open, close + close_tag.size() - open);
+      }
+    }
+  return t;
+}
+
+OpenAiBackend::OpenAiBackend(OpenAiConfig c, PromptParts parts) : config_(std::move(c)) {
   static CurlInit init;
   const std::string dir = std::string(LFH_PROMPTS_DIR);
-  propose_template_ = read_text(config_.propose_prompt.empty() ? dir + "/propose.txt" : config_.propose_prompt);
-  score_template_ = read_text(config_.score_prompt.empty() ? dir + "/score.txt" : config_.score_prompt);
+  const std::string propose = config_.propose_prompt.empty() ? dir + "/propose.txt" : config_.propose_prompt;
+  const std::string score = config_.score_prompt.empty() ? dir + "/score.txt" : config_.score_prompt;
+  const std::map<std::string, bool> keep{
+      {"objects", parts.objects}, {"nothing", parts.nothing}, {"unsure", parts.unsure}};
+  propose_template_ = prompt_sections(read_text(propose), keep, propose);
+  score_template_ = prompt_sections(read_text(score), keep, score);
   if (const char* k = std::getenv(config_.api_key_env.c_str())) api_key_ = k;
   if (config_.cassette == "replay") {
     std::ifstream in(config_.cassette_path);

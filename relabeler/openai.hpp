@@ -21,10 +21,14 @@ struct HttpResult {
   std::string error;  // curl's message when status is 0
 };
 
+// A prompt template with each marked section "{?name}...{/name}" kept (markers removed) or cut
+// as `keep` says; throws lfh::Error naming `file` for a section opened and never closed.
+std::string prompt_sections(std::string text, const std::map<std::string, bool>& keep, const std::string& file);
+
 class OpenAiBackend : public Backend {
  public:
   // Throws lfh::Error for an unreadable prompt file or a cassette that cannot be opened.
-  explicit OpenAiBackend(OpenAiConfig config);
+  explicit OpenAiBackend(OpenAiConfig config, PromptParts parts = {});
   std::string name() const override { return "openai:" + config_.model; }
   Proposal propose(const TrajectoryGroup& group, int anchor) override;
   Scores score(const TrajectoryGroup& group, const std::string& instruction) override;

@@ -109,14 +109,33 @@ std::vector<Goal> achieved_goals(const TrajectoryGroup& g, size_t i, const tasks
   return out;
 }
 
-OracleBackend::OracleBackend(tasks::Thresholds thresholds, OracleConfig config, uint64_t seed)
-    : thresholds_(std::move(thresholds)), config_(config), seed_(seed) {}
+OracleBackend::OracleBackend(tasks::Thresholds thresholds, OracleConfig config, uint64_t seed, PromptParts parts)
+    : thresholds_(std::move(thresholds)), config_(config), seed_(seed), parts_(parts) {}
+
+// Without the Nothing option a VLM still names something: a goal of the scene drawn at random
+// (seeded by the group), which the anchor did not achieve.
+Proposal OracleBackend::guess(const TrajectoryGroup& g, const std::string& why) {
+  const std::set<std::string> every(g.scene_objects.begin(), g.scene_objects.end());
+  const auto all = candidate_goals(g, every, thresholds_);
+  Proposal p;
+  if (all.empty()) {
+    p.kind = Proposal::Kind::Nothing;
+    p.reasoning = why + "; the scene has no goal to guess";
+    return p;
+  }
+  std::mt19937_64 rng(group_seed(seed_, g.group_id, "3"));  // "3": the forced guess
+  p.kind = Proposal::Kind::Instruction;
+  p.instruction = tasks::describe(all[rng() % all.size()]);
+  p.reasoning = why + "; no Nothing option: a guess";
+  return p;
+}
 
 Proposal OracleBackend::propose(const TrajectoryGroup& g, int anchor) {
   Proposal p;
   const auto contact = touched(g, static_cast<size_t>(anchor));
   const auto goals = achieved_goals(g, static_cast<size_t>(anchor), thresholds_);
   if (contact.empty() && goals.empty()) {
+    if (!parts_.nothing) return guess(g, "the gripper never touched an object");
     p.kind = Proposal::Kind::Nothing;
     p.reasoning = "the gripper never touched an object and no fixture changed state";
     return p;
@@ -134,6 +153,7 @@ Proposal OracleBackend::propose(const TrajectoryGroup& g, int anchor) {
     return p;
   }
   if (goals.empty()) {
+    if (!parts_.nothing) return guess(g, "touched " + touched_list + " but achieved nothing nameable");
     p.kind = Proposal::Kind::Nothing;
     p.reasoning = "touched " + touched_list + " but achieved nothing the task grammar can name";
     return p;
@@ -160,7 +180,7 @@ Scores OracleBackend::score(const TrajectoryGroup& g, const std::string& instruc
   for (size_t i = 0; i < g.trajectories.size(); ++i) {
     const auto j = tasks::judge(goal, initial_world(g, i), final_world(g, i), thresholds_);
     float r = j.holds ? 1.f : 0.f;
-    if (config_.unsure_band > 0 && std::abs(j.margin) < config_.unsure_band) r = 0.5f;
+    if (parts_.unsure && config_.unsure_band > 0 && std::abs(j.margin) < config_.unsure_band) r = 0.5f;
     if (r != 0.5f && config_.flip_rate > 0 && u(rng) < config_.flip_rate) r = 1.f - r;
     s.rewards.push_back(r);
     ++s.queries;

@@ -14,7 +14,7 @@ namespace lfh::relabeler {
 
 class OracleBackend : public Backend {
  public:
-  OracleBackend(tasks::Thresholds thresholds, OracleConfig config, uint64_t seed);
+  OracleBackend(tasks::Thresholds thresholds, OracleConfig config, uint64_t seed, PromptParts parts = {});
   std::string name() const override { return "oracle"; }
   Proposal propose(const TrajectoryGroup& group, int anchor) override;
   Scores score(const TrajectoryGroup& group, const std::string& instruction) override;
@@ -24,6 +24,8 @@ class OracleBackend : public Backend {
   tasks::Thresholds thresholds_;
   OracleConfig config_;
   uint64_t seed_;
+  PromptParts parts_;
+  Proposal guess(const TrajectoryGroup& group, const std::string& why);
 };
 
 // Every goal the grammar can state about the scene's objects that the trajectory achieved

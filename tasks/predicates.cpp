@@ -137,4 +137,12 @@ Judgement judge(const Goal& g, const WorldState& i, const WorldState& f, const T
   throw Error("predicate: unknown goal");
 }
 
+double progress(const Goal& g, const WorldState& i, const WorldState& f, const Thresholds& t) {
+  const Judgement now = judge(g, i, f, t);
+  if (now.holds) return 1.0;
+  const double start = judge(g, i, i, t).margin;
+  if (!(start < 0)) return 0.0;  // nothing to close (or held already and was undone)
+  return std::clamp(1.0 - now.margin / start, 0.0, std::nextafter(1.0, 0.0));
+}
+
 }  // namespace lfh::tasks

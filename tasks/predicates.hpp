@@ -53,4 +53,9 @@ struct Judgement {
 // cannot receive (On/In on something not listed in the thresholds).
 Judgement judge(const Goal& g, const WorldState& initial, const WorldState& final, const Thresholds& t);
 
+// A dense reward toward g: 1 when g holds on `final`, else the share of the initial shortfall
+// (the margin of g judged on the initial state itself) that `final` has closed, in [0, 1);
+// 0 when it got worse or when g held already at the start. Throws as judge does.
+double progress(const Goal& g, const WorldState& initial, const WorldState& final, const Thresholds& t);
+
 }  // namespace lfh::tasks

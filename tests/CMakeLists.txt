@@ -45,6 +45,8 @@ lfh_add_test(test_grammar quick SOURCES tasks/test_grammar.cpp)
 target_link_libraries(test_grammar PRIVATE lfh_tasks)
 lfh_add_test(test_suites quick SOURCES tasks/test_suites.cpp)
 target_link_libraries(test_suites PRIVATE lfh_tasks)
+lfh_add_test(test_compare quick SOURCES tools/test_compare.cpp)
+target_link_libraries(test_compare PRIVATE lfh_compare)
 
 lfh_add_torch_test(test_weights_codec quick SOURCES policy/test_weights_codec.cpp)
 lfh_add_torch_test(test_policy quick SOURCES policy/test_policy.cpp)

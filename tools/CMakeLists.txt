@@ -8,3 +8,10 @@ endforeach()
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 add_executable(lfh-vlm-stub vlm_stub.cpp)
 target_link_libraries(lfh-vlm-stub PRIVATE lfh_common PkgConfig::HTTPLIB nlohmann_json::nlohmann_json Threads::Threads)
+
+# lfh-compare: a comparison's statistics (means and standard errors over seeds, paired
+# differences, the sample-efficiency ratio's bootstrap); the statistics are a library the tests use.
+add_library(lfh_compare STATIC compare_stats.cpp)
+target_include_directories(lfh_compare PUBLIC ${PROJECT_SOURCE_DIR})
+add_executable(lfh-compare compare.cpp)
+target_link_libraries(lfh-compare PRIVATE lfh_compare lfh_common lfh_tasks nlohmann_json::nlohmann_json)

@@ -1,6 +1,9 @@
-# The held-out compositions from the base policy (launch_scripts/pretrain.sh): the paper's step of
-# 8 groups x K = 8 rollouts for 40 steps, on heldout_compose. Everything else as local.yaml.
-#   LFH_INIT=runs/base/base LFH_SUITES=heldout_compose LFH_METHODS="grpo lfh-autocap" \
+# The held-out compositions from the base policy (data/base_policy, remade by
+# launch_scripts/pretrain.sh): the paper's step of 8 groups x K = 8 rollouts for 40 steps, on
+# heldout_compose, with the paper's LfH defaults on: c the 85th percentile of the first steps'
+# hindsight losses, lambda so that the two terms' gradients pull equally, random selection of
+# 70 % of the groups, an oracle that abstains ("unsure", R~ = 0.5) within 5 mm of a threshold.
+#   LFH_INIT=data/base_policy LFH_SUITES=heldout_compose LFH_SEEDS="1 2 3 4" LFH_METHODS="grpo lfh" \
 #     launch_scripts/run_comparison.sh compose launch_scripts/configs/compose.yaml
 experiment: compose
 
@@ -27,10 +30,13 @@ learner:
   lr: 3.0e-4
   clip_low: 0.2
   clip_high: 0.2
-  hindsight_lambda: 1.0
+  hindsight_lambda: 1.0       # until the auto lambda is fixed
   hindsight_cap: 1.0e9
+  auto_cap: true
+  auto_lambda: true
   auto_cap_steps: 3
   auto_cap_quantile: 0.85
+  kl_hindsight: true          # the KL term (kl_beta, 0 here as in the paper's sim runs) over hindsight samples too
   steps: 40
   checkpoint_every: 10
   seed: 1
@@ -48,8 +54,10 @@ actor:
 
 relabeler:
   mode: lfh
-  selection: threshold
-  eta: 0.8
+  selection: random
+  fraction: 0.7
   backend: oracle
   concurrency: 4
   queue: 64
+  oracle:
+    unsure_band: 0.005        # m (or rad) of margin: the VLM-like abstention

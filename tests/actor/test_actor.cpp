@@ -14,6 +14,8 @@
 #include "learner/sft.hpp"
 #include "learner/update.hpp"
 #include "policy/weights.hpp"
+#include "tasks/predicates.hpp"
+#include "tasks/privileged.hpp"
 #include "tests/support/process.hpp"
 
 using namespace lfh;
@@ -227,4 +229,30 @@ TEST_CASE("actor.max_steps caps policy rollouts, not demonstrations", "[actor][p
       run_actor(35, "cap.policy", {"--config", config, "--checkpoint", ckpt, "--groups", "1", "--k", "2"}, 1);
   REQUIRE(rollouts.size() == 1);
   for (const auto& t : rollouts[0].trajectories) CHECK(t.steps.size() <= 6);
+}
+
+TEST_CASE("actor.reward progress: a failed rollout earns its goal's progress, as the recorded states give it",
+          "[actor][policy][progress]") {
+  // The cold start shoves the red cube now and then: some rollouts move it toward the plate.
+  const std::string config = test::scratch_dir() + "/progress.yaml";
+  std::ofstream(config) << "actor:\n  reward: progress\n";
+  const std::string ckpt = policy_checkpoint("progress", 1);
+  const auto groups =
+      run_actor(36, "progress",
+                {"--config", config, "--checkpoint", ckpt, "--suite", "cold_start", "--groups", "3", "--k", "4"}, 3);
+  REQUIRE(groups.size() == 3);
+  const tasks::Thresholds th = tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml");
+  int partial = 0;
+  for (const auto& g : groups) {
+    const tasks::Goal goal = tasks::parse(g.instruction, {g.scene_objects, g.fixture_joints});
+    for (const auto& t : g.trajectories) {
+      INFO(g.group_id << " " << t.termination);
+      const auto w0 = tasks::world_from(t.steps.front().state, g.scene_objects, g.fixture_joints, "step 0");
+      const auto w1 = tasks::world_from(t.final_state, g.scene_objects, g.fixture_joints, "final");
+      CHECK(t.reward == Approx(tasks::progress(goal, w0, w1, th)).margin(1e-4));  // float32 states
+      CHECK(t.success == (t.reward == 1.f));
+      partial += t.reward > 0 && t.reward < 1;
+    }
+  }
+  CHECK(partial > 0);  // otherwise the test would not tell progress from the sparse reward
 }

@@ -126,8 +126,15 @@ lfh_method grpo-std0.5-dual3
 lfh_method lfh-std0.5-all-autocap
 [ "${METHOD_SETS[*]}" = "--set learner.algorithm=lfh --set relabeler.mode=lfh --set learner.exploration_std=0.5 --set relabeler.selection=all --set learner.auto_cap=true" ] ||
   fail "lfh-std0.5-all-autocap: ${METHOD_SETS[*]}"
+lfh_method grpo-dense
+[ "${METHOD_SETS[*]}" = "--set learner.algorithm=grpo --set actor.reward=progress" ] && [ "$RELABELER" = 0 ] ||
+  fail "grpo-dense: ${METHOD_SETS[*]}"
+lfh_method lfh-random0.7-dec-wcap2-kl0.001-nounsure
+[ "${METHOD_SETS[*]}" = "--set learner.algorithm=lfh --set relabeler.mode=lfh --set relabeler.selection=random --set relabeler.fraction=0.7 --set learner.hindsight_ratio=decoupled --set learner.hindsight_weight_cap=2 --set learner.kl_beta=0.001 --set learner.kl_hindsight=true --set relabeler.prompt.unsure=false" ] ||
+  fail "lfh-random0.7-dec-wcap2-kl0.001-nounsure: ${METHOD_SETS[*]}"
 # Every method's pairs are settings the config code accepts (the real lfh-config).
-for m in grpo grpo-std0.5-dual3 lfh lfh-lam0.5-dual3-eta0.5 lfh-std0.5-all-autocap lfh-random rephrase-only reward-only random-reward; do
+for m in grpo grpo-std0.5-dual3 grpo-dense lfh lfh-lam0.5-dual3-eta0.5 lfh-std0.5-all-autocap lfh-random lfh-random0.7 \
+         lfh-dec-wcap2 lfh-kl0.001 lfh-noobjects lfh-nonothing lfh-nounsure rephrase-only reward-only random-reward; do
   lfh_method "$m"
   "$real_bin/lfh-config" "${METHOD_SETS[@]}" check || fail "method $m: its --set pairs are refused"
 done
@@ -137,7 +144,8 @@ for bad in "ppo:unknown method 'ppo'" "lfh-lamx:'lamx' in method 'lfh-lamx' need
            "lfh-eta:'eta' in method 'lfh-eta' needs a number" "lfh-fast:unknown option 'fast' in method 'lfh-fast'" \
            "grpo-lam0.5:'lam0.5' in method 'grpo-lam0.5' is an LfH option" "grpo-std:'std' in method 'grpo-std' needs a number" \
            "grpo-autocap:'autocap' in method 'grpo-autocap' is an LfH option" \
-           "grpox:unknown method 'grpox'"; do
+           "grpox:unknown method 'grpox'" "lfh-random2:the random fraction is a number in [0, 1]" \
+           "grpo-dec:'dec' in method 'grpo-dec' is an LfH option" "lfh-wcap:'wcap' in method 'lfh-wcap' needs a number"; do
   said="$( (lfh_method "${bad%%:*}") 2>&1)" && fail "method ${bad%%:*} accepted"
   [[ "$said" == *"${bad#*:}"* ]] || fail "unclear refusal of ${bad%%:*}: '$said'"
 done

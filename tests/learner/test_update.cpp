@@ -10,6 +10,7 @@
 #include "learner/batch.hpp"
 #include "policy/checkpoint.hpp"
 #include "learner/exploration.hpp"
+#include "learner/run_state.hpp"
 #include "learner/update.hpp"
 #include "tests/support/fixtures.hpp"
 #include "tests/support/process.hpp"
@@ -184,4 +185,100 @@ TEST_CASE("a run's exploration noise replaces the initial one and nothing else",
   CHECK_THROWS_WITH(with_exploration_std(net, 0.0), Catch::Contains("positive"));
   CHECK_THROWS_WITH(with_exploration_std(net, std::nan("")), Catch::Contains("positive"));
   CHECK_THROWS_WITH(with_exploration_std(net, 1e-3), Catch::Contains("below the architecture's floor"));
+}
+
+TEST_CASE("the decoupled hindsight ratio starts at 1 and carries the capped off-policy weight in the advantage",
+          "[update][decoupled]") {
+  torch::manual_seed(13);
+  policy::PolicyNet net(test::tiny_architecture());
+  const std::string g = "pick up the red cube", g2 = "push the green cube left";
+  const auto group = test::sampled_group(net, "d", g, {0, 0, 0, 0}, 4, 5);
+  const policy::Tokenizer tok(net->architecture());
+  const StepBatch b = build_batch({group}, {{"d", test::relabeled(group, g2, {1, 0, 0, 0})}}, tok, net->architecture());
+  REQUIRE(b.hind_samples == 16);  // 4 trajectories x 4 steps
+  UpdateOptions paper = small_update();
+  UpdateOptions dec = paper;
+  dec.decoupled = true;
+  dec.weight_cap = 1.0;
+  const LossReport rp = loss_report(net, b, paper, nullptr);
+  const LossReport rd = loss_report(net, b, dec, nullptr);
+  REQUIRE(rp.samples.size() == rd.samples.size());
+  int weights_below_cap = 0, far_from_one = 0;
+  for (size_t k = 0; k < rd.samples.size(); ++k) {
+    const SampleTerm& p = rp.samples[k];
+    const SampleTerm& d = rd.samples[k];
+    REQUIRE(p.row == d.row);
+    REQUIRE(p.hindsight);
+    // At theta_old the paper's ratio is pi(a|o,g')/pi_old(a|o,g), not 1; the decoupled one is 1.
+    CHECK(d.ratio == Catch::Detail::Approx(1.0).margin(1e-5));
+    CHECK(d.old_logprob == Catch::Detail::Approx(d.new_logprob).margin(1e-5));
+    far_from_one += std::abs(p.ratio - 1.0) > 1e-3;
+    // The advantage is scaled by min(w, cap), w = pi_old(a|o,g')/pi_old(a|o,g) = the paper's ratio here.
+    const double w = std::min(p.ratio, 1.0);
+    CHECK(d.advantage == Catch::Detail::Approx(p.advantage * w).margin(1e-5));
+    weights_below_cap += p.ratio < 1.0;
+  }
+  CHECK(far_from_one > 0);       // the test means something only if g' moves the policy
+  CHECK(weights_below_cap > 0);  // and if some weights are not the cap
+
+  // The update logs the weights' quantiles and how often the cap bound.
+  auto opt = make_optimizer(net);
+  std::mt19937_64 rng(1);
+  const UpdateStats st = update(net, opt, b, dec, rng, nullptr);
+  CHECK(st.weight_hindsight_q10 <= st.weight_hindsight_q50);
+  CHECK(st.weight_hindsight_q50 <= st.weight_hindsight_q90);
+  CHECK(st.weight_cap_frac == Catch::Detail::Approx(1.0 - weights_below_cap / 16.0));
+  CHECK(st.grad_norm_hindsight > 0);
+}
+
+TEST_CASE("kl_hindsight adds the hindsight samples, judged under g', to the KL term", "[update][kl]") {
+  torch::manual_seed(14);
+  policy::PolicyNet net(test::tiny_architecture());
+  policy::PolicyNet ref(test::tiny_architecture());  // another init: a KL above zero
+  const auto group = test::sampled_group(net, "k", "pick up the red cube", {1, 0, 0, 0}, 4, 5);
+  const policy::Tokenizer tok(net->architecture());
+  const StepBatch b = build_batch({group}, {{"k", test::relabeled(group, "push the green cube left", {0, 1, 0, 0})}},
+                                  tok, net->architecture());
+  REQUIRE(b.orig_samples == 16);
+  REQUIRE(b.hind_samples == 16);  // 4 trajectories x 4 steps
+  UpdateOptions o = small_update();
+  o.kl_beta = 0.1;
+  const double kl_orig = loss_report(net, b, o, &ref).kl;
+  o.kl_hindsight = true;
+  const double kl_both = loss_report(net, b, o, &ref).kl;
+  CHECK(kl_orig > 0);
+  CHECK(kl_both > 0);
+  CHECK(kl_both != Catch::Detail::Approx(kl_orig));  // a mean over 32 samples, half of them under g'
+}
+
+TEST_CASE("the auto lambda: the median gradient-norm ratio of the first steps, kept through a checkpoint",
+          "[update][auto_lambda]") {
+  LearnerConfig c;
+  c.auto_lambda = true;
+  c.hindsight_lambda = 0.5;
+  c.auto_cap_steps = 3;
+  RunState s = RunState::fresh(c);
+  CHECK(s.lambda == 0.5);
+  CHECK_FALSE(s.lambda_fixed);
+  const double grpo[] = {1.0, 3.0, 2.0}, hind[] = {0.5, 0.25, 0.5};  // of lambda * L_H, lambda = 0.5
+  for (int k = 0; k < 3; ++k) {
+    UpdateStats us;
+    us.grad_norm_grpo = grpo[k];
+    us.grad_norm_hindsight = hind[k];
+    s.advance(us, c);
+    if (k < 2) CHECK(s.lambda == 0.5);  // the configured one until the last early step
+  }
+  // ratios 1/1, 3/0.5, 2/1 -> median 2
+  CHECK(s.lambda_fixed);
+  CHECK(s.lambda == Approx(2.0));
+  const RunState back = RunState::restored(s.meta(test::tiny_architecture(), "h"), c);
+  CHECK(back.lambda == Approx(2.0));
+  CHECK(back.lambda_fixed);
+  // A step whose hindsight gradient is zero (no hindsight samples, or the cap bound) is no measurement.
+  RunState t = RunState::fresh(c);
+  UpdateStats none;
+  none.grad_norm_grpo = 1;
+  for (int k = 0; k < 3; ++k) t.advance(none, c);
+  CHECK_FALSE(t.lambda_fixed);
+  CHECK(t.lambda == 0.5);
 }

@@ -121,6 +121,32 @@ TEST_CASE("answer parsing: reasoning fields, </think>, tags", "[openai]") {
   CHECK(base64(reinterpret_cast<const uint8_t*>("TRAJ0X"), 6) == "VFJBSjBY");
 }
 
+TEST_CASE("prompt ablations cut their marked sections of the shipped prompts, and only those", "[openai]") {
+  const auto read = [](const std::string& name) {
+    std::ifstream in(std::string(LFH_PROMPTS_DIR) + "/" + name);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  const std::map<std::string, bool> all{{"objects", true}, {"nothing", true}, {"unsure", true}};
+  const std::string propose = read("propose.txt"), score = read("score.txt");
+  const std::string p_full = prompt_sections(propose, all, "propose.txt");
+  const std::string s_full = prompt_sections(score, all, "score.txt");
+  CHECK_THAT(p_full, Contains("{objects}") && Contains("<final>Nothing</final>") && !Contains("{?") && !Contains("{/"));
+  CHECK_THAT(s_full, Contains("{objects}") && Contains("unsure") && !Contains("{?") && !Contains("{/"));
+  auto cut = all;
+  cut["objects"] = false;
+  CHECK_THAT(prompt_sections(propose, cut, "p"), !Contains("{objects}") && Contains("Nothing"));
+  CHECK_THAT(prompt_sections(score, cut, "s"), !Contains("{objects}") && Contains("unsure"));
+  cut = all;
+  cut["nothing"] = false;
+  CHECK_THAT(prompt_sections(propose, cut, "p"), !Contains("Nothing") && Contains("{objects}"));
+  cut = all;
+  cut["unsure"] = false;
+  const std::string s_cut = prompt_sections(score, cut, "s");
+  CHECK_THAT(s_cut, !Contains("unsure") && Contains("yes") && Contains("no"));
+  CHECK(s_cut.size() < s_full.size());
+  CHECK_THROWS_WITH(prompt_sections("a {?objects} b", all, "my.txt"), Contains("my.txt") && Contains("never closed"));
+}
+
 TEST_CASE("the openai backend against lfh-vlm-stub: request shape and answer formats", "[openai]") {
   Stub stub;
   OpenAiBackend b(config(stub.url));

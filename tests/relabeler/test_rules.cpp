@@ -173,6 +173,27 @@ TEST_CASE("the unsure band maps near-threshold outcomes to 0.5", "[relabeler]") 
   CHECK(s.rewards == std::vector<float>{1, 0.5f, 0});
 }
 
+TEST_CASE("prompt ablations on the oracle: no Nothing option guesses a goal, no unsure scores 1 or 0", "[relabeler]") {
+  OracleConfig c;
+  c.unsure_band = 0.002;
+  PromptParts parts;
+  parts.nothing = false;
+  parts.unsure = false;
+  OracleBackend ablated(thresholds(), c, 1, parts);
+  OracleBackend full(thresholds(), c, 1);
+  const auto idle = group("n1", "pick up the green cube", {"idle", "idle"}, {0, 0});
+  CHECK(full.propose(idle, 0).kind == Proposal::Kind::Nothing);
+  const Proposal guessed = ablated.propose(idle, 0);
+  REQUIRE(guessed.kind == Proposal::Kind::Instruction);
+  CHECK_NOTHROW(tasks::parse(guessed.instruction, {kObjects, {}}));    // a goal of the scene's grammar
+  CHECK(guessed.instruction == ablated.propose(idle, 0).instruction);  // seeded by the group
+  const auto touched = group("n2", "pick up the green cube", {"touch_red"}, {0});
+  CHECK(full.propose(touched, 0).kind == Proposal::Kind::Nothing);
+  CHECK(ablated.propose(touched, 0).kind == Proposal::Kind::Instruction);
+  const auto g = group("u", "push the green cube left", {"lift_red", "lift_red_barely", "idle"}, {0, 0, 0});
+  CHECK(ablated.score(g, "pick up the red cube").rewards == std::vector<float>{1, 1, 0});  // 0.5 with the band
+}
+
 TEST_CASE("same-instruction skip spends no reward queries; backend failures are answered", "[relabeler]") {
   ScriptedBackend b;
   Rules r;

@@ -1,6 +1,7 @@
 // The task grammar and its predicates, on sentences and hand-built states.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <fstream>
 
 #include "tasks/grammar.hpp"
@@ -85,6 +86,29 @@ TEST_CASE("Lifted, Pushed and Near on hand-built states", "[predicates]") {
   CHECK(judge({Pred::Near, "red cube", "green cube"}, s0, s, t).holds);
   s.objects["red cube"] = {0.0, 0.02, 0.02};
   CHECK_FALSE(judge({Pred::Near, "red cube", "green cube"}, s0, s, t).holds);
+}
+
+TEST_CASE("progress: the share of the initial shortfall closed, 1 only on success", "[predicates][progress]") {
+  const Thresholds t = thresholds();
+  const WorldState s0 = table();
+  const Goal left{Pred::Pushed, "red cube", "", Direction::Left};
+  WorldState s = s0;
+  CHECK(progress(left, s0, s, t) == 0.0);  // nothing moved
+  s.objects["red cube"][1] = 0.025;        // half the 5 cm push
+  CHECK(progress(left, s0, s, t) == Approx(0.5));
+  s.objects["red cube"][1] = -0.03;  // the wrong way
+  CHECK(progress(left, s0, s, t) == 0.0);
+  s.objects["red cube"][1] = 0.049;  // just short: below 1
+  CHECK(progress(left, s0, s, t) < 1.0);
+  CHECK(progress(left, s0, s, t) == Approx(0.98));
+  s.objects["red cube"][1] = 0.06;
+  CHECK(progress(left, s0, s, t) == 1.0);
+
+  const Goal near{Pred::Near, "red cube", "bowl"};  // 28 cm apart; near is 10 cm
+  s = s0;
+  s.objects["red cube"] = {0.1, -0.1, 0.02};  // 14 cm away
+  const double shortfall0 = std::hypot(0.2, 0.2) - 0.10, shortfall = std::hypot(0.1, 0.1) - 0.10;
+  CHECK(progress(near, s0, s, t) == Approx(1.0 - shortfall / shortfall0));
 }
 
 TEST_CASE("On and In need the object released on or in the receptacle", "[predicates]") {

@@ -1,0 +1,100 @@
+// The comparison's statistics on hand-made runs whose answers are known: standard errors, the
+// Wilson interval, paired differences over shared seeds only, the final success's last-k rule,
+// and the sample-efficiency ratio with its paired bootstrap.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "tools/compare_stats.hpp"
+
+using namespace lfh::compare;
+using Catch::Detail::Approx;
+
+namespace {
+
+// A run with success rates at steps 0, 10, 20, ... (episodes 100 each).
+SeedRun run(int seed, std::vector<double> rates) {
+  SeedRun r;
+  r.seed = seed;
+  for (size_t i = 0; i < rates.size(); ++i) {
+    Eval e;
+    e.episodes = 100;
+    e.successes = static_cast<int>(std::lround(rates[i] * 100));
+    r.evals[static_cast<int>(i) * 10] = e;
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("mean, standard error and the t quantile", "[compare]") {
+  const MeanSe m = mean_se({1, 2, 3, 4});
+  CHECK(m.mean == Approx(2.5));
+  CHECK(m.se == Approx(std::sqrt(5.0 / 3.0) / 2.0));  // sd = sqrt(5/3), n = 4
+  CHECK(mean_se({7}).se == 0);
+  CHECK(std::isnan(mean_se({}).mean));
+  CHECK(t975(3) == Approx(3.182));
+  CHECK(t975(100) == Approx(1.96));
+}
+
+TEST_CASE("the Wilson interval holds the proportion and stays inside [0, 1]", "[compare]") {
+  const Interval w = wilson(30, 100);
+  CHECK(w.lo < 0.3);
+  CHECK(w.hi > 0.3);
+  CHECK(w.lo == Approx(0.2189).margin(1e-3));  // the textbook value for 30 of 100
+  CHECK(w.hi == Approx(0.3958).margin(1e-3));
+  const Interval zero = wilson(0, 50);
+  CHECK(zero.lo == 0);
+  CHECK(zero.hi > 0);
+  CHECK(wilson(50, 50).hi == 1);
+}
+
+TEST_CASE("final success averages the last evaluations after step 0", "[compare]") {
+  CHECK(final_success(run(1, {0.1, 0.2, 0.4, 0.6, 0.8}), 3) == Approx(0.6));
+  CHECK(final_success(run(1, {0.1, 0.2}), 3) == Approx(0.2));  // fewer than 3: what there is
+  CHECK(std::isnan(final_success(run(1, {0.1}), 3)));          // only the initial policy
+}
+
+TEST_CASE("paired differences use the seeds both methods ran", "[compare]") {
+  const std::vector<SeedRun> ref = {run(1, {0.1, 0.2}), run(2, {0.1, 0.4}), run(3, {0.1, 0.3})};
+  const std::vector<SeedRun> m = {run(1, {0.1, 0.3}), run(2, {0.1, 0.6}), run(4, {0.1, 0.9})};
+  const Paired p = paired_difference(m, ref, 1);
+  REQUIRE(p.seeds == std::vector<int>{1, 2});
+  CHECK(p.diffs[0] == Approx(0.1));
+  CHECK(p.diffs[1] == Approx(0.2));
+  CHECK(p.d.mean == Approx(0.15));
+  CHECK(p.ci.lo == Approx(0.15 - 12.706 * p.d.se));
+  CHECK(p.ci.hi == Approx(0.15 + 12.706 * p.d.se));
+}
+
+TEST_CASE("the sample-efficiency ratio: steps for the reference's final success, and its bootstrap", "[compare]") {
+  // Reference reaches its final (mean of last 3 = 0.4) at step 40; the method at step 10.
+  const std::vector<SeedRun> ref = {run(1, {0.0, 0.1, 0.2, 0.3, 0.4, 0.5}), run(2, {0.0, 0.1, 0.2, 0.3, 0.4, 0.5})};
+  const std::vector<SeedRun> fast = {run(1, {0.0, 0.5, 0.5, 0.5, 0.5, 0.5}), run(2, {0.0, 0.5, 0.5, 0.5, 0.5, 0.5})};
+  const Efficiency e = efficiency(fast, ref, 3, 200, 1);
+  CHECK(e.target == Approx(0.4));
+  CHECK(e.t_ref == 40);
+  CHECK(e.t_method == 10);
+  CHECK(e.ratio == Approx(4.0));
+  CHECK(e.q05 == Approx(4.0));  // identical seeds: every resample gives the same ratio
+  CHECK(e.q95 == Approx(4.0));
+  CHECK(e.never_frac == 0);
+  // A method that never gets there has no ratio, and every resample counts it as 0.
+  const std::vector<SeedRun> slow = {run(1, {0.0, 0.1, 0.1, 0.1, 0.1, 0.1}), run(2, {0.0, 0.1, 0.1, 0.1, 0.1, 0.1})};
+  const Efficiency n = efficiency(slow, ref, 3, 100, 1);
+  CHECK_FALSE(n.reached);
+  CHECK(std::isnan(n.ratio));
+  CHECK(n.never_frac == 1.0);
+  CHECK(n.q95 == 0);
+  // Seeds that differ spread the bootstrap.
+  const std::vector<SeedRun> mixed = {run(1, {0.0, 0.5, 0.5, 0.5, 0.5, 0.5}), run(2, {0.0, 0.0, 0.0, 0.1, 0.1, 0.1})};
+  const Efficiency x = efficiency(mixed, ref, 3, 400, 1);
+  CHECK(x.never_frac > 0);
+  CHECK(x.never_frac < 1);
+  CHECK(x.q95 > x.q05);
+}
+
+TEST_CASE("content words drop articles and 'up'", "[compare]") {
+  CHECK(content_words("Pick up the blue cube.") == std::vector<std::string>{"pick", "blue", "cube"});
+  CHECK(content_words("put the red cube in the bowl") == std::vector<std::string>{"put", "red", "cube", "in", "bowl"});
+}
