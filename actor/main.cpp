@@ -226,9 +226,13 @@ int body(int argc, char** argv) {
   std::mt19937_64 rng(o.seed);
   int successes = 0, episodes = 0, g = 0;
   for (; (o.groups == 0 || g < o.groups) && !shutdown::requested(); ++g) {
+    // One draw per shard: this actor rolls its own, the others' are theirs (the same seed in
+    // every actor of the experiment makes the draws the same sequence everywhere).
+    for (int skip = 0; skip < config.actor.shard_index; ++skip) rng.discard(3);
     const tasks::Task* task = &suite.tasks[rng() % suite.tasks.size()];
     int init = static_cast<int>(rng() % static_cast<uint64_t>(suite.initial_states));
     const uint64_t noise_seed = rng();
+    for (int skip = config.actor.shard_index + 1; skip < config.actor.shard_count; ++skip) rng.discard(3);
     heartbeat.set_state(ProcessState::Waiting);
     if (source && !source->ready()) break;
     heartbeat.set_state(ProcessState::Running);

@@ -10,6 +10,7 @@ add_library(lfh_common SHARED
   raw.cpp
   read_recording.cpp
   heartbeat.cpp
+  peer_watch.cpp
   shutdown.cpp
   config_node.cpp
   config.cpp

@@ -15,13 +15,18 @@ TransportConfig parse_transport(config::Node n) {
   t.domain_id = static_cast<uint32_t>(n.get_int("domain_id", t.domain_id, 0, 230));
   t.cyclone_config = n.get_string("cyclone_config", t.cyclone_config);
   t.interface = n.get_string("interface", t.interface);
-  t.peers = n.get_string_list("peers", t.peers);
+  t.hosts = n.get_string_list("hosts", t.hosts);
+  t.peers = n.get_string_list("peers", n.has("peers") || t.hosts.empty() ? t.peers : t.hosts);
   t.max_participant_index = static_cast<int>(n.get_int("max_participant_index", t.max_participant_index, 1, 120));
   t.max_message_size = n.get_int("max_message_size", t.max_message_size, 1400, 65500);
   t.fragment_size = n.get_int("fragment_size", t.fragment_size, 1025, 64000);
   t.whc_high = n.get_int("whc_high", t.whc_high, 1 << 16, int64_t{1} << 32);
   t.socket_receive_buffer = n.get_int("socket_receive_buffer", t.socket_receive_buffer, 0, int64_t{1} << 30);
   n.finish();
+  if (t.interface == "auto" && t.hosts.empty())
+    throw config::ConfigError(n.file() +
+                              ": 'transport.interface: auto' finds the interface from the route to the "
+                              "first of 'transport.hosts', which is empty");
   if (t.fragment_size > t.max_message_size - 256)
     throw config::ConfigError(n.file() + ": 'transport.fragment_size' (" + std::to_string(t.fragment_size) +
                               ") must be at least 256 bytes below 'transport.max_message_size' (" +
@@ -122,8 +127,13 @@ ActorConfig parse_actor(config::Node n) {
   a.max_steps = static_cast<int>(n.get_int("max_steps", a.max_steps, 0, 10000));
   a.relabel_every = static_cast<int>(n.get_int("relabel_every", a.relabel_every, 0, 10000));
   a.reward = n.get_enum("reward", a.reward, {"sparse", "progress"});
+  a.shard_index = static_cast<int>(n.get_int("shard_index", a.shard_index, 0, 4095));
+  a.shard_count = static_cast<int>(n.get_int("shard_count", a.shard_count, 1, 4096));
   a.seed = static_cast<uint64_t>(n.get_int("seed", static_cast<int64_t>(a.seed), 0, INT64_MAX));
   n.finish();
+  if (a.shard_index >= a.shard_count)
+    throw config::ConfigError(n.file() + ": 'actor.shard_index' (" + std::to_string(a.shard_index) +
+                              ") must be below 'actor.shard_count' (" + std::to_string(a.shard_count) + ")");
   return a;
 }
 
@@ -247,7 +257,8 @@ class Out {
 
 void dump(YAML::Emitter& e, const TransportConfig& t) {
   Out{e}("domain_id", t.domain_id)("cyclone_config", t.cyclone_config)("interface", t.interface)
-      .list("peers", t.peers)("max_participant_index", t.max_participant_index)("max_message_size", t.max_message_size)(
+      .list("peers", t.peers)
+      .list("hosts", t.hosts)("max_participant_index", t.max_participant_index)("max_message_size", t.max_message_size)(
           "fragment_size", t.fragment_size)("whc_high", t.whc_high)("socket_receive_buffer", t.socket_receive_buffer);
 }
 
@@ -276,7 +287,8 @@ void dump(YAML::Emitter& e, const LearnerConfig& l) {
 
 void dump(YAML::Emitter& e, const ActorConfig& a) {
   Out{e}("suite", a.suite)("k", a.k)("groups_per_version", a.groups_per_version)("max_steps", a.max_steps)(
-      "relabel_every", a.relabel_every)("reward", a.reward)("seed", a.seed);
+      "relabel_every", a.relabel_every)("reward", a.reward)("shard_index", a.shard_index)("shard_count", a.shard_count)(
+      "seed", a.seed);
 }
 
 void dump(YAML::Emitter& e, const RelabelerConfig& r) {

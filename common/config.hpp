@@ -14,13 +14,18 @@ struct TransportConfig {
   // "" : the built-in config generated from the fields below (loopback, explicit peers);
   // "env": whatever CYCLONEDDS_URI says; anything else: a path to a Cyclone XML file.
   std::string cyclone_config;
-  std::string interface = "127.0.0.1";             // address or name of the network interface
+  // Address or name of the network interface; "auto": the local address this host reaches
+  // hosts[0] from (the routing table's choice; on hosts[0] itself its own address), resolved
+  // when the process joins the domain, so one file serves every host.
+  std::string interface = "127.0.0.1";
   std::vector<std::string> peers = {"127.0.0.1"};  // unicast discovery peers (no multicast)
-  int max_participant_index = 64;                  // processes per host and domain
-  int64_t max_message_size = 65500;                // UDP payload, bytes
-  int64_t fragment_size = 64000;                   // DDSI fragment, bytes
-  int64_t whc_high = 64 << 20;                     // writer history high-water mark, bytes
-  int64_t socket_receive_buffer = 8 << 20;         // requested SO_RCVBUF, bytes
+  // The experiment's hosts (addresses, the learner's first): peers default to them.
+  std::vector<std::string> hosts;
+  int max_participant_index = 64;           // processes per host and domain
+  int64_t max_message_size = 65500;         // UDP payload, bytes
+  int64_t fragment_size = 64000;            // DDSI fragment, bytes
+  int64_t whc_high = 64 << 20;              // writer history high-water mark, bytes
+  int64_t socket_receive_buffer = 8 << 20;  // requested SO_RCVBUF, bytes
 };
 
 struct LoggingConfig {
@@ -105,6 +110,11 @@ struct ActorConfig {
   // sparse: 1 on success, else 0. progress: a dense reward from the privileged state, 1 on
   // success, else the share of the commanded predicate's initial margin closed, in [0, 1).
   std::string reward = "sparse";
+  // Several actors of one experiment: each takes every shard_count-th of the (task, initial
+  // state) draws of the shared seed, starting at shard_index, so no two roll the same one.
+  // groups_per_version is then each actor's share of learner.groups_per_step.
+  int shard_index = 0;
+  int shard_count = 1;
   uint64_t seed = 1;
 };
 

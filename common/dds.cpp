@@ -1,6 +1,12 @@
 #include "common/dds.hpp"
 
+#include <arpa/inet.h>
+#include <netdb.h>
+#include <spdlog/spdlog.h>
+#include <sys/socket.h>
 #include <unistd.h>
+
+#include <cstring>
 
 #include <cstdlib>
 #include <filesystem>
@@ -47,7 +53,41 @@ std::string cyclone_xml(const TransportConfig& t) {
   return x.str();
 }
 
-Domain::Domain(const TransportConfig& t) : id_(t.domain_id) {
+std::string route_source(const std::string& host) {
+  addrinfo hints{};
+  hints.ai_family = AF_UNSPEC;
+  hints.ai_socktype = SOCK_DGRAM;
+  addrinfo* res = nullptr;
+  if (const int rc = getaddrinfo(host.c_str(), "7400", &hints, &res); rc != 0)
+    throw Error("transport: cannot resolve host '" + host + "': " + gai_strerror(rc));
+  std::string out, why = "no address";
+  for (addrinfo* a = res; a && out.empty(); a = a->ai_next) {
+    const int fd = socket(a->ai_family, a->ai_socktype, 0);
+    if (fd < 0) continue;
+    sockaddr_storage local{};
+    socklen_t len = sizeof(local);
+    char text[INET6_ADDRSTRLEN] = {0};
+    if (connect(fd, a->ai_addr, a->ai_addrlen) != 0) {
+      why = std::strerror(errno);
+    } else if (getsockname(fd, reinterpret_cast<sockaddr*>(&local), &len) == 0) {
+      const void* at = local.ss_family == AF_INET
+                           ? static_cast<const void*>(&reinterpret_cast<sockaddr_in*>(&local)->sin_addr)
+                           : static_cast<const void*>(&reinterpret_cast<sockaddr_in6*>(&local)->sin6_addr);
+      if (inet_ntop(local.ss_family, at, text, sizeof(text))) out = text;
+    }
+    close(fd);
+  }
+  freeaddrinfo(res);
+  if (out.empty()) throw Error("transport: no route to host '" + host + "' (" + why + ")");
+  return out;
+}
+
+Domain::Domain(const TransportConfig& given) : id_(given.domain_id) {
+  TransportConfig t = given;
+  if (t.interface == "auto" && t.cyclone_config.empty()) {
+    t.interface = route_source(t.hosts.at(0));
+    spdlog::info("transport: interface {} (the route to {}, the first of transport.hosts)", t.interface, t.hosts[0]);
+  }
   if (t.cyclone_config == "env") {
     const char* uri = std::getenv("CYCLONEDDS_URI");
     config_uri_ = uri ? uri : "";

@@ -36,6 +36,11 @@ class Entity {
 // explicit peers (no multicast), and limits that carry samples of tens of MiB.
 std::string cyclone_xml(const TransportConfig& t);
 
+// The local address this host would send from to reach `host` (an address or a name): a UDP
+// socket connected there asks the routing table without sending anything. Throws lfh::Error
+// naming the host when it cannot be resolved or reached by any route.
+std::string route_source(const std::string& host);
+
 // The DDS domain of this process. With transport.cyclone_config = "env" it defers to
 // CYCLONEDDS_URI; otherwise it creates the domain with lfh's config (built-in or from a file).
 class Domain {

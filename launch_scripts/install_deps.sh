@@ -22,6 +22,7 @@ PACKAGES=(
   libzstd-dev zstd
   gnuplot-nox ffmpeg jq
   iproute2 procps
+  slurm-wlm munge
   clang-format
 )
 

@@ -5,6 +5,7 @@
 
 pids=()
 names=()
+lfh_lock_fds=()
 learner_pid=""
 progress_pid=""
 
@@ -161,7 +162,7 @@ lfh_follow() {
   local log="$1"
   shift
   touch "$log"
-  tail -c "+$(($(stat -c %s "$log") + 1))" -F "$log" 2>/dev/null > >("$@") &
+  (lfh_unlocked exec tail -c "+$(($(stat -c %s "$log") + 1))" -F "$log" 2>/dev/null) > >(lfh_unlocked "$@") &
   progress_pid=$!
 }
 # lfh_count_demos LOG BEFORE N: prints "demonstrations c/N" for every hundred of the actor's
@@ -267,6 +268,15 @@ lfh_lock() {
     flock "$fd_"
   fi
   printf -v "$2" %s "$fd_"
+  lfh_lock_fds+=("$fd_")
+}
+# lfh_unlocked CMD...: CMD without the launcher's lock descriptors. A child that inherits one
+# holds the lock until it exits; one the launcher does not wait for (the progress filter) would
+# keep a finished run locked for a moment after the launcher is done.
+lfh_unlocked() {
+  local f
+  for f in "${lfh_lock_fds[@]}"; do eval "exec $f>&-"; done
+  "$@"
 }
 
 # lfh_start NAME LOG CMD...: runs CMD in the background, remembered for lfh_stop_all. Its

@@ -14,6 +14,9 @@
 #                    relabels name a goal of the suite (what hindsight can teach that the
 #                    evaluation sees), and the hindsight ratio r~'s quantiles (how much of the
 #                    hindsight term the clip leaves)
+#   with lfh-compare built (LFH_BIN, else build/bin): its statistics section in summary.md
+#   (final success ± SE, pooled Wilson intervals, per-seed paired differences against grpo, the
+#   ratio's paired bootstrap, what transfers) and success_se.png (mean ± SE over seeds per step)
 # A method's GRPO reference is GRPO with the same dual clip and noise options when that is in
 # the report (lfh-dual3-std0.5 against grpo-dual3-std0.5: like for like), else plain grpo.
 # Needs jq, awk and gnuplot (install_deps.sh).
@@ -67,6 +70,7 @@ for m in "${methods[@]}"; do
 done
 
 source "$(dirname "${BASH_SOURCE[0]}")/plot.sh"
+compare="${LFH_BIN:-$(dirname "${BASH_SOURCE[0]}")/../build/bin}/lfh-compare"
 lfh_plot "$sdir/success.png" "$suite: frozen-policy success (mean over seeds, min-max bars)" "rollouts collected" \
   "success rate" eval.tsv "2:3:4:5" yerrorlines \
   "set arrow from graph 0, first $init_mean to graph 1, first $init_mean nohead dt 2 lw 2 lc rgb 'gray'; set label 'initial policy' at graph 0.02, first $init_mean offset 0,0.7"
@@ -183,6 +187,16 @@ done
   echo
   per_task_table
   echo
-  echo "Plots: success.png, groups_kept.png."
+  echo "Plots: success.png, groups_kept.png$([ -x "$compare" ] && echo ", success_se.png")."
+  # The statistics (lfh-compare, when built): standard errors, intervals, paired differences.
+  if [ -x "$compare" ]; then
+    echo
+    "$compare" --run-dir "$run_dir" --suite "$suite" --methods "${methods[@]}" --curves "$tmp" ||
+      echo "(lfh-compare failed: see the report's stderr)"
+  fi
 } > "$sdir/summary.md"
+if [ -x "$compare" ]; then
+  lfh_plot "$sdir/success_se.png" "$suite: frozen-policy success (mean ± standard error over seeds)" "learner step" \
+    "success rate" se.tsv "1:2:3:4" yerrorlines
+fi
 cat "$sdir/summary.md"

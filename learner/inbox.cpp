@@ -111,4 +111,10 @@ void Inbox::accept(HindsightGroup&& h) {
   answers_[h.group_id] = std::move(h);
 }
 
+std::map<std::string, size_t> Inbox::pending_by_actor() const {
+  std::map<std::string, size_t> n;
+  for (const auto& [id, g] : pending_) ++n[g.actor_id];
+  return n;
+}
+
 }  // namespace lfh::learner

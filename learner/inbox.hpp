@@ -28,6 +28,8 @@ class Inbox {
   // Drops groups that became too old for `version` (counted).
   void expire(uint64_t version);
   size_t ready() const { return pending_.size(); }
+  // Pending groups per actor id.
+  std::map<std::string, size_t> pending_by_actor() const;
   // The first B pending groups by group_id; their answers stay until taken with take_answer.
   std::vector<TrajectoryGroup> take_groups(size_t b);
   bool has_answer(const std::string& group_id) const { return answers_.count(group_id) > 0; }

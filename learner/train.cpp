@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 
+#include "common/peer_watch.hpp"
 #include "common/dds.hpp"
 #include "common/error.hpp"
 #include "common/heartbeat.hpp"
@@ -112,15 +113,22 @@ Model open_model(const LearnerConfig& lc, const TrainOptions& opt, const Paths& 
 }
 
 // Step 1: B groups of the current version (or within the lag), logging every 10 s while it
-// waits. Empty when shutdown was requested.
-std::vector<TrajectoryGroup> wait_for_groups(Inbox& inbox, const RunState& st, const LearnerConfig& lc) {
+// waits what it has from whom and which actors it hears (a silent one is what is missing).
+// Empty when shutdown was requested.
+std::vector<TrajectoryGroup> wait_for_groups(Inbox& inbox, PeerWatch& peers, const RunState& st,
+                                             const LearnerConfig& lc) {
   const auto t0 = Clock::now();
   auto last_log = t0;
   while (!shutdown::requested() && inbox.ready() < size_t(lc.groups_per_step)) {
     inbox.poll(st.version, 200ms);
+    peers.poll();
     if (seconds_since(last_log) > 10) {
-      spdlog::info("step {}: waiting for groups of policy version {}: {}/{} so far ({:.0f} s)", st.step + 1, st.version,
-                   inbox.ready(), lc.groups_per_step, seconds_since(t0));
+      std::string from;
+      for (const auto& [actor, n] : inbox.pending_by_actor())
+        from += (from.empty() ? "" : ", ") + actor + " " + std::to_string(n);
+      spdlog::info("step {}: waiting for groups of policy version {}: {}/{} so far{} ({:.0f} s); actors: {}",
+                   st.step + 1, st.version, inbox.ready(), lc.groups_per_step, from.empty() ? "" : " (" + from + ")",
+                   seconds_since(t0), peers.describe("actor", 5.0));
       last_log = Clock::now();
     }
   }
@@ -223,6 +231,7 @@ int train(const Config& config, const TrainOptions& opt) {
     std::filesystem::create_directories(dir);
   EvalBook eval(opt.eval_every, opt.eval_episodes, paths.eval);
   Inbox inbox(participant, config, net->architecture(), eval);
+  PeerWatch peers(participant);
   std::ofstream metrics(paths.metrics, std::ios::app);
   if (!metrics) throw Error("learner: cannot open metrics file " + paths.metrics);
 
@@ -251,7 +260,7 @@ int train(const Config& config, const TrainOptions& opt) {
     // 1. Wait for the step's groups; 2. for LfH, collect the relabeler's answers.
     const auto t_wait = Clock::now();
     heartbeat.set_state(ProcessState::Waiting);
-    const std::vector<TrajectoryGroup> groups = wait_for_groups(inbox, st, lc);
+    const std::vector<TrajectoryGroup> groups = wait_for_groups(inbox, peers, st, lc);
     if (groups.empty()) break;
     const auto answers =
         use_hindsight ? collect_answers(inbox, groups, st, config) : std::map<std::string, HindsightGroup>{};

@@ -90,7 +90,7 @@ set_tests_properties(test_run_local PROPERTIES LABELS slow TIMEOUT 600)
 add_test(NAME test_build_guard COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/test_build_guard.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_build_guard PROPERTIES LABELS quick TIMEOUT 60)
 # The comparison report's table, per-task table and plots, on made-up runs with known numbers.
-add_test(NAME test_report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/test_report.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME test_report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/test_report.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(test_report PROPERTIES LABELS quick TIMEOUT 60)
 # lfh-eval on an untrained network: a result that adds up, reproducible, bad input refused.
 add_test(NAME test_eval COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_eval.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
@@ -107,3 +107,11 @@ set_tests_properties(test_status_stale PROPERTIES LABELS slow TIMEOUT 120)
 # Every tracked C++ file follows .clang-format (skipped, with the reason, without clang-format 14).
 add_test(NAME test_format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_format.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_format PROPERTIES LABELS quick TIMEOUT 120 SKIP_RETURN_CODE 77)
+
+# Three hosts (network namespaces, no multicast) from one config; needs root, else skipped (77).
+add_test(NAME test_netns COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/test_netns.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_netns PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+# launch_scripts/slurm/ on a one-node Slurm cluster the test starts; needs root, else skipped (77).
+add_test(NAME test_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/test_slurm.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_slurm PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)

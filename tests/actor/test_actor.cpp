@@ -256,3 +256,27 @@ TEST_CASE("actor.reward progress: a failed rollout earns its goal's progress, as
   }
   CHECK(partial > 0);  // otherwise the test would not tell progress from the sparse reward
 }
+
+TEST_CASE("actor shards split one draw sequence: together they roll what one actor would, none twice",
+          "[actor][shard]") {
+  const auto draws = [](const std::vector<TrajectoryGroup>& gs) {
+    std::vector<std::string> v;
+    for (const auto& g : gs) v.push_back(g.task_id + "#" + std::to_string(g.initial_state));
+    return v;
+  };
+  const std::vector<std::string> common = {"--demos", "--k", "1", "--seed", "9"};
+  auto with = [&](std::vector<std::string> extra) {
+    extra.insert(extra.end(), common.begin(), common.end());
+    return extra;
+  };
+  const auto one = draws(run_actor(37, "shard.all", with({"--groups", "4"}), 4));
+  const auto s0 = draws(run_actor(
+      37, "shard.0", with({"--groups", "2", "--set", "actor.shard_index=0", "--set", "actor.shard_count=2"}), 2));
+  const auto s1 = draws(run_actor(
+      37, "shard.1", with({"--groups", "2", "--set", "actor.shard_index=1", "--set", "actor.shard_count=2"}), 2));
+  REQUIRE(one.size() == 4);
+  REQUIRE(s0.size() == 2);
+  REQUIRE(s1.size() == 2);
+  CHECK(s0 == std::vector<std::string>{one[0], one[2]});
+  CHECK(s1 == std::vector<std::string>{one[1], one[3]});
+}

@@ -113,6 +113,8 @@ TEST_CASE("the configs shipped in launch_scripts/configs load", "[config]") {
   const Config cluster = load_config(dir + "cluster.example.yaml");
   CHECK(cluster.transport.peers.size() == 3);
   CHECK(cluster.transport.domain_id == 7);
+  CHECK(cluster.transport.interface == "auto");
+  CHECK(cluster.actor.groups_per_version * cluster.actor.shard_count == cluster.learner.groups_per_step);
   const Config compose = load_config(dir + "compose.yaml");
   CHECK(compose.learner.groups_per_step == 8);
   CHECK(compose.actor.groups_per_version == compose.learner.groups_per_step);
@@ -231,4 +233,29 @@ TEST_CASE("a key given twice, an empty file and a directory are refused by name"
   std::ofstream(dir + "/empty.yaml") << "  \n\n";
   CHECK_THROWS_WITH(load_config(dir + "/empty.yaml"), Contains("empty.yaml: the config file is empty"));
   CHECK(parse_config("", "<defaults>").experiment == "default");  // no file: the defaults, on purpose
+}
+
+TEST_CASE("transport.hosts: the peers by default, and interface auto from the route to the first host",
+          "[config][transport]") {
+  const Config c = parse_config("transport:\n  hosts: [10.0.0.1, 10.0.0.2]\n  interface: auto\n", "h.yaml");
+  CHECK(c.transport.peers == std::vector<std::string>{"10.0.0.1", "10.0.0.2"});
+  CHECK(c.transport.interface == "auto");  // resolved per host when the process joins the domain
+  const Config own = parse_config("transport:\n  hosts: [10.0.0.1]\n  peers: [10.0.0.9]\n", "h.yaml");
+  CHECK(own.transport.peers == std::vector<std::string>{"10.0.0.9"});  // explicit peers stay
+  CHECK_THROWS_WITH(parse_config("transport:\n  interface: auto\n", "a.yaml"),
+                    Catch::Contains("a.yaml") && Catch::Contains("transport.hosts"));
+  // The dump reads back to the same settings (what a run folder's config.yaml holds).
+  CHECK(parse_config(dump_config(c), "d").transport.hosts == c.transport.hosts);
+
+  CHECK(route_source("127.0.0.1") == "127.0.0.1");  // on the first host itself: its own address
+  CHECK(route_source("127.0.0.2").rfind("127.", 0) == 0);
+  CHECK_THROWS_WITH(route_source("no-such-host.invalid"), Catch::Contains("no-such-host.invalid"));
+  Config loop = parse_config("transport:\n  domain_id: 77\n  hosts: [127.0.0.1]\n  interface: auto\n", "l.yaml");
+  CHECK_NOTHROW(Domain(loop.transport));  // Cyclone takes the resolved address
+}
+
+TEST_CASE("an actor shard must be one of its count", "[config]") {
+  CHECK_THROWS_WITH(parse_config("actor:\n  shard_index: 2\n  shard_count: 2\n", "s.yaml"),
+                    Catch::Contains("s.yaml") && Catch::Contains("shard_index") && Catch::Contains("shard_count"));
+  CHECK(parse_config("actor:\n  shard_index: 1\n  shard_count: 2\n", "s.yaml").actor.shard_index == 1);
 }

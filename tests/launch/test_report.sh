@@ -4,9 +4,12 @@
 # share of relabels that name a goal of the suite, the hindsight ratio's quantiles, each method's
 # GRPO reference (like for like in dual clip and noise), the step its final is reached, the
 # ratio, the per-task table, and the plots.
-# Usage: test_report.sh SOURCE_DIR
+# With the build's lfh-compare, the statistics section too: paired differences per seed and the
+# ratio from its own rule (the last 3 evaluations).
+# Usage: test_report.sh SOURCE_DIR BIN_DIR
 set -euo pipefail
 src="$1"
+export LFH_BIN="$2"
 dir="$(mktemp -d)"
 trap 'rm -rf "$dir"' EXIT
 fail() { echo "FAILED: $*" >&2; exit 1; }
@@ -15,10 +18,12 @@ fail() { echo "FAILED: $*" >&2; exit 1; }
 suite=heldout_push
 a=push_red_left b=push_blue_fwd
 sdir="$dir/cmp/$suite"
-evaluation() {  # evaluation OUT RATE_A RATE_B
+evaluation() {  # evaluation OUT RATE_A RATE_B (10 episodes per task)
   mkdir -p "$(dirname "$1")"
   jq -n --argjson a "$2" --argjson b "$3" --arg ta "$a" --arg tb "$b" '{suite: "heldout_push",
-    result: {success_rate: (($a + $b) / 2), tasks: {($ta): {success_rate: $a}, ($tb): {success_rate: $b}}}}' > "$1"
+    result: {success_rate: (($a + $b) / 2), episodes: 20,
+             tasks: {($ta): {success_rate: $a, successes: ($a * 10 | round), episodes: 10},
+                     ($tb): {success_rate: $b, successes: ($b * 10 | round), episodes: 10}}}}' > "$1"
 }
 metrics() {  # metrics OUT KEPT LABEL...: 10 steps of 32 rollouts, the labels on step 1; with
              # labels, step s has a hindsight group and r~ quantiles 0.1 s / 0.2 s / 0.3 s
@@ -69,7 +74,14 @@ grep -q "Initial policy on .*: 0.050" "$dir/out.md" || fail "initial level: $(he
 grep -qx "| method | push_blue_fwd | push_red_left |" "$dir/out.md" || fail "per-task header: $(cat "$dir/out.md")"
 grep -qx "| grpo | 0.35 | 0.35 |" "$dir/out.md" || fail "grpo per task: $(grep '^| grpo |' "$dir/out.md" | tail -1)"
 grep -qx "| lfh | 0.2 | 0.6 |" "$dir/out.md" || fail "lfh per task: $(grep '^| lfh |' "$dir/out.md" | tail -1)"
-for png in success groups_kept; do
+# The statistics (lfh-compare): GRPO's finals 0.2 and 0.3, LfH's 0.4 and 0.4: per-seed
+# differences +0.2 and +0.1; GRPO's target 0.25 is reached by its mean curve at 10, LfH's at 5.
+grep -q "^## Statistics (lfh-compare)" "$dir/out.md" || fail "no statistics section: $(cat "$dir/out.md")"
+stats=$(grep -m1 "^| lfh | 2 | 0.400 ± 0.000 |" "$dir/out.md") || fail "lfh statistics row: $(grep '^| lfh |' "$dir/out.md")"
+[[ "$stats" == *"+0.150 ± 0.050"* && "$stats" == *"s1: +0.200, s2: +0.100"* && "$stats" == *"2.00 (10 / 5)"* ]] ||
+  fail "lfh statistics: $stats"
+grep -q "^| grpo | 2 | 0.250 ± 0.050 | 14/40" "$dir/out.md" || fail "grpo statistics row: $(grep '^| grpo |' "$dir/out.md")"
+for png in success groups_kept success_se; do
   [ "$(head -c 4 "$sdir/$png.png" 2>/dev/null | tail -c 3)" = PNG ] || fail "no $png.png"
 done
 # Finished runs only: no in-progress remark; a method whose runs stop at step 5 brings it.

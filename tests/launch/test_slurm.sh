@@ -1,0 +1,120 @@
+#!/usr/bin/env bash
+# launch_scripts/slurm/ on a real one-node Slurm cluster this test starts (Debian's slurm-wlm
+# and munge: munged, slurmctld and slurmd on this host, as root, no systemd): a job runs a tiny
+# experiment to its end (metrics, checkpoints, per-process logs); a second one is cancelled
+# (scancel) mid-run, and its resubmission resumes: steps 1..N, each exactly once.
+# Needs root and slurm-wlm + munge (install_deps.sh); exits 77 (ctest: skipped) with the
+# reason where it cannot run.
+# Usage: test_slurm.sh BIN_DIR SOURCE_DIR
+set -euo pipefail
+bin="$(cd "$1" && pwd)" src="$(cd "$2" && pwd)"
+skip() { echo "test_slurm: SKIPPED: $*"; exit 77; }
+fail() { echo "FAILED: $*" >&2; exit 1; }
+[ "$(id -u)" = 0 ] || skip "needs root to run slurmctld and slurmd"
+for c in munged slurmctld slurmd sbatch squeue scancel scontrol; do
+  command -v "$c" > /dev/null || skip "no '$c' (Debian packages slurm-wlm and munge)"
+done
+dir="$(mktemp -d)"
+daemons=()
+cleanup() {
+  for p in "${daemons[@]}"; do kill "$p" 2> /dev/null || true; done
+  sleep 1
+  rm -rf "$dir"
+}
+trap cleanup EXIT
+
+# munge: the default socket, its key made once if the package left none.
+mkdir -p /run/munge /var/lib/munge /var/log/munge /etc/munge
+[ -s /etc/munge/munge.key ] || { dd if=/dev/urandom of=/etc/munge/munge.key bs=1024 count=1 2> /dev/null; chmod 400 /etc/munge/munge.key; }
+if ! pgrep -x munged > /dev/null; then
+  munged --force 2> "$dir/munged.err" || fail "munged did not start: $(cat "$dir/munged.err")"
+fi
+munge -n > /dev/null 2>&1 || fail "munge cannot make a credential (munged not answering)"
+
+host="$(hostname -s)"
+port=$((17000 + $$ % 2000))
+mkdir -p "$dir/state" "$dir/spool"
+cat > "$dir/slurm.conf" <<EOF
+ClusterName=lfhtest
+SlurmctldHost=$host(127.0.0.1)
+SlurmUser=root
+SlurmdUser=root
+AuthType=auth/munge
+CredType=cred/munge
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+MpiDefault=none
+SchedulerType=sched/builtin
+SelectType=select/cons_tres
+SelectTypeParameters=CR_Core
+StateSaveLocation=$dir/state
+SlurmdSpoolDir=$dir/spool
+SlurmctldPidFile=$dir/slurmctld.pid
+SlurmdPidFile=$dir/slurmd.pid
+SlurmctldLogFile=$dir/slurmctld.log
+SlurmdLogFile=$dir/slurmd.log
+SlurmctldPort=$port
+SlurmdPort=$((port + 1))
+ReturnToService=2
+KillWait=60
+NodeName=$host NodeAddr=127.0.0.1 CPUs=$(nproc) State=UNKNOWN
+PartitionName=lfh Nodes=$host Default=YES MaxTime=INFINITE State=UP
+EOF
+export SLURM_CONF="$dir/slurm.conf"
+slurmctld -D -f "$SLURM_CONF" > "$dir/ctld.out" 2>&1 &
+daemons+=($!)
+slurmd -D -f "$SLURM_CONF" > "$dir/slurmd.out" 2>&1 &
+daemons+=($!)
+for _ in $(seq 1 60); do
+  sinfo -h -o %t 2> /dev/null | grep -q idle && break
+  sleep 1
+done
+sinfo -h -o %t | grep -q idle || fail "the node never came up idle: $(sinfo 2>&1; tail -n 5 "$dir/slurmctld.log" "$dir/slurmd.log")"
+
+cat > "$dir/tiny.yaml" <<EOF
+experiment: slurm-test
+transport: {domain_id: 63}
+policy: {image_size: 64, stem_channels: [16, 32, 32], film_blocks: 2, hidden: 128, log_std: -1.2, log_std_min: -3.0}
+learner: {algorithm: lfh, groups_per_step: 2, epochs: 1, micro_batch: 64, global_batch: 128, steps: 3,
+          checkpoint_every: 1, hindsight_timeout_s: 20}
+actor: {suite: heldout_compose, k: 2, max_steps: 6, seed: 3}
+relabeler: {mode: lfh, selection: all, backend: oracle}
+EOF
+submit() {  # submit RUN_DIR [sbatch options...]: prints the job id
+  local rd="$1"
+  shift
+  (cd "$src" && sbatch --parsable "$@" --export=ALL,LFH_BIN="$bin",LFH_SRC="$src",LFH_TORCH_THREADS=1 \
+    -o "$dir/job-%j.out" launch_scripts/slurm/experiment.sbatch "$dir/tiny.yaml" "$rd" "${extra[@]}")
+}
+gone() { [ -z "$(squeue -h -j "$1" 2> /dev/null)" ]; }
+metric_steps() { [ -s "$1/metrics.jsonl" ] && jq -r .step "$1/metrics.jsonl" | tr '\n' ' ' || true; }
+lines() { if [ -s "$1" ]; then wc -l < "$1"; else echo 0; fi; }
+
+# 1. A job to its end.
+extra=()
+job=$(submit "$dir/run1" --wait) || fail "the job failed: $(cat "$dir"/job-*.out; tail -n 5 "$dir/run1/logs/"*.log)"
+[ "$(metric_steps "$dir/run1")" = "1 2 3 " ] || fail "job 1 steps: '$(metric_steps "$dir/run1")'"
+[ -f "$dir/run1/checkpoints/step_000003/meta.json" ] || fail "job 1 left no step-3 checkpoint"
+for l in learner relabeler actor0; do [ -s "$dir/run1/logs/$l.log" ] || fail "no $l log"; done
+grep -q "transport: interface 127.0.0.1" "$dir/run1/logs/learner.log" || fail "the learner did not take the route to the hosts list's first"
+
+# 2. scancel in the middle, then the same submission again: it resumes.
+extra=(--set learner.steps=6)
+job=$(submit "$dir/run2")
+for _ in $(seq 1 120); do
+  [ "$(lines "$dir/run2/metrics.jsonl")" -ge 2 ] && break
+  gone "$job" && fail "job 2 ended before it was cancelled: $(cat "$dir/job-$job.out")"
+  sleep 1
+done
+scancel "$job"
+for _ in $(seq 1 90); do gone "$job" && break; sleep 1; done
+gone "$job" || fail "job 2 still in the queue 90 s after scancel"
+done_steps=$(lines "$dir/run2/metrics.jsonl")
+[ "$done_steps" -lt 6 ] || fail "job 2 finished before the scancel took effect; nothing to resume"
+ls "$dir/run2/checkpoints" | grep -q step_ || fail "no checkpoint after scancel: $(tail -n 5 "$dir/run2/logs/learner.log")"
+if pgrep -f "$dir/run2/config.yaml" > /dev/null; then fail "processes of job 2 outlived scancel: $(pgrep -af "$dir/run2/config.yaml")"; fi
+submit "$dir/run2" --wait > /dev/null || fail "the resubmission failed: $(tail -n 5 "$dir/run2/logs/learner.log")"
+[ "$(metric_steps "$dir/run2")" = "1 2 3 4 5 6 " ] ||
+  fail "after scancel at step $done_steps and resubmission the steps are '$(metric_steps "$dir/run2")', not 1..6 once each"
+grep -q "resumed from" "$dir/run2/logs/learner.log" || fail "the resubmission did not resume"
+echo "test_slurm: passed (cancelled after $done_steps steps, resumed to 6)"
