@@ -9,6 +9,7 @@
 #include <spdlog/spdlog.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -175,7 +176,21 @@ int body(int argc, char** argv) {
   std::map<std::string, MethodRuns> data;
   for (const auto& m : methods) data[m] = load_method(sdir / m, init);
   const auto instructions = suite_instructions(suite, tasks_dir);
-  const bool have_ref = !data[reference].runs.empty();
+  // Final figures only from finished runs: those evaluated at the last step any run reached.
+  // The per-step table keeps every run.
+  int last_step = 0;
+  for (const auto& [m, d] : data)
+    for (const auto& r : d.runs) last_step = std::max(last_step, r.evals.rbegin()->first);
+  std::map<std::string, std::vector<SeedRun>> done;
+  int in_progress = 0;
+  for (const auto& [m, d] : data)
+    for (const auto& r : d.runs) {
+      if (r.evals.rbegin()->first == last_step)
+        done[m].push_back(r);
+      else
+        ++in_progress;
+    }
+  const bool have_ref = !done[reference].empty();
 
   std::printf("## Statistics (lfh-compare)\n\n");
   std::printf(
@@ -186,13 +201,16 @@ int body(int argc, char** argv) {
       "5–95 %% range of a paired bootstrap over seeds (%d resamples; a resample where the method never "
       "reaches it counts 0).\n\n",
       last, reference.c_str(), reference.c_str(), reference.c_str(), resamples);
+  if (in_progress > 0)
+    std::printf("Runs evaluated at step %d only; %d run(s) still in progress are left out of this table.\n\n",
+                last_step, in_progress);
   std::printf(
       "| method | seeds | final, mean ± SE | pooled last eval (k/n, Wilson 95 %%) | paired Δ vs %s, "
       "mean ± SE [95 %% t] | per-seed Δ | ratio t_ref/t [bootstrap 5–95 %%] |\n",
       reference.c_str());
   std::printf("|---|---|---|---|---|---|---|\n");
   for (const auto& m : methods) {
-    const auto& runs = data[m].runs;
+    const auto& runs = done[m];
     if (runs.empty()) continue;
     std::vector<double> finals;
     for (const auto& r : runs) finals.push_back(final_success(r, last));
@@ -201,14 +219,14 @@ int body(int argc, char** argv) {
     const Interval w = wilson(k, n);
     std::string paired = "-", per_seed = "-", ratio = "-";
     if (have_ref && m != reference) {
-      const Paired p = paired_difference(runs, data[reference].runs, last);
+      const Paired p = paired_difference(runs, done[reference], last);
       if (p.d.n > 0) {
         paired = fmt::format("{:+.3f} ± {:.3f} [{:+.3f}, {:+.3f}]", p.d.mean, p.d.se, p.ci.lo, p.ci.hi);
         per_seed.clear();
         for (size_t i = 0; i < p.seeds.size(); ++i)
           per_seed += fmt::format("{}s{}: {:+.3f}", i ? ", " : "", p.seeds[i], p.diffs[i]);
       }
-      const Efficiency e = efficiency(runs, data[reference].runs, last, resamples);
+      const Efficiency e = efficiency(runs, done[reference], last, resamples);
       if (e.t_ref > 0)
         ratio = (e.reached ? fmt::format("{:.2f} ({} / {})", e.ratio, e.t_ref, e.t_method)
                            : fmt::format("never reaches {:.3f}", e.target)) +
@@ -221,7 +239,7 @@ int body(int argc, char** argv) {
   }
   // What a difference of pooled proportions can resolve at this many episodes.
   if (have_ref) {
-    const auto [k, n] = pooled_last(data[reference].runs);
+    const auto [k, n] = pooled_last(done[reference]);
     if (n > 0) {
       const double p = rate({k, n});
       std::printf(
@@ -269,7 +287,7 @@ int body(int argc, char** argv) {
   std::printf("|---|---|---|---|---|---|---|\n");
   for (const auto& m : methods) {
     const MethodRuns& d = data[m];
-    if (d.runs.empty() || d.named.empty()) continue;
+    if (done[m].empty() || d.named.empty()) continue;
     std::set<std::string> named_words;
     int relabels = 0;
     for (const auto& [g, c] : d.named) {
@@ -301,8 +319,8 @@ int body(int argc, char** argv) {
     }
     const auto both = [&](const std::vector<std::string>& ids) {
       if (ids.empty()) return std::string("-");
-      return fmt::format("{:+.3f} / {}", delta(d.runs, ids),
-                         have_ref ? fmt::format("{:+.3f}", delta(data[reference].runs, ids)) : "-");
+      return fmt::format("{:+.3f} / {}", delta(done[m], ids),
+                         have_ref ? fmt::format("{:+.3f}", delta(done[reference], ids)) : "-");
     };
     const auto list = [](const std::vector<std::string>& ids) {
       std::string s;
