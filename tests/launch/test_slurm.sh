@@ -16,8 +16,10 @@ for c in munged slurmctld slurmd sbatch squeue scancel scontrol; do
 done
 dir="$(mktemp -d)"
 daemons=()
+started_munged=0
 cleanup() {
   for p in "${daemons[@]}"; do kill "$p" 2> /dev/null || true; done
+  [ "$started_munged" = 0 ] || pkill -x munged 2> /dev/null || true
   sleep 1
   rm -rf "$dir"
 }
@@ -26,9 +28,11 @@ trap cleanup EXIT
 # munge: the default socket, its key made once if the package left none.
 mkdir -p /run/munge /var/lib/munge /var/log/munge /etc/munge
 [ -s /etc/munge/munge.key ] || { dd if=/dev/urandom of=/etc/munge/munge.key bs=1024 count=1 2> /dev/null; chmod 400 /etc/munge/munge.key; }
-if ! pgrep -x munged > /dev/null; then
+if ! pgrep -x munged > /dev/null; then  # started here, stopped here; one that ran before stays
   munged --force 2> "$dir/munged.err" || fail "munged did not start: $(cat "$dir/munged.err")"
+  started_munged=1
 fi
+for _ in $(seq 1 20); do munge -n > /dev/null 2>&1 && break; sleep 0.5; done
 munge -n > /dev/null 2>&1 || fail "munge cannot make a credential (munged not answering)"
 
 host="$(hostname -s)"
