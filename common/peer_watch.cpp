@@ -1,6 +1,7 @@
 #include "common/peer_watch.hpp"
 
 #include <spdlog/fmt/fmt.h>
+#include <unistd.h>
 
 namespace lfh {
 
@@ -37,6 +38,18 @@ int PeerWatch::alive(const std::string& role, double silent_s) const {
   for (const auto& [key, s] : seen_)
     n += s.role == role && s.state != ProcessState::Stopped && (now - s.time_ns) / 1e9 <= silent_s;
   return n;
+}
+
+std::vector<Status> PeerWatch::others(const std::string& role, double silent_s) const {
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  const int64_t now = dds_time();
+  std::vector<Status> out;
+  for (const auto& [key, s] : seen_)
+    if (s.role == role && s.state != ProcessState::Stopped && (now - s.time_ns) / 1e9 <= silent_s &&
+        !(s.pid == getpid() && s.host == host))
+      out.push_back(s);
+  return out;
 }
 
 }  // namespace lfh

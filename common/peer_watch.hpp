@@ -6,6 +6,7 @@
 #include <chrono>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "common/topics.hpp"
 
@@ -22,6 +23,8 @@ class PeerWatch {
   std::string describe(const std::string& role, double silent_s) const;
   // How many processes of `role` were heard within `silent_s` and are not stopped.
   int alive(const std::string& role, double silent_s) const;
+  // The live processes of `role` other than this process (told apart by host and pid).
+  std::vector<Status> others(const std::string& role, double silent_s) const;
 
  private:
   Reader<Status> reader_;

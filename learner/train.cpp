@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 
 #include "common/peer_watch.hpp"
 #include "common/dds.hpp"
@@ -112,16 +113,31 @@ Model open_model(const LearnerConfig& lc, const TrainOptions& opt, const Paths& 
   return m;
 }
 
+// Two learners in one experiment overwrite each other's PolicyWeights and split its groups:
+// said once per other learner (a stranger, or a second copy of a launch), and it keeps going —
+// which one should stop is the operator's call.
+void warn_other_learners(const PeerWatch& peers, std::set<std::string>& warned) {
+  for (const auto& s : peers.others("learner", 5.0)) {
+    const std::string who = s.process_id + "@" + s.host + ":" + std::to_string(s.pid);
+    if (!warned.insert(who).second) continue;
+    spdlog::warn(
+        "another learner publishes in this experiment: {} on {} (pid {}); two learners overwrite "
+        "each other's PolicyWeights and split the actors' groups — stop one of them",
+        s.process_id, s.host, s.pid);
+  }
+}
+
 // Step 1: B groups of the current version (or within the lag), logging every 10 s while it
 // waits what it has from whom and which actors it hears (a silent one is what is missing).
 // Empty when shutdown was requested.
-std::vector<TrajectoryGroup> wait_for_groups(Inbox& inbox, PeerWatch& peers, const RunState& st,
-                                             const LearnerConfig& lc) {
+std::vector<TrajectoryGroup> wait_for_groups(Inbox& inbox, PeerWatch& peers, std::set<std::string>& warned,
+                                             const RunState& st, const LearnerConfig& lc) {
   const auto t0 = Clock::now();
   auto last_log = t0;
   while (!shutdown::requested() && inbox.ready() < size_t(lc.groups_per_step)) {
     inbox.poll(st.version, 200ms);
     peers.poll();
+    warn_other_learners(peers, warned);
     if (seconds_since(last_log) > 10) {
       std::string from;
       for (const auto& [actor, n] : inbox.pending_by_actor())
@@ -232,6 +248,7 @@ int train(const Config& config, const TrainOptions& opt) {
   EvalBook eval(opt.eval_every, opt.eval_episodes, paths.eval);
   Inbox inbox(participant, config, net->architecture(), eval);
   PeerWatch peers(participant);
+  std::set<std::string> warned_learners;  // other learners already named
   std::ofstream metrics(paths.metrics, std::ios::app);
   if (!metrics) throw Error("learner: cannot open metrics file " + paths.metrics);
 
@@ -260,7 +277,7 @@ int train(const Config& config, const TrainOptions& opt) {
     // 1. Wait for the step's groups; 2. for LfH, collect the relabeler's answers.
     const auto t_wait = Clock::now();
     heartbeat.set_state(ProcessState::Waiting);
-    const std::vector<TrajectoryGroup> groups = wait_for_groups(inbox, peers, st, lc);
+    const std::vector<TrajectoryGroup> groups = wait_for_groups(inbox, peers, warned_learners, st, lc);
     if (groups.empty()) break;
     const auto answers =
         use_hindsight ? collect_answers(inbox, groups, st, config) : std::map<std::string, HindsightGroup>{};

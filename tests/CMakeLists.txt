@@ -115,3 +115,7 @@ set_tests_properties(test_netns PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIMEO
 # launch_scripts/slurm/ on a one-node Slurm cluster the test starts; needs root, else skipped (77).
 add_test(NAME test_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/test_slurm.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_slurm PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)
+
+# Two learners in one experiment: each warns of the other, once, and keeps serving.
+add_test(NAME test_two_learners COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_two_learners.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_two_learners PROPERTIES LABELS slow TIMEOUT 120)
