@@ -4,11 +4,25 @@
 #include <unistd.h>
 
 namespace lfh {
+namespace {
 
-PeerWatch::PeerWatch(Participant& p) : reader_(p) {}
+double age_s(const Status& s, int64_t now) { return (now - s.time_ns) / 1e9; }
 
-void PeerWatch::poll() {
-  for (auto& s : reader_.take(std::chrono::milliseconds(0), 256)) {
+// The one rule of silence: no STOPPED heartbeat, and the last one older than the limit.
+bool silent(const Status& s, int64_t now, double silent_s) {
+  return s.state != ProcessState::Stopped && age_s(s, now) > silent_s;
+}
+
+}  // namespace
+
+PeerWatch::PeerWatch(Participant& p) : reader_(p), pid_(getpid()) {
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  host_ = host;
+}
+
+void PeerWatch::poll(std::chrono::milliseconds wait) {
+  for (auto& s : reader_.take(wait, 256)) {
     const std::string key = s.role + "/" + s.process_id;
     seen_[key] = std::move(s);
   }
@@ -19,11 +33,11 @@ std::string PeerWatch::describe(const std::string& role, double silent_s) const 
   std::string out;
   for (const auto& [key, s] : seen_) {
     if (s.role != role) continue;
-    const double age = (now - s.time_ns) / 1e9;
+    const double age = age_s(s, now);
     std::string what;
     if (s.state == ProcessState::Stopped)
       what = fmt::format("stopped ({:.0f} s ago)", age);
-    else if (age > silent_s)
+    else if (silent(s, now, silent_s))
       what = fmt::format("SILENT {:.0f} s (last {} on {})", age, to_string(s.state), s.host);
     else
       what = fmt::format("{} ({:.1f} s ago)", to_string(s.state), age);
@@ -32,22 +46,19 @@ std::string PeerWatch::describe(const std::string& role, double silent_s) const 
   return out.empty() ? "none heard" : out;
 }
 
-int PeerWatch::alive(const std::string& role, double silent_s) const {
+const Status* PeerWatch::first_silent(double silent_s) const {
   const int64_t now = dds_time();
-  int n = 0;
   for (const auto& [key, s] : seen_)
-    n += s.role == role && s.state != ProcessState::Stopped && (now - s.time_ns) / 1e9 <= silent_s;
-  return n;
+    if (silent(s, now, silent_s)) return &s;
+  return nullptr;
 }
 
 std::vector<Status> PeerWatch::others(const std::string& role, double silent_s) const {
-  char host[256] = {};
-  gethostname(host, sizeof host - 1);
   const int64_t now = dds_time();
   std::vector<Status> out;
   for (const auto& [key, s] : seen_)
-    if (s.role == role && s.state != ProcessState::Stopped && (now - s.time_ns) / 1e9 <= silent_s &&
-        !(s.pid == getpid() && s.host == host))
+    if (s.role == role && s.state != ProcessState::Stopped && !silent(s, now, silent_s) &&
+        !(s.pid == pid_ && s.host == host_))
       out.push_back(s);
   return out;
 }

@@ -309,6 +309,8 @@ lfh_check_alive() {
 
 # Lines in a metrics JSONL (0 when there is none): the learner steps a run has done.
 lfh_steps_done() { [ -s "$1" ] && wc -l < "$1" || echo 0; }
+# lfh_has_checkpoint DIR: DIR (a run's checkpoints/) holds a step_* checkpoint to resume from.
+lfh_has_checkpoint() { [ -d "$1" ] && ls "$1" | grep -q step_; }
 
 # lfh_train_run LABEL RUN_DIR PARTITION INIT STEPS LOG_DIR
 # One training run in RUN_DIR (config.yaml, metrics.jsonl, checkpoints/, videos/,
@@ -336,7 +338,7 @@ lfh_train_run_unlocked() {
     return 0
   fi
   local resume=()
-  if [ -d "$rdir/checkpoints" ] && ls "$rdir/checkpoints" | grep -q step_; then
+  if lfh_has_checkpoint "$rdir/checkpoints"; then
     resume=(--resume)
     echo "$(basename "$0" .sh): $label resumed from its newest checkpoint ($done_steps steps in its metrics)"
   fi

@@ -141,12 +141,8 @@ std::pair<int, int> pooled_init(const std::vector<SeedRun>& runs, const std::str
 double rate(std::pair<int, int> kn) { return kn.second ? double(kn.first) / kn.second : NAN; }
 
 void write_curve(const fs::path& out, const std::vector<SeedRun>& runs) {
-  std::map<int, std::vector<double>> at;
-  for (const auto& r : runs)
-    for (const auto& [step, e] : r.evals) at[step].push_back(e.rate());
   std::ofstream o(out);
-  for (const auto& [step, v] : at) {
-    const MeanSe m = mean_se(v);
+  for (const auto& [step, m] : step_stats(runs)) {
     o << step << "\t" << m.mean << "\t" << m.mean - m.se << "\t" << m.mean + m.se << "\t" << m.n << "\n";
   }
 }
@@ -252,9 +248,11 @@ int body(int argc, char** argv) {
 
   // Per step: seed mean ± SE.
   std::set<int> steps;
-  for (const auto& m : methods)
-    for (const auto& r : data[m].runs)
-      for (const auto& [s, e] : r.evals) steps.insert(s);
+  std::map<std::string, std::map<int, MeanSe>> per_step;
+  for (const auto& m : methods) {
+    per_step[m] = step_stats(data[m].runs);
+    for (const auto& [s, x] : per_step[m]) steps.insert(s);
+  }
   std::printf("\nSuccess per evaluated step, mean ± SE over seeds (n):\n\n| step |");
   for (const auto& m : methods)
     if (!data[m].runs.empty()) std::printf(" %s |", m.c_str());
@@ -266,10 +264,7 @@ int body(int argc, char** argv) {
     std::printf("| %d |", s);
     for (const auto& m : methods) {
       if (data[m].runs.empty()) continue;
-      std::vector<double> v;
-      for (const auto& r : data[m].runs)
-        if (r.evals.count(s)) v.push_back(r.evals.at(s).rate());
-      const MeanSe x = mean_se(v);
+      const MeanSe x = per_step[m].count(s) ? per_step[m].at(s) : mean_se({});
       std::printf(" %s ± %s (%d) |", fmt3(x.mean).c_str(), fmt3(x.se).c_str(), x.n);
     }
     std::printf("\n");

@@ -85,12 +85,18 @@ double final_success(const SeedRun& r, int last) {
   return v.empty() ? kNaN : mean_se(v).mean;
 }
 
-std::map<int, double> mean_curve(const std::vector<SeedRun>& runs) {
+std::map<int, MeanSe> step_stats(const std::vector<SeedRun>& runs) {
   std::map<int, std::vector<double>> at;
   for (const auto& r : runs)
     for (const auto& [step, e] : r.evals) at[step].push_back(e.rate());
+  std::map<int, MeanSe> out;
+  for (const auto& [step, v] : at) out[step] = mean_se(v);
+  return out;
+}
+
+std::map<int, double> mean_curve(const std::vector<SeedRun>& runs) {
   std::map<int, double> out;
-  for (const auto& [step, v] : at) out[step] = mean_se(v).mean;
+  for (const auto& [step, m] : step_stats(runs)) out[step] = m.mean;
   return out;
 }
 

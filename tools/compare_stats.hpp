@@ -42,7 +42,9 @@ Interval wilson(int successes, int n);
 // has fewer); NaN when it has none.
 double final_success(const SeedRun& r, int last = 3);
 
-// Seed-mean success per evaluated step over the runs that have that step.
+// Success per evaluated step, mean ± SE over the runs that have that step.
+std::map<int, MeanSe> step_stats(const std::vector<SeedRun>& runs);
+// The seed means of step_stats.
 std::map<int, double> mean_curve(const std::vector<SeedRun>& runs);
 
 // The first step (> 0) at which `curve` reaches `target` (within 1e-9), or -1.

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "common/dds.hpp"
+#include "common/peer_watch.hpp"
 #include "common/process.hpp"
 #include "common/shutdown.hpp"
 #include "common/topics.hpp"
@@ -21,14 +22,6 @@ void print_table(const std::map<std::string, lfh::Status>& seen, int64_t now_ns)
                 s.pid, (now_ns - s.time_ns) / 1e9, counters.c_str());
   }
   std::fflush(stdout);
-}
-
-// The first process whose last heartbeat is older than `stale_s` without a STOPPED one after it
-// (stopped, hung, or killed without a word), if any.
-const lfh::Status* stale_process(const std::map<std::string, lfh::Status>& seen, int64_t now_ns, double stale_s) {
-  for (const auto& [key, s] : seen)
-    if (s.state != lfh::ProcessState::Stopped && (now_ns - s.time_ns) / 1e9 > stale_s) return &s;
-  return nullptr;
 }
 
 int body(int argc, char** argv) {
@@ -48,18 +41,17 @@ int body(int argc, char** argv) {
   const lfh::Config config = lfh::start_process("status", po);
   lfh::Domain domain(config.transport);
   lfh::Participant participant(domain, config.experiment);
-  lfh::Reader<lfh::Status> reader(participant);
-  std::map<std::string, lfh::Status> seen;
+  lfh::PeerWatch peers(participant);
   auto collect = [&](std::chrono::milliseconds d) {
     const auto end = std::chrono::steady_clock::now() + d;
     while (!lfh::shutdown::requested() && std::chrono::steady_clock::now() < end)
-      for (auto& s : reader.take(std::chrono::milliseconds(100), 64)) seen[s.role + "/" + s.process_id] = s;
+      peers.poll(std::chrono::milliseconds(100));
   };
   if (stale_s > 0) {
     while (!lfh::shutdown::requested()) {
       collect(std::chrono::milliseconds(500));
       const int64_t now = dds_time();
-      if (const lfh::Status* s = stale_process(seen, now, stale_s)) {
+      if (const lfh::Status* s = peers.first_silent(stale_s)) {
         std::printf("stale: %s/%s (pid %d, %s) sent its last heartbeat %.1f s ago (limit %.1f s)\n", s->role.c_str(),
                     s->process_id.c_str(), s->pid, lfh::to_string(s->state), (now - s->time_ns) / 1e9, stale_s);
         std::fflush(stdout);
@@ -69,12 +61,12 @@ int body(int argc, char** argv) {
     return 0;
   }
   collect(std::chrono::milliseconds(static_cast<int64_t>(wait_s * 1000)));
-  print_table(seen, dds_time());
+  print_table(peers.seen(), dds_time());
   while (watch && !lfh::shutdown::requested()) {
     collect(std::chrono::milliseconds(1000));
-    print_table(seen, dds_time());
+    print_table(peers.seen(), dds_time());
   }
-  return seen.empty() ? 2 : 0;
+  return peers.seen().empty() ? 2 : 0;
 }
 
 }  // namespace

@@ -27,18 +27,9 @@ lfh_method "$m"  # METHOD_SETS; RELABELER is 0 for GRPO (its relabeler would idl
 rdir="$run_dir/$suite/$m/seed$seed"
 name="$(basename "$run_dir").$suite.$m.s$seed"
 bin="${LFH_BIN:-$src/build/bin}"
-steps=$("$bin/lfh-config" --config "$config" get learner.steps)
-done_steps=0
-[ -s "$rdir/metrics.jsonl" ] && done_steps=$(wc -l < "$rdir/metrics.jsonl")
-if [ "$done_steps" -lt "$steps" ]; then
+steps=$(lfh_config_get "$config" learner.steps)
+if [ "$(lfh_steps_done "$rdir/metrics.jsonl")" -lt "$steps" ]; then
   LFH_RELABELER="$RELABELER" bash "$src/launch_scripts/slurm/run.sh" "$config" "$rdir" --set "experiment=$name" \
     "${METHOD_SETS[@]}" --set "actor.suite=$suite" --set "actor.seed=$seed" --set "learner.seed=$seed"
 fi
-mkdir -p "$rdir/eval"
-for ck in "$rdir"/checkpoints/step_*; do
-  out="$rdir/eval/$(basename "$ck").json"
-  [ -f "$ck/meta.json" ] && [ ! -s "$out" ] || continue
-  "$bin/lfh-eval" --checkpoint "$ck" --suite "$suite" --episodes "${LFH_EVAL_EPISODES:-16}" --out "$out.part" \
-    2>> "$rdir/logs/eval.log"
-  mv "$out.part" "$out"
-done
+lfh_eval_checkpoints "$rdir" "$suite" "${LFH_EVAL_EPISODES:-16}" "$rdir/eval" "" "$rdir/logs/eval.log"

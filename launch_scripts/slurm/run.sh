@@ -11,6 +11,7 @@ shift 2
 sets=("$@")
 bin="${LFH_BIN:-$src/build/bin}"
 per_node="${LFH_ACTORS_PER_NODE:-1}"
+source "$src/launch_scripts/lib.sh"
 source "$src/launch_scripts/slurm/hosts.sh"
 mkdir -p "$run_dir/logs"
 
@@ -24,7 +25,7 @@ n_actors=$(( ${#actor_nodes[@]} * per_node ))
 
 # The run's config: what every process reads (lfh-config dump), the actors' share of B.
 base=(--config "$config" --set "transport.hosts=$hosts" --set transport.interface=auto "${sets[@]}")
-b=$("$bin/lfh-config" "${base[@]}" get learner.groups_per_step)
+b=$(lfh_config_get "$config" learner.groups_per_step "${base[@]:2}")
 if [ $((b % n_actors)) -ne 0 ]; then
   echo "slurm/run.sh: learner.groups_per_step = $b does not split over $n_actors actors" \
        "(${#actor_nodes[@]} node(s) x LFH_ACTORS_PER_NODE=$per_node)" >&2
@@ -35,7 +36,7 @@ fi
 run=(--config "$run_dir/config.yaml")
 init="${LFH_INIT:-$src/data/base_policy}"  # the initial checkpoint of a fresh run
 resume=()
-ls "$run_dir/checkpoints" 2> /dev/null | grep -q step_ && resume=(--resume)
+lfh_has_checkpoint "$run_dir/checkpoints" && resume=(--resume)
 echo "slurm/run.sh: job ${SLURM_JOB_ID:-?} on ${nodes[*]} ($hosts); $n_actors actor(s); ${resume[*]:-fresh}"
 
 # One srun step per process (--overlap: several on a node).

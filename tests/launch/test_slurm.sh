@@ -2,7 +2,8 @@
 # launch_scripts/slurm/ on a real one-node Slurm cluster this test starts (Debian's slurm-wlm
 # and munge: munged, slurmctld and slurmd on this host, as root, no systemd): a job runs a tiny
 # experiment to its end (metrics, checkpoints, per-process logs); a second one is cancelled
-# (scancel) mid-run, and its resubmission resumes: steps 1..N, each exactly once.
+# (scancel) mid-run, and its resubmission resumes: steps 1..N, each exactly once; the comparison
+# as a job array trains its run and evaluates every checkpoint.
 # Needs root and slurm-wlm + munge (install_deps.sh); exits 77 (ctest: skipped) with the
 # reason where it cannot run.
 # Usage: test_slurm.sh BIN_DIR SOURCE_DIR
@@ -121,4 +122,18 @@ submit "$dir/run2" --wait > /dev/null || fail "the resubmission failed: $(tail -
 [ "$(metric_steps "$dir/run2")" = "1 2 3 4 5 6 " ] ||
   fail "after scancel at step $done_steps and resubmission the steps are '$(metric_steps "$dir/run2")', not 1..6 once each"
 grep -q "resumed from" "$dir/run2/logs/learner.log" || fail "the resubmission did not resume"
-echo "test_slurm: passed (cancelled after $done_steps steps, resumed to 6)"
+
+# 3. The comparison as a job array (one method x one seed here): trained, then every checkpoint
+# evaluated, in run_comparison.sh's layout.
+(cd "$src" && LFH_METHODS=grpo LFH_SEEDS=1 LFH_EVAL_EPISODES=1 sbatch --parsable --wait --array=0 \
+  --export=ALL,LFH_BIN="$bin",LFH_SRC="$src",LFH_TORCH_THREADS=1 -o "$dir/cmp-%A_%a.out" \
+  launch_scripts/slurm/comparison.sbatch "$dir/tiny.yaml" "$dir/cmp" heldout_compose > /dev/null) ||
+  fail "the comparison array failed: $(cat "$dir"/cmp-*.out)"
+rd="$dir/cmp/heldout_compose/grpo/seed1"
+[ "$(metric_steps "$rd")" = "1 2 3 " ] || fail "comparison run steps: '$(metric_steps "$rd")' $(cat "$dir"/cmp-*.out)"
+[ ! -s "$rd/logs/relabeler.log" ] || fail "a GRPO run started a relabeler"
+for s in 1 2 3; do
+  [ "$(jq -r .suite "$rd/eval/step_00000$s.json" 2> /dev/null)" = heldout_compose ] ||
+    fail "no evaluation of checkpoint $s: $(ls "$rd/eval" 2>&1; cat "$dir"/cmp-*.out)"
+done
+echo "test_slurm: passed (cancelled after $done_steps steps, resumed to 6; a comparison array trained and evaluated)"
