@@ -51,8 +51,12 @@ TEST_CASE("SFT lowers the BC loss and raises success on its task", "[sft][slow]"
     TrajectoryGroup g;
     g.group_id = "demo" + std::to_string(i);
     g.instruction = task.instruction;
-    pool.rollout(task, suite.initial_state(task, i % 8), actor::expert_policy(1, spec.controller), {}, g);
-    REQUIRE(g.trajectories[0].success);
+    // Two of three demos of a state are DART-style (noise executed, the expert's action
+    // recorded): BC then also sees how to recover from the drift its own rollouts will have.
+    const double noise = i < 8 ? 0.0 : 0.3;
+    pool.rollout(task, suite.initial_state(task, i % 8), actor::expert_policy(1, spec.controller, noise, 7 + i), {},
+                 g);
+    if (noise == 0) REQUIRE(g.trajectories[0].success);
     demos.push_back(std::move(g));
   }
   PolicyConfig pc;
@@ -75,7 +79,9 @@ TEST_CASE("SFT lowers the BC loss and raises success on its task", "[sft][slow]"
   const std::string after = save(net, dir + "/after");
   const int ok0 = successes(before, pool, suite, task, 8), ok1 = successes(after, pool, suite, task, 8);
   INFO("successes on 8 training initial states: " << ok0 << " -> " << ok1);
-  CHECK(ok1 >= 3);  // 5 of 8 when this test was written
+  // 5 of 8 at this seed; over init seeds 1-5: 4, 7, 5, 6, 1. Clean demos alone gave 5 of 8,
+  // then 2 on a newer machine image (its Mesa, so its frames, differ): DART demos keep a margin.
+  CHECK(ok1 >= 3);
   CHECK(ok1 > ok0);
 }
 
