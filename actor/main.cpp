@@ -6,10 +6,12 @@
 #include <spdlog/spdlog.h>
 
 #include <filesystem>
+#include <optional>
 #include <random>
 
 #include "actor/network_policy.hpp"
 #include "actor/rollout.hpp"
+#include "actor/work_queue.hpp"
 #include "common/video.hpp"
 #include "common/dds.hpp"
 #include "common/error.hpp"
@@ -17,6 +19,7 @@
 #include "common/process.hpp"
 #include "common/shutdown.hpp"
 #include "common/topics.hpp"
+#include "common/work.hpp"
 
 namespace {
 
@@ -78,6 +81,16 @@ class PolicySource {
                        waited);
       }
     }
+  }
+  // Demand mode paces by the WorkOrder: weights are only taken, never budgeted.
+  void take(std::chrono::milliseconds timeout) {
+    if (reader_)
+      for (auto& w : reader_->take(timeout, 4)) accept(w);
+  }
+  // Weights of at least `min_version`, published at or after `since_ns` (a learner's start: weights
+  // of an earlier learner, e.g. before a restart, carry versions the new one has not reached).
+  bool has_version(uint64_t min_version, int64_t since_ns) const {
+    return inference_ && inference_->version() >= min_version && last_created_ns_ >= since_ns;
   }
   void used_once() { ++used_; }
   int used() const { return used_; }
@@ -141,6 +154,35 @@ class PolicySource {
   std::unique_ptr<Reader<PolicyWeights>> reader_;
   std::unique_ptr<policy::Inference> inference_;
 };
+
+// Demand mode: the next draw the learner gives this actor, once weights of at least its
+// version are here. Nullopt on shutdown.
+std::optional<actor::Job> next_job(actor::WorkQueue& queue, PolicySource& source) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last_log = t0;
+  for (;;) {
+    source.take(0ms);
+    const auto job = queue.next();
+    if (job && source.has_version(job->min_version, job->learner_started_ns)) return job;
+    if (shutdown::requested()) return std::nullopt;
+    queue.poll(100ms);
+    source.take(100ms);
+    if (std::chrono::steady_clock::now() - last_log > 5s) {
+      last_log = std::chrono::steady_clock::now();
+      const double waited = std::chrono::duration<double>(last_log - t0).count();
+      if (!queue.has_order())
+        spdlog::info(
+            "waiting for the learner's first WorkOrder (is lfh-learner running with actor.work: demand?) "
+            "({:.0f} s)",
+            waited);
+      else if (job)
+        spdlog::info("draw {} of step {} needs policy version {} or newer; waiting for it ({:.0f} s)", job->draw,
+                     job->step, job->min_version, waited);
+      else
+        spdlog::debug("no draw of the current order is this actor's; waiting ({:.0f} s)", waited);
+    }
+  }
+}
 
 int body(int argc, char** argv) {
   CLI::App app{"lfh-actor: roll out task groups and publish them as TrajectoryGroups"};
@@ -209,6 +251,14 @@ int body(int argc, char** argv) {
   Writer<TrajectoryGroup> writer(participant);
   std::unique_ptr<PolicySource> source;
   if (!o.demos) source = std::make_unique<PolicySource>(participant, heartbeat, o, config.experiment);
+  // Demand applies to the training actors on the learner's weights; evaluation, demonstration
+  // and frozen-checkpoint actors of the same experiment roll on their own.
+  std::unique_ptr<actor::WorkQueue> queue;
+  if (config.actor.work == "demand" && !o.demos && !o.eval && o.checkpoint.empty()) {
+    queue = std::make_unique<actor::WorkQueue>(participant, config.experiment, actor_id);
+    heartbeat.set_counter("work_demand", 1);  // how the learner tells a training actor
+    spdlog::info("actor.work: demand: rolling the draws the learner's WorkOrders give {}", actor_id);
+  }
   if (source && !o.checkpoint.empty() && source->inference().image_size() != o.image_size)
     throw Error("lfh-actor: checkpoint " + o.checkpoint + " takes " + std::to_string(source->inference().image_size()) +
                 " px frames, the actor renders " + std::to_string(o.image_size));
@@ -226,15 +276,28 @@ int body(int argc, char** argv) {
   std::mt19937_64 rng(o.seed);
   int successes = 0, episodes = 0, g = 0;
   for (; (o.groups == 0 || g < o.groups) && !shutdown::requested(); ++g) {
-    // One draw per shard: this actor rolls its own, the others' are theirs (the same seed in
-    // every actor of the experiment makes the draws the same sequence everywhere).
-    for (int skip = 0; skip < config.actor.shard_index; ++skip) rng.discard(3);
-    const tasks::Task* task = &suite.tasks[rng() % suite.tasks.size()];
-    int init = static_cast<int>(rng() % static_cast<uint64_t>(suite.initial_states));
-    const uint64_t noise_seed = rng();
-    for (int skip = config.actor.shard_index + 1; skip < config.actor.shard_count; ++skip) rng.discard(3);
+    const tasks::Task* task = nullptr;
+    int init = 0;
+    uint64_t noise_seed = 0;
+    std::optional<actor::Job> job;
     heartbeat.set_state(ProcessState::Waiting);
-    if (source && !source->ready()) break;
+    if (queue) {
+      job = next_job(*queue, *source);
+      if (!job) break;
+      const work::Draw d = work::draw(o.seed, job->draw, suite.tasks.size(), suite.initial_states);
+      task = &suite.tasks[d.task];
+      init = d.initial_state;
+      noise_seed = d.noise_seed;
+    } else {
+      // One draw per shard: this actor rolls its own, the others' are theirs (the same seed in
+      // every actor of the experiment makes the draws the same sequence everywhere).
+      for (int skip = 0; skip < config.actor.shard_index; ++skip) rng.discard(3);
+      task = &suite.tasks[rng() % suite.tasks.size()];
+      init = static_cast<int>(rng() % static_cast<uint64_t>(suite.initial_states));
+      noise_seed = rng();
+      for (int skip = config.actor.shard_index + 1; skip < config.actor.shard_count; ++skip) rng.discard(3);
+      if (source && !source->ready()) break;
+    }
     heartbeat.set_state(ProcessState::Running);
     if (o.eval_every > 0) {  // every evaluated version sees the same episodes
       const int i = source->used();
@@ -249,8 +312,9 @@ int body(int argc, char** argv) {
     // version, and within a version the index counts that version's groups. Deterministic, so
     // the relabels seeded by group_id repeat with the run.
     const uint64_t version = source ? source->inference().version() : 0;
-    group.group_id = actor_id + "-s" + std::to_string(o.seed) + "-v" + std::to_string(version) + "-" +
-                     std::to_string(source ? source->used() : g);
+    group.group_id = job ? work::group_id(actor_id, o.seed, version, job->draw)
+                         : actor_id + "-s" + std::to_string(o.seed) + "-v" + std::to_string(version) + "-" +
+                               std::to_string(source ? source->used() : g);
     group.kind = o.demos ? GroupKind::Demo : o.eval ? GroupKind::Eval : GroupKind::Train;
     group.actor_id = actor_id;
     group.policy_version = version;
@@ -264,6 +328,7 @@ int body(int argc, char** argv) {
     group.created_ns = dds_time();
     writer.write(group);
     if (source) source->used_once();
+    if (job) queue->done(job->draw);
 
     int ok = 0, steps = 0;
     for (const auto& t : group.trajectories) {
@@ -275,10 +340,10 @@ int body(int argc, char** argv) {
     heartbeat.set_counter("groups", g + 1);
     heartbeat.set_counter("episodes", episodes);
     heartbeat.set_counter("success_rate", double(successes) / episodes);
-    spdlog::info("group {} {} (policy v{}): {}/{} succeeded, {} steps, {:.1f} s, {:.1f} MB", g, group.task_id,
+    spdlog::info("group {} {} (policy v{}): {}/{} succeeded, {} steps, {:.1f} s, {:.1f} MB ({})", g, group.task_id,
                  group.policy_version, ok, o.k, steps,
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
-                 payload_bytes(group) / 1e6);
+                 payload_bytes(group) / 1e6, group.group_id);
     if (o.video_every > 0 && g % o.video_every == 0) {
       const std::string path = o.video_dir + "/" + group.group_id + ".mp4";
       const auto& t = group.trajectories[0];

@@ -15,5 +15,9 @@ void add_actor(CLI::App& app);
 void add_learner(CLI::App& app);
 // `relabeler`: relabeling queries/s through the service and lfh-vlm-stub against the bound C/L.
 void add_relabeler(CLI::App& app);
+// `intake`: TrajectoryGroups/s into one learner's Inbox from N writer processes, vs a bare reader.
+void add_intake(CLI::App& app);
+// `pipeline`: learner steps/min of learner + N actors on demand, lag 0 against lag 1.
+void add_pipeline(CLI::App& app);
 
 }  // namespace lfh::bench

@@ -11,6 +11,8 @@ int body(int argc, char** argv) {
   lfh::bench::add_actor(app);
   lfh::bench::add_learner(app);
   lfh::bench::add_relabeler(app);
+  lfh::bench::add_intake(app);
+  lfh::bench::add_pipeline(app);
   CLI11_PARSE(app, argc, argv);
   return 0;
 }

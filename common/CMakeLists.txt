@@ -11,6 +11,7 @@ add_library(lfh_common SHARED
   read_recording.cpp
   heartbeat.cpp
   peer_watch.cpp
+  work.cpp
   shutdown.cpp
   config_node.cpp
   config.cpp

@@ -216,4 +216,23 @@ bool decode(const uint8_t* data, size_t size, Status& m) {
   return in.ok();
 }
 
+bool decode(const uint8_t* data, size_t size, WorkOrder& m) {
+  auto opened = body(data, size);
+  if (!opened) return false;
+  In& in = *opened;
+  m.schema_version = in.get<uint32_t>();
+  m.experiment = in.str();
+  m.step = in.get<uint64_t>();
+  m.min_version = in.get<uint64_t>();
+  m.items.resize(in.count(5 + 4));
+  for (auto& w : m.items) {
+    w.actor_id = in.str();
+    in.seq(w.draws);
+  }
+  m.learner_id = in.str();
+  m.learner_started_ns = in.get<int64_t>();
+  m.created_ns = in.get<int64_t>();
+  return in.ok();
+}
+
 }  // namespace lfh::cdr

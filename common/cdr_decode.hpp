@@ -21,5 +21,6 @@ bool decode(const uint8_t* data, size_t size, TrajectoryGroup& out);
 bool decode(const uint8_t* data, size_t size, HindsightGroup& out);
 bool decode(const uint8_t* data, size_t size, PolicyWeights& out);
 bool decode(const uint8_t* data, size_t size, Status& out);
+bool decode(const uint8_t* data, size_t size, WorkOrder& out);
 
 }  // namespace lfh::cdr

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cstdint>
+#include <regex>
 
 #include <yaml-cpp/yaml.h>
 
@@ -108,11 +109,14 @@ LearnerConfig parse_learner(config::Node n) {
   l.hindsight_weight_cap = n.get_double("hindsight_weight_cap", l.hindsight_weight_cap, 0.01, 1000);
   l.kl_hindsight = n.get_bool("kl_hindsight", l.kl_hindsight);
   l.exploration_std = n.get_double("exploration_std", l.exploration_std, 0, 10);
+  l.device = n.get_string("device", l.device);
   l.steps = static_cast<int>(n.get_int("steps", l.steps, 0, 1 << 30));
   l.checkpoint_every = static_cast<int>(n.get_int("checkpoint_every", l.checkpoint_every, 1, 1 << 30));
   l.seed = static_cast<uint64_t>(n.get_int("seed", static_cast<int64_t>(l.seed), 0, INT64_MAX));
   l.sft = parse_sft(n.section("sft"));
   n.finish();
+  if (!std::regex_match(l.device, std::regex("cpu|cuda(:[0-9]+)?")))
+    throw config::ConfigError(n.file() + ": 'learner.device' must be cpu, cuda or cuda:N, not '" + l.device + "'");
   if (l.dual_clip != 0 && l.dual_clip <= 1)
     throw config::ConfigError(n.file() + ": 'learner.dual_clip' must be 0 (off) or > 1, not " +
                               std::to_string(l.dual_clip));
@@ -129,6 +133,7 @@ ActorConfig parse_actor(config::Node n) {
   a.reward = n.get_enum("reward", a.reward, {"sparse", "progress"});
   a.shard_index = static_cast<int>(n.get_int("shard_index", a.shard_index, 0, 4095));
   a.shard_count = static_cast<int>(n.get_int("shard_count", a.shard_count, 1, 4096));
+  a.work = n.get_enum("work", a.work, {"static", "demand"});
   a.seed = static_cast<uint64_t>(n.get_int("seed", static_cast<int64_t>(a.seed), 0, INT64_MAX));
   n.finish();
   if (a.shard_index >= a.shard_count)
@@ -279,7 +284,7 @@ void dump(YAML::Emitter& e, const LearnerConfig& l) {
       "hindsight_lambda", l.hindsight_lambda)("hindsight_cap", l.hindsight_cap)("auto_cap", l.auto_cap)(
       "auto_lambda", l.auto_lambda)("auto_cap_steps", l.auto_cap_steps)("auto_cap_quantile", l.auto_cap_quantile)(
       "hindsight_ratio", l.hindsight_ratio)("hindsight_weight_cap", l.hindsight_weight_cap)(
-      "kl_hindsight", l.kl_hindsight)("exploration_std", l.exploration_std)("steps", l.steps)(
+      "kl_hindsight", l.kl_hindsight)("exploration_std", l.exploration_std)("device", l.device)("steps", l.steps)(
       "checkpoint_every", l.checkpoint_every)("seed", l.seed);
   Out{o.key("sft")}("epochs", l.sft.epochs)("batch", l.sft.batch)("lr", l.sft.lr)("val_fraction", l.sft.val_fraction)(
       "augment_shift", l.sft.augment_shift);
@@ -288,7 +293,7 @@ void dump(YAML::Emitter& e, const LearnerConfig& l) {
 void dump(YAML::Emitter& e, const ActorConfig& a) {
   Out{e}("suite", a.suite)("k", a.k)("groups_per_version", a.groups_per_version)("max_steps", a.max_steps)(
       "relabel_every", a.relabel_every)("reward", a.reward)("shard_index", a.shard_index)("shard_count", a.shard_count)(
-      "seed", a.seed);
+      "work", a.work)("seed", a.seed);
 }
 
 void dump(YAML::Emitter& e, const RelabelerConfig& r) {

@@ -95,6 +95,9 @@ struct LearnerConfig {
   // Exploration noise std per action component for a run started from its initial checkpoint
   // (0: the checkpoint's). A resumed run keeps its checkpoint's and refuses another value.
   double exploration_std = 0;
+  // Where the network trains: "cpu", "cuda" or "cuda:N". CUDA needs a LibTorch built with it
+  // (Torch_DIR); the learner stops at start, saying so, when none is available.
+  std::string device = "cpu";
   int steps = 0;  // 0: until interrupted
   int checkpoint_every = 5;
   uint64_t seed = 1;
@@ -115,6 +118,10 @@ struct ActorConfig {
   // groups_per_version is then each actor's share of learner.groups_per_step.
   int shard_index = 0;
   int shard_count = 1;
+  // static: each actor rolls groups_per_version groups per version from its shard of the draws.
+  // demand: the learner's WorkOrders say which draws each actor rolls (any number of actors,
+  // joining and leaving; a silent one's draws go to the others). Learner and actors must agree.
+  std::string work = "static";
   uint64_t seed = 1;
 };
 

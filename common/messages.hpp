@@ -119,6 +119,24 @@ struct PolicyWeights {
   bool operator==(const PolicyWeights&) const = default;
 };
 
+struct WorkItem {
+  std::string actor_id;
+  std::vector<uint64_t> draws;
+  bool operator==(const WorkItem&) const = default;
+};
+
+struct WorkOrder {
+  uint32_t schema_version = kSchemaVersion;
+  std::string experiment;
+  uint64_t step = 0;
+  uint64_t min_version = 0;
+  std::vector<WorkItem> items;
+  std::string learner_id;
+  int64_t learner_started_ns = 0;
+  int64_t created_ns = 0;
+  bool operator==(const WorkOrder&) const = default;
+};
+
 struct Counter {
   std::string name;
   double value = 0.0;

@@ -225,6 +225,21 @@ void from_c(const lfh_HindsightGroup& in, HindsightGroup& out) {
   out.created_ns = in.created_ns;
 }
 
+void to_c(const WorkOrder& in, lfh_WorkOrder& out, Arena& arena) {
+  out.schema_version = in.schema_version;
+  out.experiment = cstr(in.experiment);
+  out.step = in.step;
+  out.min_version = in.min_version;
+  view_structs<dds_sequence_lfh_WorkItem, lfh_WorkItem>(out.items, in.items, arena,
+                                                        [](const WorkItem& w, lfh_WorkItem& c) {
+                                                          c.actor_id = cstr(w.actor_id);
+                                                          view(c.draws, w.draws);
+                                                        });
+  out.learner_id = cstr(in.learner_id);
+  out.learner_started_ns = in.learner_started_ns;
+  out.created_ns = in.created_ns;
+}
+
 void from_c(const lfh_PolicyWeights& in, PolicyWeights& out) {
   out.schema_version = in.schema_version;
   out.experiment = str(in.experiment);
@@ -252,6 +267,20 @@ void from_c(const lfh_Status& in, Status& out) {
     s.value = c.value;
   });
   out.last_error = str(in.last_error);
+}
+
+void from_c(const lfh_WorkOrder& in, WorkOrder& out) {
+  out.schema_version = in.schema_version;
+  out.experiment = str(in.experiment);
+  out.step = in.step;
+  out.min_version = in.min_version;
+  out.items = copy_structs<WorkItem>(in.items, [](const lfh_WorkItem& c, WorkItem& w) {
+    w.actor_id = str(c.actor_id);
+    w.draws = copy<uint64_t>(c.draws);
+  });
+  out.learner_id = str(in.learner_id);
+  out.learner_started_ns = in.learner_started_ns;
+  out.created_ns = in.created_ns;
 }
 
 }  // namespace lfh

@@ -32,11 +32,13 @@ void to_c(const TrajectoryGroup& in, lfh_TrajectoryGroup& out, Arena& arena);
 void to_c(const HindsightGroup& in, lfh_HindsightGroup& out, Arena& arena);
 void to_c(const PolicyWeights& in, lfh_PolicyWeights& out, Arena& arena);
 void to_c(const Status& in, lfh_Status& out, Arena& arena);
+void to_c(const WorkOrder& in, lfh_WorkOrder& out, Arena& arena);
 
 void from_c(const lfh_TrajectoryGroup& in, TrajectoryGroup& out);
 void from_c(const lfh_HindsightGroup& in, HindsightGroup& out);
 void from_c(const lfh_PolicyWeights& in, PolicyWeights& out);
 void from_c(const lfh_Status& in, Status& out);
+void from_c(const lfh_WorkOrder& in, WorkOrder& out);
 
 // C type and descriptor of each topic's value type.
 template <class Msg>
@@ -60,6 +62,11 @@ template <>
 struct CType<Status> {
   using type = lfh_Status;
   static const dds_topic_descriptor_t* desc() { return &lfh_Status_desc; }
+};
+template <>
+struct CType<WorkOrder> {
+  using type = lfh_WorkOrder;
+  static const dds_topic_descriptor_t* desc() { return &lfh_WorkOrder_desc; }
 };
 
 }  // namespace lfh

@@ -21,6 +21,7 @@ const std::vector<TopicInfo>& all_topics() {
       {TopicId::PolicyWeights, "lfh/PolicyWeights", "PolicyWeights", "lfh::PolicyWeights", &lfh_PolicyWeights_desc,
        false},
       {TopicId::Status, "lfh/Status", "Status", "lfh::Status", &lfh_Status_desc, true},
+      {TopicId::WorkOrder, "lfh/WorkOrder", "WorkOrder", "lfh::WorkOrder", &lfh_WorkOrder_desc, false},
   };
   return topics;
 }
@@ -96,6 +97,7 @@ Qos status_reader() {
 Qos writer_for(TopicId id) {
   switch (id) {
     case TopicId::PolicyWeights:
+    case TopicId::WorkOrder:
       return weights_writer();
     case TopicId::Status:
       return status_writer();
@@ -107,6 +109,7 @@ Qos writer_for(TopicId id) {
 Qos reader_for(TopicId id) {
   switch (id) {
     case TopicId::PolicyWeights:
+    case TopicId::WorkOrder:
       return weights_reader();
     case TopicId::Status:
       return status_reader();
@@ -125,6 +128,7 @@ Qos recorder_reader(TopicId id) {
 std::map<std::string, std::string> describe(TopicId id) {
   switch (id) {
     case TopicId::PolicyWeights:
+    case TopicId::WorkOrder:
       return {{"reliability", "reliable"}, {"durability", "transient_local"}, {"history", "keep_last"}, {"depth", "1"}};
     case TopicId::Status:
       return {{"reliability", "reliable"}, {"durability", "transient_local"}, {"history", "keep_last"}, {"depth", "1"}};
@@ -305,9 +309,11 @@ template class Writer<TrajectoryGroup>;
 template class Writer<HindsightGroup>;
 template class Writer<PolicyWeights>;
 template class Writer<Status>;
+template class Writer<WorkOrder>;
 template class Reader<TrajectoryGroup>;
 template class Reader<HindsightGroup>;
 template class Reader<PolicyWeights>;
 template class Reader<Status>;
+template class Reader<WorkOrder>;
 
 }  // namespace lfh

@@ -1,4 +1,4 @@
-// The four topics: names, types, QoS profiles named for their use, and typed readers and
+// The five topics: names, types, QoS profiles named for their use, and typed readers and
 // writers over lfh's C++ message types. The algorithm code sees only these.
 #pragma once
 
@@ -14,7 +14,7 @@
 
 namespace lfh {
 
-enum class TopicId { TrajectoryGroup = 0, HindsightGroup = 1, PolicyWeights = 2, Status = 3 };
+enum class TopicId { TrajectoryGroup = 0, HindsightGroup = 1, PolicyWeights = 2, Status = 3, WorkOrder = 4 };
 
 struct TopicInfo {
   TopicId id;
@@ -48,6 +48,10 @@ template <>
 constexpr TopicId topic_of<Status>() {
   return TopicId::Status;
 }
+template <>
+constexpr TopicId topic_of<WorkOrder>() {
+  return TopicId::WorkOrder;
+}
 
 // ---------------------------------------------------------------- QoS profiles
 namespace qos {
@@ -56,7 +60,7 @@ namespace qos {
 Qos stream_writer();
 Qos stream_reader();
 // PolicyWeights: reliable, transient-local, keep-last 1 (+ matching durability_service), so a
-// late joiner gets the newest version and only that.
+// late joiner gets the newest version and only that. WorkOrder has the same profile.
 Qos weights_writer();
 Qos weights_reader();
 // Status heartbeats: reliable, transient-local, keep-last 1 per process.

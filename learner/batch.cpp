@@ -122,4 +122,13 @@ StepBatch build_batch(const std::vector<TrajectoryGroup>& given, const std::map<
   return b;
 }
 
+StepBatch StepBatch::to(const torch::Device& device) const {
+  StepBatch b = *this;
+  if (device == frames.device()) return b;
+  for (torch::Tensor* t : {&b.frames, &b.proprio, &b.actions, &b.old_logprob, &b.row_group, &b.orig_tokens, &b.orig_adv,
+                           &b.orig_mask, &b.hind_tokens, &b.hind_adv, &b.hind_mask})
+    if (t->defined()) *t = t->to(device);
+  return b;
+}
+
 }  // namespace lfh::learner

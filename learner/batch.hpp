@@ -38,6 +38,8 @@ struct StepBatch {
   int64_t orig_samples = 0, hind_samples = 0;
 
   int groups_kept() const;  // groups that give gradient through either term
+  // The same batch with every tensor on `device` (learner.device); itself on the CPU.
+  StepBatch to(const torch::Device& device) const;
 };
 
 // Throws lfh::Error naming the group for a frame that is not raw RGB of the policy's size or a

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "common/dds.hpp"
 #include "common/error.hpp"
 #include "learner/pack.hpp"
 
@@ -49,6 +50,7 @@ void Inbox::expire(uint64_t version) {
     if (it->second.policy_version + config_.max_version_lag < version) {
       ++dropped_stale_;
       answers_.erase(it->first);
+      arrived_.erase(it->first);
       it = pending_.erase(it);
     } else {
       ++it;
@@ -58,8 +60,14 @@ void Inbox::expire(uint64_t version) {
 
 std::vector<TrajectoryGroup> Inbox::take_groups(size_t b) {
   std::vector<TrajectoryGroup> out;
+  taken_arrived_.clear();
   while (out.size() < b && !pending_.empty()) {
-    consumed_.insert(pending_.begin()->first);
+    const std::string& id = pending_.begin()->first;
+    consumed_.insert(id);
+    if (auto it = arrived_.find(id); it != arrived_.end()) {
+      taken_arrived_.insert(*it);
+      arrived_.erase(it);
+    }
     out.push_back(std::move(pending_.begin()->second));
     pending_.erase(pending_.begin());
   }
@@ -95,6 +103,8 @@ void Inbox::accept(TrajectoryGroup&& g, uint64_t version) {
     ++dropped_stale_;
     return;
   }
+  if (filter_ && !filter_(g)) return;
+  arrived_[g.group_id] = dds_time();
   pending_.emplace(g.group_id, std::move(g));
 }
 
@@ -109,6 +119,12 @@ void Inbox::accept(HindsightGroup&& h) {
     return;
   }
   answers_[h.group_id] = std::move(h);
+}
+
+int64_t Inbox::arrived_ns(const std::string& group_id) const {
+  if (auto it = taken_arrived_.find(group_id); it != taken_arrived_.end()) return it->second;
+  if (auto it = arrived_.find(group_id); it != arrived_.end()) return it->second;
+  return 0;
 }
 
 std::map<std::string, size_t> Inbox::pending_by_actor() const {

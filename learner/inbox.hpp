@@ -7,6 +7,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -33,12 +34,17 @@ class Inbox {
   // The first B pending groups by group_id; their answers stay until taken with take_answer.
   std::vector<TrajectoryGroup> take_groups(size_t b);
   bool has_answer(const std::string& group_id) const { return answers_.count(group_id) > 0; }
+  // When a pending group, or one of the last take_groups, arrived (dds_time, this host's clock).
+  int64_t arrived_ns(const std::string& group_id) const;
   // Moves a group's answer out (false when there is none).
   bool take_answer(const std::string& group_id, HindsightGroup& out);
   uint64_t dropped_stale() const { return dropped_stale_; }
   uint64_t refused() const { return refused_; }
   uint64_t foreign() const { return foreign_; }
   uint64_t malformed() const { return malformed_; }
+  // A last say over TRAIN groups that pass every other rule (actor.work: demand: is it for an
+  // open draw?); a group it refuses is dropped, the filter counts it.
+  void set_filter(std::function<bool(const TrajectoryGroup&)> f) { filter_ = std::move(f); }
 
  private:
   void accept(TrajectoryGroup&& g, uint64_t version);
@@ -55,8 +61,10 @@ class Inbox {
   const policy::Architecture& arch_;
   EvalBook& eval_;
   std::map<std::string, TrajectoryGroup> pending_;
+  std::map<std::string, int64_t> arrived_, taken_arrived_;
   std::map<std::string, HindsightGroup> answers_;
   std::set<std::string> consumed_;
+  std::function<bool(const TrajectoryGroup&)> filter_;
   uint64_t dropped_stale_ = 0, refused_ = 0, foreign_ = 0, malformed_ = 0;
 };
 

@@ -106,6 +106,13 @@ nlohmann::ordered_json StepRecord::to_json() const {
   j["refused"] = refused;
   j["foreign"] = foreign;
   j["malformed"] = malformed;
+  j["lag_mean"] = lag_mean;
+  j["lag_max"] = lag_max;
+  j["groups_by_actor"] = groups_by_actor;
+  if (on_demand) {
+    j["work_unwanted"] = work_unwanted;
+    j["work_reassigned"] = work_reassigned;
+  }
   j["loss"] = us.loss;
   j["loss_grpo"] = us.loss_grpo;
   j["loss_hindsight"] = us.loss_hindsight;

@@ -29,6 +29,12 @@ struct StepRecord {
   int64_t samples_grpo = 0, samples_hindsight = 0;
   uint64_t dropped_stale = 0, refused = 0;
   uint64_t foreign = 0, malformed = 0;  // samples of another experiment; groups the policy cannot take
+  // How old the step's groups were: versions between each group's and the one it updates.
+  double lag_mean = 0;
+  uint64_t lag_max = 0;
+  std::map<std::string, int> groups_by_actor;
+  bool on_demand = false;  // actor.work: demand (the two counts below, cumulative)
+  uint64_t work_unwanted = 0, work_reassigned = 0;
   UpdateStats update;
   double cap = 0;
   double lambda = 1;  // the hindsight weight in force

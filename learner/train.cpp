@@ -13,6 +13,7 @@
 #include <set>
 
 #include "common/peer_watch.hpp"
+#include "learner/work_planner.hpp"
 #include "common/dds.hpp"
 #include "common/error.hpp"
 #include "common/heartbeat.hpp"
@@ -73,11 +74,37 @@ policy::PolicyNet apply_exploration_std(policy::PolicyNet& net, double std, bool
 // The network and what trains it: from the newest checkpoint when resuming, else from the
 // initial (SFT) checkpoint; the frozen KL reference when kl_beta > 0.
 struct Model {
+  torch::Device device{torch::kCPU};
   policy::PolicyNet net{nullptr};
   std::optional<policy::PolicyNet> reference;
   std::unique_ptr<torch::optim::AdamW> optimizer;
   RunState state;
 };
+
+// learner.device as a torch device; CUDA only where this LibTorch has it and the GPU exists.
+torch::Device training_device(const std::string& name) {
+  const torch::Device d(name);
+  if (!d.is_cuda()) return d;
+  if (!torch::cuda::is_available())
+    throw Error("learner.device is '" + name +
+                "' but this LibTorch sees no CUDA device (torch::cuda::is_available() is false; Debian's LibTorch "
+                "is CPU-only): set learner.device: cpu, or build lfh against a CUDA LibTorch on a GPU host "
+                "(cmake -DTorch_DIR=<libtorch>/share/cmake/Torch)");
+  if (d.has_index() && d.index() >= static_cast<int>(torch::cuda::device_count()))
+    throw Error("learner.device is '" + name + "' but only " + std::to_string(torch::cuda::device_count()) +
+                " CUDA device(s) are visible");
+  return d;
+}
+
+// AdamW's moments follow the parameters to the device (a checkpoint loads them on the CPU).
+void move_optimizer_state(torch::optim::AdamW& optimizer, const torch::Device& device) {
+  for (auto& [key, state] : optimizer.state()) {
+    auto& s = static_cast<torch::optim::AdamWParamState&>(*state);
+    s.exp_avg(s.exp_avg().to(device));
+    s.exp_avg_sq(s.exp_avg_sq().to(device));
+    if (s.max_exp_avg_sq().defined()) s.max_exp_avg_sq(s.max_exp_avg_sq().to(device));
+  }
+}
 
 Model open_model(const LearnerConfig& lc, const TrainOptions& opt, const Paths& paths, const std::string& chash) {
   std::optional<std::string> resume_from;
@@ -87,13 +114,16 @@ Model open_model(const LearnerConfig& lc, const TrainOptions& opt, const Paths& 
                     ? "learner: --resume found no checkpoint in " + paths.checkpoints + " and no --init was given"
                     : "learner: --init <SFT checkpoint> is required (or --resume)");
   Model m;
+  m.device = training_device(lc.device);
   m.net = policy::load_policy(resume_from ? *resume_from : opt.init);
   m.net = apply_exploration_std(m.net, lc.exploration_std, resume_from.has_value());
+  m.net->to(m.device);
   if (lc.kl_beta > 0) {
     // The reference samples with the run's noise too, or k3 would not be 0 at the reference.
     policy::PolicyNet ref = policy::load_policy(opt.init.empty() ? *resume_from : opt.init);
     const double run_std = exploration_std(m.net);
     if (!same_exploration_std(exploration_std(ref), run_std)) ref = with_exploration_std(ref, run_std);
+    ref->to(m.device);
     m.reference.emplace(ref);
   }
   std::vector<torch::Tensor> params;
@@ -105,6 +135,8 @@ Model open_model(const LearnerConfig& lc, const TrainOptions& opt, const Paths& 
                                                                   .weight_decay(lc.weight_decay));
   if (resume_from) {
     m.state = RunState::restored(policy::load_checkpoint(*resume_from, m.net, m.optimizer.get(), chash), lc);
+    m.net->to(m.device);
+    move_optimizer_state(*m.optimizer, m.device);
     spdlog::info("resumed from {} (step {}, policy version {})", *resume_from, m.state.step, m.state.version);
   } else {
     m.state = RunState::fresh(lc);
@@ -127,10 +159,54 @@ void warn_other_learners(const PeerWatch& peers, std::set<std::string>& warned) 
   }
 }
 
+// Which relabelers are alive, and since when (this learner's clock, from the first heartbeat
+// it saw in state RUNNING, which a relabeler sends once its group reader exists). A group that
+// reached this learner before any live relabeler was running never reached one either (the
+// stream is volatile); one that arrived just after may have come before the relabeler's
+// reader matched the actor. Arrival times, not publication times, so that the hosts' clocks
+// need not agree.
+struct RelabelerWatch {
+  static constexpr double kSilentS = 5.0;  // heartbeats come about once a second
+  static constexpr double kMatchS = 2.0;   // discovery after the reader exists
+  enum class Chance { None, Maybe, Sure };
+  struct Since {
+    std::string host;
+    int32_t pid = 0;
+    int64_t ns = 0;
+  };
+  std::map<std::string, Since> running;  // process_id -> first RUNNING heartbeat of that process
+  bool ever = false;                     // some relabeler was heard running
+  bool outage = false;                   // said once per outage
+
+  void update(const PeerWatch& peers) {
+    std::map<std::string, Since> now;
+    for (const auto& r : peers.others("relabeler", kSilentS)) {
+      if (r.state != ProcessState::Running) continue;
+      const auto it = running.find(r.process_id);
+      const bool same = it != running.end() && it->second.pid == r.pid && it->second.host == r.host;
+      now[r.process_id] = same ? it->second : Since{r.host, r.pid, dds_time()};
+    }
+    running = std::move(now);
+    ever = ever || !running.empty();
+  }
+  // Whether a live relabeler had the group: surely (running, and matched, when it arrived),
+  // maybe (it arrived within 2 s of one coming up), or not.
+  Chance chance(int64_t arrived_ns) const {
+    Chance best = Chance::None;
+    for (const auto& [id, since] : running) {
+      if (arrived_ns >= since.ns + static_cast<int64_t>(kMatchS * 1e9)) return Chance::Sure;
+      // The first RUNNING heartbeat reaches this learner up to a heartbeat period late.
+      if (arrived_ns >= since.ns - static_cast<int64_t>(kMatchS * 1e9)) best = Chance::Maybe;
+    }
+    return best;
+  }
+};
+
 // Step 1: B groups of the current version (or within the lag), logging every 10 s while it
 // waits what it has from whom and which actors it hears (a silent one is what is missing).
 // Empty when shutdown was requested.
-std::vector<TrajectoryGroup> wait_for_groups(Inbox& inbox, PeerWatch& peers, std::set<std::string>& warned,
+std::vector<TrajectoryGroup> wait_for_groups(Inbox& inbox, PeerWatch& peers, WorkPlanner* planner,
+                                             RelabelerWatch& relabelers, std::set<std::string>& warned,
                                              const RunState& st, const LearnerConfig& lc) {
   const auto t0 = Clock::now();
   auto last_log = t0;
@@ -138,6 +214,8 @@ std::vector<TrajectoryGroup> wait_for_groups(Inbox& inbox, PeerWatch& peers, std
     inbox.poll(st.version, 200ms);
     peers.poll();
     warn_other_learners(peers, warned);
+    if (planner) planner->refresh(peers);
+    relabelers.update(peers);
     if (seconds_since(last_log) > 10) {
       std::string from;
       for (const auto& [actor, n] : inbox.pending_by_actor())
@@ -154,23 +232,56 @@ std::vector<TrajectoryGroup> wait_for_groups(Inbox& inbox, PeerWatch& peers, std
 
 // Step 2 (LfH): the relabeler's answer to each group, waiting up to the hindsight timeout; a
 // group without one trains without hindsight (logged, and counted as "missing" in the metrics).
-std::map<std::string, HindsightGroup> collect_answers(Inbox& inbox, const std::vector<TrajectoryGroup>& groups,
-                                                      const RunState& st, const Config& config) {
+// The step waits only for groups a live relabeler can answer (RelabelerWatch; 2 s for one that
+// arrived as a relabeler came up): with none alive (stopped, or silent for 5 s; or none heard
+// within 30 s of the start) it says so, once per outage, and trains at once; a relabeler
+// started again answers the groups that arrive after it came up.
+std::map<std::string, HindsightGroup> collect_answers(Inbox& inbox, PeerWatch& peers, RelabelerWatch& relabelers,
+                                                      const std::vector<TrajectoryGroup>& groups, const RunState& st,
+                                                      const Config& config, double run_s) {
+  constexpr double kGraceS = 30.0;  // at the start: how long to wait for a first relabeler
   const double timeout_s = config.learner.hindsight_timeout_s;
   const auto t0 = Clock::now();
   std::vector<std::string> missing;
+  size_t waited_for = 0;
   for (;;) {
+    peers.poll();
+    relabelers.update(peers);
+    const double waited_s = seconds_since(t0);
+    const bool early = !relabelers.ever && run_s + waited_s < kGraceS;
     missing.clear();
-    for (const auto& g : groups)
-      if (!inbox.has_answer(g.group_id)) missing.push_back(g.group_id);
-    if (missing.empty() || shutdown::requested() || seconds_since(t0) > timeout_s) break;
+    waited_for = 0;
+    for (const auto& g : groups) {
+      if (inbox.has_answer(g.group_id)) continue;
+      missing.push_back(g.group_id);
+      const auto c = relabelers.chance(inbox.arrived_ns(g.group_id));
+      if (early || c == RelabelerWatch::Chance::Sure ||
+          (c == RelabelerWatch::Chance::Maybe && waited_s < RelabelerWatch::kMatchS))
+        ++waited_for;
+    }
+    if (waited_for == 0 || shutdown::requested() || waited_s > timeout_s) break;
     inbox.poll(st.version, 100ms);
   }
-  for (const auto& id : missing)
-    spdlog::error(
-        "step {}: no hindsight answer for group {} within {} s: it trains without one (is lfh-relabeler "
-        "running on experiment '{}'?)",
-        st.step + 1, id, timeout_s, config.experiment);
+  const bool none_alive = relabelers.running.empty();
+  if (none_alive && !missing.empty()) {
+    if (!relabelers.outage)
+      spdlog::error(
+          "step {}: no relabeler is alive in experiment '{}' (relabelers: {}): {} group(s) train without a "
+          "hindsight answer, and later steps do not wait for one until a relabeler is heard again",
+          st.step + 1, config.experiment, peers.describe("relabeler", RelabelerWatch::kSilentS), missing.size());
+    relabelers.outage = true;
+  } else {
+    if (relabelers.outage && !none_alive) spdlog::info("step {}: a relabeler is answering again", st.step + 1);
+    relabelers.outage = none_alive;
+    for (const auto& id : missing)
+      spdlog::error(
+          "step {}: no hindsight answer for group {} ({}): it trains without one (is lfh-relabeler running on "
+          "experiment '{}'?)",
+          st.step + 1, id,
+          waited_for ? "none within " + std::to_string(int(timeout_s)) + " s"
+                     : "it arrived before a relabeler was up, or as one came up",
+          config.experiment);
+  }
   std::map<std::string, HindsightGroup> answers;
   for (const auto& g : groups) {
     HindsightGroup h;
@@ -249,6 +360,17 @@ int train(const Config& config, const TrainOptions& opt) {
   Inbox inbox(participant, config, net->architecture(), eval);
   PeerWatch peers(participant);
   std::set<std::string> warned_learners;  // other learners already named
+  RelabelerWatch relabelers;              // which relabelers can answer (LfH)
+  std::optional<WorkPlanner> planner;     // actor.work: demand
+  if (config.actor.work == "demand") {
+    planner.emplace(participant, config.experiment, opt.learner_id, lc.groups_per_step);
+    inbox.set_filter([&planner](const TrajectoryGroup& g) { return planner->want(g); });
+  }
+  // The next step's draws: at lag 0 for the version just published; with a lag, as soon as a
+  // step has its groups, so the actors roll the next step's while this one updates.
+  const auto open_next = [&](int64_t step) {
+    if (planner) planner->open(static_cast<uint64_t>(step), st.version, peers);
+  };
   std::ofstream metrics(paths.metrics, std::ios::app);
   if (!metrics) throw Error("learner: cannot open metrics file " + paths.metrics);
 
@@ -266,6 +388,7 @@ int train(const Config& config, const TrainOptions& opt) {
     spdlog::info("checkpoint {}", where);
   };
   publish();
+  open_next(st.step + 1);
   eval.published(st.version, st.rollouts);
   spdlog::info("published policy version {}; waiting for {} group(s) of it", st.version, lc.groups_per_step);
   heartbeat.set_state(ProcessState::Running);
@@ -277,16 +400,19 @@ int train(const Config& config, const TrainOptions& opt) {
     // 1. Wait for the step's groups; 2. for LfH, collect the relabeler's answers.
     const auto t_wait = Clock::now();
     heartbeat.set_state(ProcessState::Waiting);
-    const std::vector<TrajectoryGroup> groups = wait_for_groups(inbox, peers, warned_learners, st, lc);
+    const std::vector<TrajectoryGroup> groups =
+        wait_for_groups(inbox, peers, planner ? &*planner : nullptr, relabelers, warned_learners, st, lc);
     if (groups.empty()) break;
-    const auto answers =
-        use_hindsight ? collect_answers(inbox, groups, st, config) : std::map<std::string, HindsightGroup>{};
+    if (lc.max_version_lag > 0) open_next(st.step + 2);
+    const auto answers = use_hindsight
+                             ? collect_answers(inbox, peers, relabelers, groups, st, config, seconds_since(run_start))
+                             : std::map<std::string, HindsightGroup>{};
     const double wait_s = seconds_since(t_wait);
     heartbeat.set_state(ProcessState::Running);
 
     // 3. Build the batch; 4. update.
     const auto t_compute = Clock::now();
-    const StepBatch batch = build_batch(groups, answers, tokenizer, net->architecture());
+    const StepBatch batch = build_batch(groups, answers, tokenizer, net->architecture()).to(model.device);
     const UpdateStats us = update(net, *model.optimizer, batch, update_options(lc, st.cap, st.lambda), st.rng,
                                   model.reference ? &*model.reference : nullptr);
     st.advance(us, lc);
@@ -295,6 +421,7 @@ int train(const Config& config, const TrainOptions& opt) {
     // 5. Publish the next version.
     const auto t_pub = Clock::now();
     publish();
+    if (lc.max_version_lag == 0) open_next(st.step + 1);
     const double publish_s = seconds_since(t_pub);
 
     // 6. Record the step.
@@ -309,6 +436,17 @@ int train(const Config& config, const TrainOptions& opt) {
     rec.refused = inbox.refused();
     rec.foreign = inbox.foreign();
     rec.malformed = inbox.malformed();
+    for (const auto& g : groups) {
+      const uint64_t lag = rec.version - 1 - g.policy_version;  // against the version updated
+      rec.lag_mean += double(lag) / double(groups.size());
+      rec.lag_max = std::max(rec.lag_max, lag);
+      ++rec.groups_by_actor[g.actor_id];
+    }
+    if (planner) {
+      rec.on_demand = true;
+      rec.work_unwanted = planner->unwanted();
+      rec.work_reassigned = planner->reassigned();
+    }
     rec.update = us;
     rec.cap = st.cap;
     rec.lambda = st.lambda;

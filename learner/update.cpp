@@ -54,7 +54,7 @@ HindsightBase hindsight_base(policy::PolicyNet& net, const StepBatch& b, const U
   const auto wc = w.clamp_max(o.weight_cap);
   hb.old_logprob = b.old_logprob.clone().index_copy_(0, rows, old_g2);
   hb.adv = b.hind_adv.clone().index_copy_(0, rows, b.hind_adv.index_select(0, rows) * wc);
-  const auto wd = w.to(torch::kFloat64).contiguous();
+  const auto wd = w.to(torch::kCPU, torch::kFloat64).contiguous();
   hb.weights.assign(wd.data_ptr<double>(), wd.data_ptr<double>() + wd.numel());
   hb.capped = w.gt(o.weight_cap).sum().item<int64_t>();
   return hb;
@@ -168,7 +168,7 @@ UpdateStats update(policy::PolicyNet& net, torch::optim::Optimizer& optimizer, c
   std::vector<int> samples(b.rows);
   {
     const auto om = b.orig_mask.to(torch::kInt32), hm = b.hind_mask.to(torch::kInt32);
-    const auto sum = (om + hm).contiguous();
+    const auto sum = (om + hm).cpu().contiguous();
     std::copy(sum.data_ptr<int>(), sum.data_ptr<int>() + b.rows, samples.begin());
   }
   const HindsightBase hb = hindsight_base(net, b, o);  // before any step: theta_old
@@ -189,7 +189,8 @@ UpdateStats update(policy::PolicyNet& net, torch::optim::Optimizer& optimizer, c
       const auto micros = spans(order, samples, gb, ge, o.micro_batch);
       optimizer.zero_grad();
       for (const auto& [mb, me] : micros) {
-        const auto rows = torch::tensor(std::vector<int64_t>(order.begin() + mb, order.begin() + me));
+        const auto rows =
+            torch::tensor(std::vector<int64_t>(order.begin() + mb, order.begin() + me)).to(b.frames.device());
         MicroTerms m = forward_micro(net, b, rows, o, hb, reference);
         if (first) {
           st.grad_norm_grpo = grad_norm_of(m.grpo, params);
@@ -218,7 +219,7 @@ UpdateStats update(policy::PolicyNet& net, torch::optim::Optimizer& optimizer, c
           st.hindsight_losses.push_back(lh);
           cap_binds += lh > o.cap;
           if (epoch == 0) {
-            const auto r = m.h.ratio.contiguous();
+            const auto r = m.h.ratio.detach().cpu().contiguous();
             hind_ratios.insert(hind_ratios.end(), r.data_ptr<float>(), r.data_ptr<float>() + r.numel());
           }
         }
@@ -256,7 +257,7 @@ LossReport loss_report(policy::PolicyNet& net, const StepBatch& b, const UpdateO
   if (b.rows == 0) return rep;
   torch::NoGradGuard ng;
   net->eval();
-  const auto rows = torch::arange(b.rows, torch::kInt64);
+  const auto rows = torch::arange(b.rows, torch::TensorOptions(torch::kInt64).device(b.frames.device()));
   const HindsightBase hb = hindsight_base(net, b, o);
   MicroTerms m = forward_micro(net, b, rows, o, hb, reference);
   rep.loss_grpo = m.grpo.item<double>();

@@ -28,6 +28,7 @@ lfh_add_test(test_mcap quick SOURCES common/test_mcap.cpp)
 lfh_add_test(test_config quick SOURCES common/test_config.cpp)
 lfh_add_test(test_messages quick SOURCES common/test_messages.cpp)
 lfh_add_test(test_cdr_decode quick SOURCES common/test_cdr_decode.cpp)
+lfh_add_test(test_work quick SOURCES common/test_work.cpp)
 target_include_directories(test_messages PRIVATE ${PROJECT_BINARY_DIR}/idl)
 add_dependencies(test_messages lfh_idl_generate)
 lfh_add_test(test_transport slow SOURCES common/test_transport.cpp DEPENDS lfh-test-peer)
@@ -119,3 +120,13 @@ set_tests_properties(test_slurm PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIMEO
 # Two learners in one experiment: each warns of the other, once, and keeps serving.
 add_test(NAME test_two_learners COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_two_learners.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_two_learners PROPERTIES LABELS slow TIMEOUT 120)
+
+# actor.work: demand: actors joining and one killed mid-run fill the learner's steps; and
+# learner.device: cuda on a LibTorch without CUDA stops at start, saying so.
+add_test(NAME test_demand COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_demand.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_demand PROPERTIES LABELS slow TIMEOUT 300)
+
+# A relabeler killed mid-run: the learner stops waiting for it at once, says so, counts the
+# unanswered groups, and takes answers again from a restarted relabeler.
+add_test(NAME test_dead_relabeler COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_dead_relabeler.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_dead_relabeler PROPERTIES LABELS slow TIMEOUT 400)

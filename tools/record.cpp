@@ -16,7 +16,7 @@ std::vector<lfh::TopicId> parse_topics(const std::vector<std::string>& names) {
     const auto id = lfh::topic_from_name(n);
     if (!id)
       throw lfh::Error("--topics: unknown topic '" + n +
-                       "' (known: TrajectoryGroup, HindsightGroup, PolicyWeights, Status)");
+                       "' (known: TrajectoryGroup, HindsightGroup, PolicyWeights, Status, WorkOrder)");
     ids.push_back(*id);
   }
   return ids;

@@ -1,7 +1,7 @@
 # An experiment across hosts without multicast (docs/DEPLOYMENT.md): one file for every host.
 # The hosts list is the discovery peers; `interface: auto` binds each process to the address
-# its host reaches the first host from. Actors: one shard each (--id K, --set
-# actor.shard_index=K), B / shard_count groups per version each.
+# its host reaches the first host from. Actors: any number, each with its own --id; the learner
+# hands out each step's draws to those it hears (actor.work: demand), so they may join and leave.
 experiment: cluster-run-1
 
 transport:
@@ -14,8 +14,7 @@ learner:
   groups_per_step: 8
 
 actor:
-  shard_count: 2              # actors on 10.0.0.12 and 10.0.0.13
-  groups_per_version: 4       # = groups_per_step / shard_count
+  work: demand
 
 logging:
   level: info

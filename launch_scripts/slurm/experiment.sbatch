@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One lfh training run on a Slurm allocation: the learner and the relabeler on the first node,
 # the actors on the others (LFH_ACTORS_PER_NODE each; on a one-node allocation they share the
-# first), each actor a shard of the (task, initial state) draws. The DDS peers are the
+# first), taking their draws from the learner's WorkOrders (actor.work: demand). The DDS peers are the
 # allocation's hosts (transport.hosts, interface auto: no per-host config). The run folder must
 # be on a path every node sees; each process logs to RUN_DIR/logs/<process>.log.
 #

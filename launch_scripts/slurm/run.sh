@@ -23,16 +23,11 @@ actor_nodes=("${nodes[@]:1}")
 [ "${#actor_nodes[@]}" -gt 0 ] || actor_nodes=("${nodes[0]}")
 n_actors=$(( ${#actor_nodes[@]} * per_node ))
 
-# The run's config: what every process reads (lfh-config dump), the actors' share of B.
+# The run's config: what every process reads (lfh-config dump). The actors take their work from
+# the learner's WorkOrders (actor.work: demand), so any number fills B, and one that dies or
+# whose node is lost has its open draws moved to the others.
 base=(--config "$config" --set "transport.hosts=$hosts" --set transport.interface=auto "${sets[@]}")
-b=$(lfh_config_get "$config" learner.groups_per_step "${base[@]:2}")
-if [ $((b % n_actors)) -ne 0 ]; then
-  echo "slurm/run.sh: learner.groups_per_step = $b does not split over $n_actors actors" \
-       "(${#actor_nodes[@]} node(s) x LFH_ACTORS_PER_NODE=$per_node)" >&2
-  exit 2
-fi
-"$bin/lfh-config" "${base[@]}" --set "actor.groups_per_version=$((b / n_actors))" \
-  --set "actor.shard_count=$n_actors" dump > "$run_dir/config.yaml"
+"$bin/lfh-config" "${base[@]}" --set actor.work=demand dump > "$run_dir/config.yaml"
 run=(--config "$run_dir/config.yaml")
 init="${LFH_INIT:-$src/data/base_policy}"  # the initial checkpoint of a fresh run
 resume=()
@@ -62,7 +57,7 @@ trap 'stop_all; exit 143' TERM INT
 i=0
 for node in "${actor_nodes[@]}"; do
   for _ in $(seq 1 "$per_node"); do
-    step "$node" "actor$i" "$bin/lfh-actor" "${run[@]}" --id "$i" --set "actor.shard_index=$i"
+    step "$node" "actor$i" "$bin/lfh-actor" "${run[@]}" --id "$i"
     i=$((i + 1))
   done
 done

@@ -56,6 +56,15 @@ TEST_CASE("decode matches Cyclone's serialization of every topic type", "[cdr]")
   check_type(p, test::make_hindsight(3));
   check_type(p, test::make_weights(3, 777));
   check_type(p, test::make_status(3));
+  WorkOrder order;
+  order.experiment = "cdr";
+  order.step = 7;
+  order.min_version = 6;
+  order.items = {{"actor1", {7340032, 7340034}}, {"actor2", {7340033}}, {"actor3", {}}};
+  order.learner_id = "learner0";
+  order.learner_started_ns = 123456789;
+  order.created_ns = 987654321;
+  check_type(p, order);
   check_type(p, TrajectoryGroup{});  // empty strings and sequences
 }
 

@@ -114,7 +114,7 @@ TEST_CASE("the configs shipped in launch_scripts/configs load", "[config]") {
   CHECK(cluster.transport.peers.size() == 3);
   CHECK(cluster.transport.domain_id == 7);
   CHECK(cluster.transport.interface == "auto");
-  CHECK(cluster.actor.groups_per_version * cluster.actor.shard_count == cluster.learner.groups_per_step);
+  CHECK(cluster.actor.work == "demand");  // any number of actors fills B
   const Config compose = load_config(dir + "compose.yaml");
   CHECK(compose.learner.groups_per_step == 8);
   CHECK(compose.actor.groups_per_version == compose.learner.groups_per_step);
@@ -258,4 +258,16 @@ TEST_CASE("an actor shard must be one of its count", "[config]") {
   CHECK_THROWS_WITH(parse_config("actor:\n  shard_index: 2\n  shard_count: 2\n", "s.yaml"),
                     Catch::Contains("s.yaml") && Catch::Contains("shard_index") && Catch::Contains("shard_count"));
   CHECK(parse_config("actor:\n  shard_index: 1\n  shard_count: 2\n", "s.yaml").actor.shard_index == 1);
+}
+
+TEST_CASE("learner.device and actor.work take only what they name", "[config]") {
+  CHECK(parse_config("", "d.yaml").learner.device == "cpu");
+  CHECK(parse_config("learner:\n  device: cuda:1\n", "d.yaml").learner.device == "cuda:1");
+  CHECK(parse_config("learner:\n  device: cuda\n", "d.yaml").learner.device == "cuda");
+  CHECK_THROWS_WITH(parse_config("learner:\n  device: gpu0\n", "d.yaml"),
+                    Catch::Contains("d.yaml") && Catch::Contains("learner.device") && Catch::Contains("gpu0"));
+  CHECK(parse_config("", "w.yaml").actor.work == "static");
+  CHECK(parse_config("actor:\n  work: demand\n", "w.yaml").actor.work == "demand");
+  CHECK_THROWS_WITH(parse_config("actor:\n  work: greedy\n", "w.yaml"),
+                    Catch::Contains("w.yaml") && Catch::Contains("work") && Catch::Contains("greedy"));
 }

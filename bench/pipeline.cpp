@@ -1,0 +1,145 @@
+// lfh-bench pipeline: learner steps per minute of the whole system (lfh-learner and N lfh-actor
+// processes on actor.work: demand, GRPO, the base policy) at max_version_lag 0 and 1. At lag 0
+// the actors idle while the learner updates and the learner idles while they roll; at lag 1 the
+// next step's draws are rolled during the update. Baseline, same run: lag 0 with one actor.
+// Each point discards its first steps (start-up, first weights) and times the rest from the
+// learner's metrics (wall_s), so the figure is the steady state.
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "bench/bench.hpp"
+#include "common/error.hpp"
+#include "common/shutdown.hpp"
+#include "common/subprocess.hpp"
+
+namespace lfh::bench {
+namespace {
+
+using namespace std::chrono_literals;
+
+struct Options {
+  std::vector<int> actors = {1, 2, 4};
+  std::vector<int> lags = {0, 1};
+  int steps = 8;   // timed steps per point
+  int warmup = 2;  // steps not timed
+  int groups = 4;  // B
+  int k = 4;
+  int max_steps = 20;
+  int domain = 186;
+  std::string init = LFH_SOURCE_DIR "/data/base_policy";
+};
+
+struct Point {
+  double steps_per_min = 0;
+  double lag_mean = 0;  // mean version lag of the timed steps' groups
+  double wait_s = 0;    // the learner's mean wait per timed step
+  double waste = 0;     // groups thrown away (stale or unwanted) / groups rolled
+};
+
+std::vector<nlohmann::json> read_metrics(const std::string& path) {
+  std::vector<nlohmann::json> out;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) out.push_back(nlohmann::json::parse(line));
+  return out;
+}
+
+Point measure(const Options& o, int actors, int lag, const std::string& dir) {
+  const std::string tag = "a" + std::to_string(actors) + "-lag" + std::to_string(lag);
+  const std::string cfg = dir + "/" + tag + ".yaml", metrics = dir + "/" + tag + ".jsonl";
+  std::ofstream(cfg) << "experiment: bench-pipeline-" << tag << "\n"
+                     << "transport: {domain_id: " << o.domain << "}\n"
+                     << "policy: {image_size: 64}\n"
+                     << "learner: {algorithm: grpo, groups_per_step: " << o.groups << ", max_version_lag: " << lag
+                     << ", epochs: 2, micro_batch: 256, global_batch: 1024, steps: " << o.warmup + o.steps
+                     << ", checkpoint_every: 1000}\n"
+                     << "actor: {suite: heldout_compose, k: " << o.k << ", max_steps: " << o.max_steps
+                     << ", seed: 1, work: demand}\n";
+  const std::vector<std::string> env = {"LFH_TORCH_THREADS=1"};
+  const std::string bin = LFH_BIN_DIR;
+  Subprocess learner({bin + "/lfh-learner", "--config", cfg, "train", "--init", o.init, "--checkpoint-dir",
+                      dir + "/ck-" + tag, "--metrics", metrics},
+                     dir, env);
+  std::vector<std::unique_ptr<Subprocess>> as;
+  for (int i = 0; i < actors; ++i)
+    as.push_back(std::make_unique<Subprocess>(
+        std::vector<std::string>{bin + "/lfh-actor", "--config", cfg, "--id", std::to_string(i + 1)}, dir, env));
+  const int rc = learner.wait(std::chrono::minutes(30));
+  for (auto& a : as) a->signal(SIGINT);
+  for (auto& a : as) a->wait(30s);
+  if (rc != 0)
+    throw Error("bench pipeline " + tag + ": lfh-learner exited with " + std::to_string(rc) + ": " +
+                learner.err().substr(0, 600));
+  const auto m = read_metrics(metrics);
+  if (static_cast<int>(m.size()) < o.warmup + o.steps)
+    throw Error("bench pipeline " + tag + ": " + std::to_string(m.size()) + " steps in " + metrics);
+  Point p;
+  const double t0 = m[o.warmup - 1]["wall_s"].get<double>(), t1 = m.back()["wall_s"].get<double>();
+  p.steps_per_min = 60.0 * o.steps / (t1 - t0);
+  const auto& last = m.back();
+  const double thrown = last.value("dropped_stale", 0.0) + last.value("work_unwanted", 0.0);
+  p.waste = thrown / (thrown + static_cast<double>(m.size()) * o.groups);
+  for (int i = o.warmup; i < o.warmup + o.steps; ++i) {
+    p.lag_mean += m[i]["lag_mean"].get<double>() / o.steps;
+    p.wait_s += m[i]["time_wait_s"].get<double>() / o.steps;
+  }
+  return p;
+}
+
+int run(const Options& o) {
+  shutdown::install_handlers();
+  if (o.warmup < 1) throw Error("bench pipeline: --warmup must be at least 1 (the first step times start-up)");
+  const std::string dir = std::filesystem::temp_directory_path() / ("lfh-bench-pipeline-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  std::printf(
+      "lfh-bench pipeline: learner steps/min, GRPO, B=%d groups of K=%d, <=%d control steps, %d timed steps "
+      "after %d; baseline lag 0 with 1 actor (same run)\n",
+      o.groups, o.k, o.max_steps, o.steps, o.warmup);
+  std::printf("%-7s %-4s | %10s %9s %11s %7s | %6s\n", "actors", "lag", "steps/min", "lag mean", "wait s/step", "waste",
+              "ratio");
+  std::fflush(stdout);
+  const Point base = measure(o, 1, 0, dir);
+  for (int a : o.actors)
+    for (int lag : o.lags) {
+      if (shutdown::requested()) return 130;
+      const Point p = a == 1 && lag == 0 ? base : measure(o, a, lag, dir);
+      std::printf("%-7d %-4d | %10.2f %9.2f %11.2f %6.1f%% | %6.2f\n", a, lag, p.steps_per_min, p.lag_mean, p.wait_s,
+                  100 * p.waste, p.steps_per_min / base.steps_per_min);
+      std::fflush(stdout);
+    }
+  std::printf(
+      "ratio = steps/min / (lag 0, 1 actor); waste = groups dropped as stale or unwanted / groups rolled; "
+      "logs and metrics in %s\n",
+      dir.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void add_pipeline(CLI::App& app) {
+  auto o = std::make_shared<Options>();
+  auto* c = app.add_subcommand("pipeline", "learner steps/min, lag 0 against lag 1, with N actors on demand");
+  c->add_option("--actors", o->actors, "actor counts")->delimiter(',');
+  c->add_option("--lags", o->lags, "max_version_lag values")->delimiter(',');
+  c->add_option("--steps", o->steps, "timed learner steps per point");
+  c->add_option("--warmup", o->warmup, "learner steps not timed");
+  c->add_option("--groups", o->groups, "B, groups per step");
+  c->add_option("--k", o->k, "rollouts per group");
+  c->add_option("--max-steps", o->max_steps, "control steps per rollout, at most");
+  c->add_option("--domain", o->domain, "DDS domain");
+  c->add_option("--init", o->init, "the checkpoint the learner starts from");
+  c->callback([o] {
+    const int rc = run(*o);
+    if (rc != 0) throw CLI::RuntimeError(rc);
+  });
+}
+
+}  // namespace lfh::bench

@@ -1,0 +1,48 @@
+// The learner's side of actor.work: demand. Each step's B groups are B draws; the planner gives
+// them to the training actors it hears (their heartbeats carry "work_demand"), publishes that as
+// a WorkOrder, and moves the draws of an actor that stops or falls silent to the live ones. A
+// group is wanted once, for a draw still open: a second copy of a draw (a silent actor that came
+// back) or a draw of an older order is dropped and counted.
+#pragma once
+
+#include <cstdint>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "common/peer_watch.hpp"
+#include "common/topics.hpp"
+
+namespace lfh::learner {
+
+class WorkPlanner {
+ public:
+  WorkPlanner(Participant& p, std::string experiment, std::string learner_id, int groups_per_step,
+              double silent_s = 5.0);
+  // Opens step `step`'s B draws, to be rolled with weights of `min_version` or newer, spread
+  // over the live training actors (heartbeats polled first: an update may have taken longer
+  // than the silence limit), and publishes the order.
+  void open(uint64_t step, uint64_t min_version, PeerWatch& peers);
+  // Reassigns the draws of actors that stopped or fell silent; gives everything to the actors
+  // that joined when nobody held the open draws. Publishes when the order changed.
+  void refresh(const PeerWatch& peers);
+  // True (and the draw closed) for a group of an open draw; false (counted) otherwise.
+  bool want(const TrajectoryGroup& g);
+  uint64_t unwanted() const { return unwanted_; }
+  uint64_t reassigned() const { return reassigned_; }  // draws taken from actors that left
+  const WorkOrder& order() const { return order_; }
+  // The live training actors, by actor_id ("actor" + process id), sorted.
+  std::vector<std::string> live_actors(const PeerWatch& peers) const;
+
+ private:
+  void publish();
+
+  Writer<WorkOrder> writer_;
+  int groups_per_step_;
+  double silent_s_;
+  WorkOrder order_;
+  std::set<uint64_t> open_;  // draws of the order not yet received
+  uint64_t unwanted_ = 0, reassigned_ = 0;
+};
+
+}  // namespace lfh::learner
