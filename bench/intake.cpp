@@ -119,18 +119,19 @@ struct Rate {
 template <class Take>
 Rate count(const Options& o, size_t group_bytes, Take&& take) {
   size_t n = 0;
+  bool started = false;
   Clock::time_point first{}, deadline{};
   const auto give_up = Clock::now() + 30s;
   while (!shutdown::requested() && Clock::now() < give_up) {
     const size_t got = take();
-    if (got && n == 0) {
+    if (got && !started) {  // the first delivery opens the interval
+      started = true;
       first = Clock::now();
       deadline = first + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.seconds));
-      n = 0;
-      continue;  // the first delivery opens the interval
+      continue;
     }
     n += got;
-    if (n && Clock::now() >= deadline) break;
+    if (started && Clock::now() >= deadline) break;
   }
   const double dt = std::chrono::duration<double>(Clock::now() - first).count();
   if (n == 0 || dt <= 0) throw Error("bench intake: no groups arrived within 30 s");
