@@ -90,7 +90,8 @@ std::map<int, MeanSe> step_stats(const std::vector<SeedRun>& runs) {
   for (const auto& r : runs)
     for (const auto& [step, e] : r.evals) at[step].push_back(e.rate());
   std::map<int, MeanSe> out;
-  for (const auto& [step, v] : at) out[step] = mean_se(v);
+  for (const auto& [step, v] : at)
+    if (v.size() == runs.size()) out[step] = mean_se(v);
   return out;
 }
 

@@ -42,7 +42,9 @@ Interval wilson(int successes, int n);
 // has fewer); NaN when it has none.
 double final_success(const SeedRun& r, int last = 3);
 
-// Success per evaluated step, mean ± SE over the runs that have that step.
+// Success per evaluated step, mean ± SE over the runs; only steps every run was evaluated at
+// (an evaluation one run made off the grid, e.g. at an interrupted run's checkpoint, would
+// otherwise stand alone as the mean of one seed).
 std::map<int, MeanSe> step_stats(const std::vector<SeedRun>& runs);
 // The seed means of step_stats.
 std::map<int, double> mean_curve(const std::vector<SeedRun>& runs);

@@ -54,8 +54,7 @@ TEST_CASE("SFT lowers the BC loss and raises success on its task", "[sft][slow]"
     // Two of three demos of a state are DART-style (noise executed, the expert's action
     // recorded): BC then also sees how to recover from the drift its own rollouts will have.
     const double noise = i < 8 ? 0.0 : 0.3;
-    pool.rollout(task, suite.initial_state(task, i % 8), actor::expert_policy(1, spec.controller, noise, 7 + i), {},
-                 g);
+    pool.rollout(task, suite.initial_state(task, i % 8), actor::expert_policy(1, spec.controller, noise, 7 + i), {}, g);
     if (noise == 0) REQUIRE(g.trajectories[0].success);
     demos.push_back(std::move(g));
   }

@@ -98,3 +98,17 @@ TEST_CASE("content words drop articles and 'up'", "[compare]") {
   CHECK(content_words("Pick up the blue cube.") == std::vector<std::string>{"pick", "blue", "cube"});
   CHECK(content_words("put the red cube in the bowl") == std::vector<std::string>{"put", "red", "cube", "in", "bowl"});
 }
+
+TEST_CASE("the per-step curve keeps the steps every run was evaluated at", "[compare]") {
+  SeedRun a = run(1, {0.1, 0.3, 0.5}), b = run(2, {0.1, 0.5, 0.7});
+  Eval off;
+  off.episodes = 100;
+  off.successes = 90;
+  a.evals[14] = off;  // one run's evaluation off the 10-step grid
+  const auto st = step_stats({a, b});
+  REQUIRE(st.size() == 3);
+  CHECK_FALSE(st.count(14));
+  CHECK(st.at(20).mean == Approx(0.6));
+  CHECK(st.at(20).n == 2);
+  CHECK(mean_curve({a, b}).count(14) == 0);
+}
