@@ -31,7 +31,6 @@ class WorkQueue {
   std::optional<Job> next() const;
   void done(uint64_t draw) { done_.insert(draw); }
   bool has_order() const { return have_; }
-  uint64_t refused() const { return refused_; }
 
  private:
   void accept(WorkOrder&& o);

@@ -30,11 +30,10 @@ class WorkPlanner {
   bool want(const TrajectoryGroup& g);
   uint64_t unwanted() const { return unwanted_; }
   uint64_t reassigned() const { return reassigned_; }  // draws taken from actors that left
-  const WorkOrder& order() const { return order_; }
-  // The live training actors, by actor_id ("actor" + process id), sorted.
-  std::vector<std::string> live_actors(const PeerWatch& peers) const;
 
  private:
+  // The live training actors, by actor_id ("actor" + process id), sorted.
+  std::vector<std::string> live_actors(const PeerWatch& peers) const;
   void publish();
 
   Writer<WorkOrder> writer_;
