@@ -11,6 +11,15 @@ add_compile_options(-fPIC)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
 endif()
+# Line tables (-g1), not full debug info, in the default build: backtraces, gdb's `bt` and perf
+# still name file and line, and a fresh build takes a third less (full -g is most of the time of
+# a torch translation unit; docs/PERFORMANCE.md, Build). -DLFH_FULL_DEBUG_INFO=ON for variables
+# and types in the debugger.
+option(LFH_FULL_DEBUG_INFO "RelWithDebInfo with full debug info (-g) instead of line tables (-g1)" OFF)
+if(NOT LFH_FULL_DEBUG_INFO)
+  set(CMAKE_C_FLAGS_RELWITHDEBINFO "-O2 -g1 -DNDEBUG")
+  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g1 -DNDEBUG")
+endif()
 
 # Every executable lands in build/bin, every library in build/lib.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

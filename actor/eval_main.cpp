@@ -26,9 +26,9 @@ struct EvalResult {
   double rate() const { return episodes ? double(successes) / episodes : 0.0; }
 };
 
-EvalResult evaluate(const std::string& checkpoint, const tasks::Suite& suite, actor::EnvPool& pool, int episodes,
-                    bool explore, uint64_t seed, const std::string& video_dir) {
-  auto inference = policy::Inference::from_checkpoint(checkpoint);
+EvalResult evaluate(const std::string& checkpoint, const std::string& device, const tasks::Suite& suite,
+                    actor::EnvPool& pool, int episodes, bool explore, uint64_t seed, const std::string& video_dir) {
+  auto inference = policy::Inference::from_checkpoint(checkpoint, device);
   EvalResult r;
   const auto t0 = std::chrono::steady_clock::now();
   const int total = episodes * static_cast<int>(suite.tasks.size());
@@ -85,12 +85,12 @@ int body(int argc, char** argv) {
   app.add_option("--out", out, "write the result as JSON here");
   app.add_option("--video-dir", video_dir, "one captioned mp4 per task");
   CLI11_PARSE(app, argc, argv);
-  start_process("eval", po);
+  const Config config = start_process("eval", po);
   if (!video_dir.empty()) std::filesystem::create_directories(video_dir);
 
   const actor::Tabletop scene = actor::load_tabletop();
   actor::EnvSpec spec;
-  spec.image_size = policy::Inference::from_checkpoint(checkpoint)->image_size();
+  spec.image_size = policy::Inference::from_checkpoint(checkpoint, config.actor.device)->image_size();
   actor::EnvPool pool(scene.model, spec, scene.thresholds, 1);
   const tasks::Suite suite = tasks::load_suite(tasks::suite_path(suite_name), pool.env(0).vocabulary());
   spdlog::info("evaluating {} on '{}': {} tasks x {} episodes, {} action", checkpoint, suite.name, suite.tasks.size(),
@@ -98,11 +98,11 @@ int body(int argc, char** argv) {
   nlohmann::ordered_json j;
   j["checkpoint"] = checkpoint;
   j["suite"] = suite.name;
-  const EvalResult r = evaluate(checkpoint, suite, pool, episodes, explore, seed, video_dir);
+  const EvalResult r = evaluate(checkpoint, config.actor.device, suite, pool, episodes, explore, seed, video_dir);
   j["result"] = to_json(r);
   std::printf("success %.3f (%d/%d) on %s\n", r.rate(), r.successes, r.episodes, suite.name.c_str());
   if (!baseline.empty()) {
-    const EvalResult b = evaluate(baseline, suite, pool, episodes, explore, seed, "");
+    const EvalResult b = evaluate(baseline, config.actor.device, suite, pool, episodes, explore, seed, "");
     j["baseline"] = to_json(b);
     // Gain only where SR_0 is measurable at this number of episodes.
     if (b.successes > 0) {

@@ -36,6 +36,7 @@ struct ActorOptions {
   double demo_noise = 0;
   bool eval = false;
   std::string checkpoint;
+  std::string device = "cpu";  // actor.device
   int groups_per_version = 0;  // actor.groups_per_version
   int eval_every = 0;          // with --eval and the learner's weights: evaluate every M-th version only
   uint64_t seed = 0;           // actor.seed
@@ -49,9 +50,14 @@ struct ActorOptions {
 class PolicySource {
  public:
   PolicySource(Participant& p, Heartbeat& hb, const ActorOptions& o, std::string experiment)
-      : hb_(hb), experiment_(std::move(experiment)), per_version_(o.groups_per_version), eval_every_(o.eval_every) {
+      : hb_(hb),
+        experiment_(std::move(experiment)),
+        device_(o.device),
+        per_version_(o.groups_per_version),
+        eval_every_(o.eval_every) {
+    policy::Inference::check_device(device_);  // at start, not at the first weights
     if (!o.checkpoint.empty()) {
-      inference_ = policy::Inference::from_checkpoint(o.checkpoint);
+      inference_ = policy::Inference::from_checkpoint(o.checkpoint, o.device);
       spdlog::info("running frozen checkpoint {} (policy version {})", o.checkpoint, inference_->version());
     } else {
       reader_ = std::make_unique<Reader<PolicyWeights>>(p);
@@ -120,7 +126,7 @@ class PolicySource {
     if (stranger(w)) return;
     try {
       if (!inference_) {
-        inference_ = policy::Inference::from_weights(w);
+        inference_ = policy::Inference::from_weights(w, device_);
         spdlog::info("policy version {} received (architecture {})", w.version, w.architecture_hash);
       } else if (w.version != inference_->version()) {
         inference_->apply(w);
@@ -146,6 +152,7 @@ class PolicySource {
 
   Heartbeat& hb_;
   std::string experiment_;
+  std::string device_;
   uint64_t refused_ = 0;
   int per_version_;
   int eval_every_;
@@ -215,6 +222,7 @@ int body(int argc, char** argv) {
   o.suite = config.actor.suite;
   o.k = config.actor.k;
   o.seed = config.actor.seed;
+  o.device = config.actor.device;
   o.image_size = config.policy.image_size;
   o.groups_per_version = config.actor.groups_per_version;
   if (!o.demos && !o.eval && o.k < 2)

@@ -6,3 +6,5 @@ target_compile_definitions(lfh-bench PRIVATE LFH_BIN_DIR="${CMAKE_RUNTIME_OUTPUT
   LFH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(lfh-bench lfh-vlm-stub)
 lfh_use_torch_pch(lfh-bench)
+lfh_torch_unity(lfh-bench 2)
+lfh_torch_free(main.cpp transport.cpp relabeler.cpp intake.cpp pipeline.cpp)

@@ -27,8 +27,6 @@
 namespace lfh::bench {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 struct ActorOptions {
   int groups = 6;
   int k = 8;
@@ -36,8 +34,6 @@ struct ActorOptions {
   int relabel_every = 5;
   std::string policy = "network";  // network | expert
 };
-
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // The dynamic state of one env at one control step: what mj_step needs to continue from it.
 struct Snapshot {

@@ -4,7 +4,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include <chrono>
+
 namespace lfh::bench {
+
+using Clock = std::chrono::steady_clock;
+
+inline double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // `transport`: TrajectoryGroup throughput and latency between two processes, against ddsperf.
 void add_transport(CLI::App& app);

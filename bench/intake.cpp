@@ -4,7 +4,8 @@
 // reliable flow control lets them. The receiver is the learner's own Inbox (decoding, the
 // policy's shape check, its pending map), emptied as fast as it fills. Baseline, same run, same
 // writers: a bare typed Reader that only decodes. Ratio = Inbox / bare (the cost of the
-// learner's intake beyond the transport).
+// learner's intake beyond the transport). With --recording the writers publish recorded groups
+// (e.g. lfh-record of a sim actor) instead, at the recording's frame size.
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -22,6 +23,7 @@
 #include "common/error.hpp"
 #include "common/log.hpp"
 #include "common/process.hpp"
+#include "common/read_recording.hpp"
 #include "common/shutdown.hpp"
 #include "common/subprocess.hpp"
 #include "common/topics.hpp"
@@ -32,7 +34,6 @@ namespace lfh::bench {
 namespace {
 
 using namespace std::chrono_literals;
-using Clock = std::chrono::steady_clock;
 
 struct Options {
   std::vector<int> writers = {1, 2, 4};
@@ -40,6 +41,7 @@ struct Options {
   int k = 8;
   int steps = 40;
   double seconds = 6;
+  std::string recording;  // publish these groups instead of synthetic ones
   int domain = 184;
   bool peer = false;  // internal: run as writer `id`
   int id = 0;
@@ -90,17 +92,47 @@ TrajectoryGroup actor_sized_group(int k, int steps, int s) {
   return g;
 }
 
-// A writer: the same group under fresh ids until SIGTERM.
+// What the writers publish: the recording's TrajectoryGroups (any kind, as TRAIN groups of this
+// bench's experiment) or one synthetic actor-sized group.
+std::vector<TrajectoryGroup> groups_to_send(const Options& o, int s) {
+  if (o.recording.empty()) return {actor_sized_group(o.k, o.steps, s)};
+  ReadFilter f;
+  f.hindsight = false;
+  Recorded r = read_recording(o.recording, f);
+  if (r.groups.empty()) throw Error("bench intake: " + o.recording + " holds no TrajectoryGroup");
+  for (auto& g : r.groups) {
+    g.experiment = "bench.intake";
+    g.kind = GroupKind::Train;
+  }
+  return std::move(r.groups);
+}
+
+// The recording's policy frame size (every group of it must share one).
+int recorded_frame_size(const std::vector<TrajectoryGroup>& groups) {
+  for (const auto& g : groups)
+    for (const auto& t : g.trajectories)
+      if (!t.steps.empty()) return t.steps[0].frame.width;
+  throw Error("bench intake: the recording's groups have no steps");
+}
+
+size_t mean_bytes(const std::vector<TrajectoryGroup>& groups) {
+  size_t sum = 0;
+  for (const auto& g : groups) sum += payload_bytes(g);
+  return sum / groups.size();
+}
+
+// A writer: its groups in turn under fresh ids until SIGTERM.
 int run_peer(const Options& o) {
   Domain d(transport_on(o.domain));
   Participant p(d, "bench.intake");
   Writer<TrajectoryGroup> w(p);
-  TrajectoryGroup g = actor_sized_group(o.k, o.steps, o.image_size);
-  g.actor_id = "actor" + std::to_string(o.id);
-  std::printf("ready %zu bytes\n", payload_bytes(g));
+  std::vector<TrajectoryGroup> groups = groups_to_send(o, o.image_size);
+  for (auto& g : groups) g.actor_id = "actor" + std::to_string(o.id);
+  std::printf("ready %zu bytes per group\n", mean_bytes(groups));
   std::fflush(stdout);
   if (!w.wait_for_readers(1, 20s)) return 2;
   for (uint64_t n = 0; !shutdown::requested(); ++n) {
+    TrajectoryGroup& g = groups[n % groups.size()];
     g.group_id = g.actor_id + "-" + std::to_string(n);
     try {
       w.write(g);
@@ -154,13 +186,24 @@ Rate measure(const Options& o, int writers, int s, bool inbox, const std::string
   else
     bare = std::make_unique<Reader<TrajectoryGroup>>(p);
   std::vector<std::unique_ptr<Subprocess>> peers;
-  for (int i = 0; i < writers; ++i)
-    peers.push_back(std::make_unique<Subprocess>(
-        std::vector<std::string>{self, "intake", "--peer", "--id", std::to_string(i), "--domain",
-                                 std::to_string(o.domain), "--image-size", std::to_string(s), "--k",
-                                 std::to_string(o.k), "--steps", std::to_string(o.steps)},
-        logs));
-  const size_t group_bytes = payload_bytes(actor_sized_group(o.k, o.steps, s));
+  for (int i = 0; i < writers; ++i) {
+    std::vector<std::string> args{self,
+                                  "intake",
+                                  "--peer",
+                                  "--id",
+                                  std::to_string(i),
+                                  "--domain",
+                                  std::to_string(o.domain),
+                                  "--image-size",
+                                  std::to_string(s),
+                                  "--k",
+                                  std::to_string(o.k),
+                                  "--steps",
+                                  std::to_string(o.steps)};
+    if (!o.recording.empty()) args.insert(args.end(), {"--recording", o.recording});
+    peers.push_back(std::make_unique<Subprocess>(args, logs));
+  }
+  const size_t group_bytes = mean_bytes(groups_to_send(o, s));
   const Rate r = count(o, group_bytes, [&]() -> size_t {
     if (bare) return bare->take(100ms, 8).size();
     box->poll(0, 100ms);
@@ -179,16 +222,26 @@ int run(const Options& o) {
   const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
   const std::string logs = std::filesystem::temp_directory_path() / ("lfh-bench-" + std::to_string(getpid()));
   std::filesystem::create_directories(logs);
-  std::printf(
-      "lfh-bench intake: TrajectoryGroups/s into one learner's Inbox from N writer processes, vs a bare "
-      "reader (same writers, same run); K=%d, %d steps\n",
-      o.k, o.steps);
+  std::vector<int> sizes = o.image_sizes;
+  if (o.recording.empty()) {
+    std::printf(
+        "lfh-bench intake: TrajectoryGroups/s into one learner's Inbox from N writer processes, vs a bare "
+        "reader (same writers, same run); synthetic groups of K=%d, %d steps\n",
+        o.k, o.steps);
+  } else {
+    const auto recorded = groups_to_send(o, 0);
+    sizes = {recorded_frame_size(recorded)};
+    std::printf(
+        "lfh-bench intake: TrajectoryGroups/s into one learner's Inbox from N writer processes, vs a bare "
+        "reader (same writers, same run); the %zu groups of %s (K=%zu)\n",
+        recorded.size(), o.recording.c_str(), recorded[0].trajectories.size());
+  }
   std::printf("%-6s %-8s %10s | %12s %10s | %12s %10s | %6s\n", "frame", "writers", "MB/group", "inbox grp/s", "MB/s",
               "bare grp/s", "MB/s", "ratio");
-  for (int s : o.image_sizes)
+  for (int s : sizes)
     for (int w : o.writers) {
       if (shutdown::requested()) return 130;
-      const double mb = payload_bytes(actor_sized_group(o.k, o.steps, s)) / 1e6;
+      const double mb = mean_bytes(groups_to_send(o, s)) / 1e6;
       const Rate in = measure(o, w, s, true, self, logs);
       const Rate bare = measure(o, w, s, false, self, logs);
       std::printf("%-6d %-8d %10.2f | %12.1f %10.0f | %12.1f %10.0f | %6.2f\n", s, w, mb, in.groups_s, in.mb_s,
@@ -209,6 +262,7 @@ void add_intake(CLI::App& app) {
   c->add_option("--k", o->k, "rollouts per group");
   c->add_option("--steps", o->steps, "control steps per rollout");
   c->add_option("--seconds", o->seconds, "measured interval per point");
+  c->add_option("--recording", o->recording, "publish the TrajectoryGroups of this MCAP recording (its frame size)");
   c->add_option("--domain", o->domain, "DDS domain");
   c->add_flag("--peer", o->peer, "(internal) run as a writer");
   c->add_option("--id", o->id, "(internal) writer id");

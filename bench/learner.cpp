@@ -19,14 +19,10 @@
 namespace lfh::bench {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 struct LearnerOptions {
   int groups = 4, k = 8, steps = 40, epochs = 2, micro = 256, global = 1024, repeats = 3, threads = 2;
   double hindsight_fraction = 0.75;  // groups that also get a hindsight sample per row
 };
-
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // A step's worth of groups with random frames, actions sampled from the policy, rewards with variance.
 learner::StepBatch make_batch(policy::PolicyNet& net, const LearnerOptions& o) {

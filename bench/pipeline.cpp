@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/jsonl.hpp"
 #include "bench/bench.hpp"
 #include "common/error.hpp"
 #include "common/shutdown.hpp"
@@ -44,14 +45,6 @@ struct Point {
   double waste = 0;     // groups thrown away (stale or unwanted) / groups rolled
 };
 
-std::vector<nlohmann::json> read_metrics(const std::string& path) {
-  std::vector<nlohmann::json> out;
-  std::ifstream in(path);
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty()) out.push_back(nlohmann::json::parse(line));
-  return out;
-}
-
 Point measure(const Options& o, int actors, int lag, const std::string& dir) {
   const std::string tag = "a" + std::to_string(actors) + "-lag" + std::to_string(lag);
   const std::string cfg = dir + "/" + tag + ".yaml", metrics = dir + "/" + tag + ".jsonl";
@@ -78,7 +71,7 @@ Point measure(const Options& o, int actors, int lag, const std::string& dir) {
   if (rc != 0)
     throw Error("bench pipeline " + tag + ": lfh-learner exited with " + std::to_string(rc) + ": " +
                 learner.err().substr(0, 600));
-  const auto m = read_metrics(metrics);
+  const auto m = read_jsonl(metrics);
   if (static_cast<int>(m.size()) < o.warmup + o.steps)
     throw Error("bench pipeline " + tag + ": " + std::to_string(m.size()) + " steps in " + metrics);
   Point p;

@@ -22,8 +22,6 @@
 namespace lfh::bench {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 struct RelabelerOptions {
   std::vector<int> concurrency = {1, 8, 32, 64};
   int latency_ms = 200;

@@ -8,6 +8,10 @@
 //   latency:    ping-pong, one sample in flight; half the round trip, median (ddsperf: ping /
 //               pong, which also reports half the round trip; the median of its per-second
 //               medians).
+//
+// With --secure PKI (a folder from launch_scripts/make_pki.sh) the baseline is lfh itself without
+// DDS Security, in the same run: the ratios are then the cost of authentication, access control
+// and encryption (both processes hold the actor identity, which may publish TrajectoryGroups).
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -41,6 +45,7 @@ struct Options {
   double seconds = 5;
   int roundtrips = 200;
   int domain = 180;
+  std::string secure_pki;  // "" : against ddsperf; else secure lfh against plain lfh
   // peer mode
   bool peer = false;
 };
@@ -76,15 +81,17 @@ size_t frame_bytes(const TrajectoryGroup& g) {
   return g.trajectories.empty() || g.trajectories[0].steps.empty() ? 0 : g.trajectories[0].steps[0].frame.data.size();
 }
 
-TransportConfig transport_on(int domain) {
+TransportConfig transport_on(int domain, const std::string& pki = "") {
   TransportConfig t;
   t.domain_id = static_cast<uint32_t>(domain);
+  t.security.pki = pki;
+  if (!pki.empty()) t.security.identity = "actor";
   return t;
 }
 
 // The peer: counts throughput samples (reports on the "end" sample) and echoes pings.
-int run_peer(int domain) {
-  Domain d(transport_on(domain));
+int run_peer(int domain, const std::string& pki) {
+  Domain d(transport_on(domain, pki));
   Participant tp(d, "bench.tp"), ping(d, "bench.ping"), pong(d, "bench.pong");
   Reader<TrajectoryGroup> data(tp);
   Reader<TrajectoryGroup> pings(ping);
@@ -140,10 +147,13 @@ struct Figures {
   double latency_us = 0;  // median half round trip
 };
 
-Figures measure_lfh(const Options& o, size_t size, const std::string& self, const std::string& logs) {
-  Subprocess peer({self, "transport", "--peer", "--domain", std::to_string(o.domain)}, logs);
+Figures measure_lfh(const Options& o, size_t size, const std::string& pki, const std::string& self,
+                    const std::string& logs) {
+  std::vector<std::string> args{self, "transport", "--peer", "--domain", std::to_string(o.domain)};
+  if (!pki.empty()) args.insert(args.end(), {"--secure", pki});
+  Subprocess peer(args, logs);
   if (!wait_line(peer, "ready", 20s)) throw Error("bench peer did not start: " + peer.err());
-  Domain d(transport_on(o.domain));
+  Domain d(transport_on(o.domain, pki));
   Participant tp(d, "bench.tp"), ping(d, "bench.ping"), pong(d, "bench.pong");
   Writer<TrajectoryGroup> data(tp);
   Writer<TrajectoryGroup> pings(ping);
@@ -223,24 +233,46 @@ Figures measure_ddsperf(const Options& o, size_t size, const std::string& config
   return f;
 }
 
+// Secure lfh against plain lfh, size by size, in the same run.
+int run_secure(const Options& o, const std::string& self, const std::string& logs) {
+  std::printf(
+      "lfh-bench transport --secure: TrajectoryGroup between two processes with DDS Security (%s) vs "
+      "without (same run)\n",
+      o.secure_pki.c_str());
+  std::printf("%-8s | %12s %12s %7s | %14s %14s %7s\n", "size", "plain MB/s", "secure MB/s", "ratio", "plain lat us",
+              "secure lat us", "ratio");
+  std::fflush(stdout);
+  for (const auto& s : o.sizes) {
+    const size_t size = parse_size(s);
+    const Figures plain = measure_lfh(o, size, "", self, logs);
+    const Figures secure = measure_lfh(o, size, o.secure_pki, self, logs);
+    std::printf("%-8s | %12.1f %12.1f %7.2f | %14.0f %14.0f %7.2f\n", s.c_str(), plain.mb_s, secure.mb_s,
+                secure.mb_s / plain.mb_s, plain.latency_us, secure.latency_us, plain.latency_us / secure.latency_us);
+    std::fflush(stdout);
+  }
+  std::printf("throughput ratio = secure / plain; latency ratio = plain / secure (1.0: security costs nothing)\n");
+  return 0;
+}
+
 int run(const Options& o) {
   log::init({"bench", "0", "warn", ""});
   shutdown::install_handlers();
   tune_allocator_for_large_samples();
   const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
-  if (o.peer) return run_peer(o.domain);
+  if (o.peer) return run_peer(o.domain, o.secure_pki);
   const std::string logs = std::filesystem::temp_directory_path() / ("lfh-bench-" + std::to_string(getpid()));
   std::filesystem::create_directories(logs);
   // ddsperf runs with exactly the Cyclone config lfh's processes use.
   const std::string config_uri = cyclone_xml(transport_on(o.domain));
 
+  if (!o.secure_pki.empty()) return run_secure(o, self, logs);
   std::printf("lfh-bench transport: TrajectoryGroup between two processes vs ddsperf (same config, same run)\n");
   std::printf("%-8s | %12s %12s %7s | %14s %14s %7s\n", "size", "lfh MB/s", "ddsperf MB/s", "ratio", "lfh lat us",
               "ddsperf lat us", "ratio");
   std::fflush(stdout);
   for (const auto& s : o.sizes) {
     const size_t size = parse_size(s);
-    const Figures ours = measure_lfh(o, size, self, logs);
+    const Figures ours = measure_lfh(o, size, "", self, logs);
     const Figures base = measure_ddsperf(o, size, config_uri, logs);
     std::printf("%-8s | %12.1f %12.1f %7.2f | %14.0f %14.0f %7.2f\n", s.c_str(), ours.mb_s, base.mb_s,
                 ours.mb_s / base.mb_s, ours.latency_us, base.latency_us, base.latency_us / ours.latency_us);
@@ -259,6 +291,7 @@ void add_transport(CLI::App& app) {
   c->add_option("--seconds", o->seconds, "throughput phase length per size");
   c->add_option("--roundtrips", o->roundtrips, "ping-pong round trips per size");
   c->add_option("--domain", o->domain, "DDS domain (ddsperf uses the next one)");
+  c->add_option("--secure", o->secure_pki, "compare DDS Security (this make_pki.sh folder) against plain lfh");
   c->add_flag("--peer", o->peer, "(internal) run as the receiving peer");
   c->callback([o] {
     const int rc = run(*o);

@@ -11,6 +11,33 @@
 namespace lfh {
 namespace {
 
+SecurityConfig parse_security(config::Node n) {
+  SecurityConfig s;
+  s.pki = n.get_string("pki", s.pki);
+  s.identity = n.get_string("identity", s.identity);
+  s.identity_ca = n.get_string("identity_ca", s.identity_ca);
+  s.certificate = n.get_string("certificate", s.certificate);
+  s.private_key = n.get_string("private_key", s.private_key);
+  s.permissions_ca = n.get_string("permissions_ca", s.permissions_ca);
+  s.governance = n.get_string("governance", s.governance);
+  s.permissions = n.get_string("permissions", s.permissions);
+  n.finish();
+  if (s.pki.empty() && !s.certificate.empty())
+    for (const auto& [key, value] : {std::pair{"identity_ca", s.identity_ca},
+                                     {"private_key", s.private_key},
+                                     {"permissions_ca", s.permissions_ca},
+                                     {"governance", s.governance},
+                                     {"permissions", s.permissions}})
+      if (value.empty())
+        throw config::ConfigError(n.file() + ": 'transport.security." + key +
+                                  "' is needed when 'transport.security.certificate' is given without "
+                                  "'transport.security.pki'");
+  if (!s.identity.empty() && s.identity.find_first_of("/ ") != std::string::npos)
+    throw config::ConfigError(n.file() + ": 'transport.security.identity' must be a name (as in make_pki.sh), not '" +
+                              s.identity + "'");
+  return s;
+}
+
 TransportConfig parse_transport(config::Node n) {
   TransportConfig t;
   t.domain_id = static_cast<uint32_t>(n.get_int("domain_id", t.domain_id, 0, 230));
@@ -23,6 +50,7 @@ TransportConfig parse_transport(config::Node n) {
   t.fragment_size = n.get_int("fragment_size", t.fragment_size, 1025, 64000);
   t.whc_high = n.get_int("whc_high", t.whc_high, 1 << 16, int64_t{1} << 32);
   t.socket_receive_buffer = n.get_int("socket_receive_buffer", t.socket_receive_buffer, 0, int64_t{1} << 30);
+  t.security = parse_security(n.section("security"));
   n.finish();
   if (t.interface == "auto" && t.hosts.empty())
     throw config::ConfigError(n.file() +
@@ -79,6 +107,12 @@ SftConfig parse_sft(config::Node n) {
   return s;
 }
 
+// A device setting's form (whether the device exists is the process's to say, at start).
+void check_device(const config::Node& n, const std::string& key, const std::string& value) {
+  if (!std::regex_match(value, std::regex("cpu|cuda(:[0-9]+)?")))
+    throw config::ConfigError(n.file() + ": '" + key + "' must be cpu, cuda or cuda:N, not '" + value + "'");
+}
+
 LearnerConfig parse_learner(config::Node n) {
   LearnerConfig l;
   l.algorithm = n.get_enum("algorithm", l.algorithm, {"grpo", "lfh"});
@@ -115,8 +149,7 @@ LearnerConfig parse_learner(config::Node n) {
   l.seed = static_cast<uint64_t>(n.get_int("seed", static_cast<int64_t>(l.seed), 0, INT64_MAX));
   l.sft = parse_sft(n.section("sft"));
   n.finish();
-  if (!std::regex_match(l.device, std::regex("cpu|cuda(:[0-9]+)?")))
-    throw config::ConfigError(n.file() + ": 'learner.device' must be cpu, cuda or cuda:N, not '" + l.device + "'");
+  check_device(n, "learner.device", l.device);
   if (l.dual_clip != 0 && l.dual_clip <= 1)
     throw config::ConfigError(n.file() + ": 'learner.dual_clip' must be 0 (off) or > 1, not " +
                               std::to_string(l.dual_clip));
@@ -134,8 +167,10 @@ ActorConfig parse_actor(config::Node n) {
   a.shard_index = static_cast<int>(n.get_int("shard_index", a.shard_index, 0, 4095));
   a.shard_count = static_cast<int>(n.get_int("shard_count", a.shard_count, 1, 4096));
   a.work = n.get_enum("work", a.work, {"static", "demand"});
+  a.device = n.get_string("device", a.device);
   a.seed = static_cast<uint64_t>(n.get_int("seed", static_cast<int64_t>(a.seed), 0, INT64_MAX));
   n.finish();
+  check_device(n, "actor.device", a.device);
   if (a.shard_index >= a.shard_count)
     throw config::ConfigError(n.file() + ": 'actor.shard_index' (" + std::to_string(a.shard_index) +
                               ") must be below 'actor.shard_count' (" + std::to_string(a.shard_count) + ")");
@@ -261,10 +296,15 @@ class Out {
 };
 
 void dump(YAML::Emitter& e, const TransportConfig& t) {
-  Out{e}("domain_id", t.domain_id)("cyclone_config", t.cyclone_config)("interface", t.interface)
+  Out o(e);
+  o("domain_id", t.domain_id)("cyclone_config", t.cyclone_config)("interface", t.interface)
       .list("peers", t.peers)
       .list("hosts", t.hosts)("max_participant_index", t.max_participant_index)("max_message_size", t.max_message_size)(
           "fragment_size", t.fragment_size)("whc_high", t.whc_high)("socket_receive_buffer", t.socket_receive_buffer);
+  const SecurityConfig& s = t.security;
+  Out{o.key("security")}("pki", s.pki)("identity", s.identity)("identity_ca", s.identity_ca)(
+      "certificate", s.certificate)("private_key", s.private_key)("permissions_ca", s.permissions_ca)(
+      "governance", s.governance)("permissions", s.permissions);
 }
 
 void dump(YAML::Emitter& e, const PolicyConfig& p) {
@@ -293,7 +333,7 @@ void dump(YAML::Emitter& e, const LearnerConfig& l) {
 void dump(YAML::Emitter& e, const ActorConfig& a) {
   Out{e}("suite", a.suite)("k", a.k)("groups_per_version", a.groups_per_version)("max_steps", a.max_steps)(
       "relabel_every", a.relabel_every)("reward", a.reward)("shard_index", a.shard_index)("shard_count", a.shard_count)(
-      "work", a.work)("seed", a.seed);
+      "work", a.work)("device", a.device)("seed", a.seed);
 }
 
 void dump(YAML::Emitter& e, const RelabelerConfig& r) {
@@ -355,6 +395,10 @@ void check_experiment_id(const std::string& id) {
                     ch == '-' || ch == '.';
     if (!ok) throw Error("experiment id '" + id + "' may only hold letters, digits, '_', '-' and '.'");
   }
+}
+
+std::string security_identity_for(const std::string& role) {
+  return role == "learner" || role == "actor" || role == "relabeler" ? role : "observer";
 }
 
 }  // namespace lfh

@@ -9,6 +9,18 @@
 namespace lfh {
 
 // How a process joins the DDS domain.
+// DDS Security (docs/SECURITY.md): authentication, access control and encryption with Cyclone's
+// plugins. Off while `pki` and `certificate` are empty. Each file defaults to
+// launch_scripts/make_pki.sh's layout in `pki` for `identity`.
+struct SecurityConfig {
+  std::string pki;       // the folder make_pki.sh wrote
+  std::string identity;  // "" : the process's role (learner, actor, relabeler; observer for tools)
+  std::string identity_ca, certificate, private_key;    // "" : pki/identity_ca.pem, <identity>.pem, .key
+  std::string permissions_ca, governance, permissions;  // "" : pki/permissions_ca.pem, governance.p7s,
+                                                        //      permissions_<identity>.p7s
+  bool enabled() const { return !pki.empty() || !certificate.empty(); }
+};
+
 struct TransportConfig {
   uint32_t domain_id = 0;
   // "" : the built-in config generated from the fields below (loopback, explicit peers);
@@ -26,7 +38,11 @@ struct TransportConfig {
   int64_t fragment_size = 64000;            // DDSI fragment, bytes
   int64_t whc_high = 64 << 20;              // writer history high-water mark, bytes
   int64_t socket_receive_buffer = 8 << 20;  // requested SO_RCVBUF, bytes
+  SecurityConfig security;
 };
+
+// The identity a process of `role` takes in a secure experiment (make_pki.sh's names).
+std::string security_identity_for(const std::string& role);
 
 struct LoggingConfig {
   std::string level = "info";
@@ -95,8 +111,8 @@ struct LearnerConfig {
   // Exploration noise std per action component for a run started from its initial checkpoint
   // (0: the checkpoint's). A resumed run keeps its checkpoint's and refuses another value.
   double exploration_std = 0;
-  // Where the network trains: "cpu", "cuda" or "cuda:N". CUDA needs a LibTorch built with it
-  // (Torch_DIR); the learner stops at start, saying so, when none is available.
+  // Where the network trains, for train and sft alike: "cpu", "cuda" or "cuda:N". CUDA needs a
+  // LibTorch built with it (Torch_DIR); the learner stops at start, saying so, when none is.
   std::string device = "cpu";
   int steps = 0;  // 0: until interrupted
   int checkpoint_every = 5;
@@ -122,6 +138,8 @@ struct ActorConfig {
   // demand: the learner's WorkOrders say which draws each actor rolls (any number of actors,
   // joining and leaving; a silent one's draws go to the others). Learner and actors must agree.
   std::string work = "static";
+  // Where the policy runs its inference (cpu, cuda, cuda:N), for lfh-actor and lfh-eval alike.
+  std::string device = "cpu";
   uint64_t seed = 1;
 };
 

@@ -33,7 +33,51 @@ void Entity::reset() {
   handle_ = 0;
 }
 
-std::string cyclone_xml(const TransportConfig& t) {
+namespace {
+
+// transport.security's files: each given one, else make_pki.sh's name in `pki` for the identity.
+struct SecurityFiles {
+  std::string identity_ca, certificate, private_key, permissions_ca, governance, permissions;
+};
+
+SecurityFiles security_files(const SecurityConfig& s) {
+  const auto pick = [&](const std::string& given, const std::string& in_pki, const char* key) {
+    const std::string path = given.empty() ? s.pki + "/" + in_pki : given;
+    if (!std::filesystem::is_regular_file(path))
+      throw Error("transport.security." + std::string(key) + ": '" + path + "' is not a file" +
+                  (given.empty() ? " (from transport.security.pki; make one with launch_scripts/make_pki.sh)" : ""));
+    return std::filesystem::absolute(path).string();
+  };
+  const std::string& id = s.identity;
+  return {pick(s.identity_ca, "identity_ca.pem", "identity_ca"),
+          pick(s.certificate, id + ".pem", "certificate"),
+          pick(s.private_key, id + ".key", "private_key"),
+          pick(s.permissions_ca, "permissions_ca.pem", "permissions_ca"),
+          pick(s.governance, "governance.p7s", "governance"),
+          pick(s.permissions, "permissions_" + id + ".p7s", "permissions")};
+}
+
+// Cyclone's three builtin plugins (Debian's libddsc finds them in its own folder).
+std::string security_xml(const SecurityFiles& f) {
+  std::ostringstream x;
+  x << "<Security><Authentication>"
+    << "<Library initFunction=\"init_authentication\" finalizeFunction=\"finalize_authentication\" "
+       "path=\"dds_security_auth\"/>"
+    << "<IdentityCA>file:" << f.identity_ca << "</IdentityCA>"
+    << "<IdentityCertificate>file:" << f.certificate << "</IdentityCertificate>"
+    << "<PrivateKey>file:" << f.private_key << "</PrivateKey></Authentication>"
+    << "<AccessControl><Library initFunction=\"init_access_control\" finalizeFunction=\"finalize_access_control\" "
+       "path=\"dds_security_ac\"/>"
+    << "<PermissionsCA>file:" << f.permissions_ca << "</PermissionsCA>"
+    << "<Governance>file:" << f.governance << "</Governance>"
+    << "<Permissions>file:" << f.permissions << "</Permissions></AccessControl>"
+    << "<Cryptographic><Library initFunction=\"init_crypto\" finalizeFunction=\"finalize_crypto\" "
+       "path=\"dds_security_crypto\"/></Cryptographic></Security>";
+  return x.str();
+}
+
+// The built-in config with `security` (the <Security> element of transport.security, or "").
+std::string cyclone_xml_with(const TransportConfig& t, const std::string& security) {
   std::ostringstream x;
   const bool is_address = t.interface.find_first_not_of("0123456789.:") == std::string::npos;
   x << "<CycloneDDS xmlns=\"https://cdds.io/config\"><Domain id=\"any\">"
@@ -49,9 +93,13 @@ std::string cyclone_xml(const TransportConfig& t) {
     << "<Internal><Watermarks><WhcHigh>" << t.whc_high << "B</WhcHigh></Watermarks>";
   if (t.socket_receive_buffer > 0)
     x << "<SocketReceiveBufferSize min=\"default\" max=\"" << t.socket_receive_buffer << "B\"/>";
-  x << "</Internal></Domain></CycloneDDS>";
+  x << "</Internal>" << security << "</Domain></CycloneDDS>";
   return x.str();
 }
+
+}  // namespace
+
+std::string cyclone_xml(const TransportConfig& t) { return cyclone_xml_with(t, ""); }
 
 std::string route_source(const std::string& host) {
   addrinfo hints{};
@@ -93,9 +141,18 @@ Domain::Domain(const TransportConfig& given) : id_(given.domain_id) {
     config_uri_ = uri ? uri : "";
     return;
   }
-  std::string config;
+  std::string config, security;
+  if (t.security.enabled()) {
+    if (!t.cyclone_config.empty())
+      throw Error("transport.security works with lfh's built-in Cyclone config; with transport.cyclone_config '" +
+                  t.cyclone_config + "' put the Security element in that file instead");
+    const SecurityFiles f = security_files(t.security);
+    security = security_xml(f);
+    security_identity_ = t.security.identity.empty() ? "(from " + f.certificate + ")" : t.security.identity;
+    permissions_file_ = f.permissions;
+  }
   if (t.cyclone_config.empty()) {
-    config = cyclone_xml(t);
+    config = cyclone_xml_with(t, security);
     config_uri_ = config;
   } else {
     if (!std::filesystem::exists(t.cyclone_config))
@@ -118,13 +175,45 @@ Qos::Qos() : q_(dds_create_qos()) {}
 Qos::~Qos() { dds_delete_qos(q_); }
 Qos::Qos(const Qos& o) : q_(dds_create_qos()) { dds_copy_qos(q_, o.q_); }
 
-Participant::Participant(const Domain& domain, const std::string& partition) : partition_(partition) {
-  participant_ = Entity(dds_check(dds_create_participant(domain.id(), nullptr, nullptr),
-                                  "dds_create_participant(domain " + std::to_string(domain.id()) + ")"));
+// Cyclone says why DDS Security refused a participant only in its log: keep its errors while
+// the participant is created, to put them in the exception.
+namespace {
+void remember_log_line(void* lines, const dds_log_data_t* d) {
+  if (d->priority & (DDS_LC_ERROR | DDS_LC_FATAL))
+    static_cast<std::vector<std::string>*>(lines)->emplace_back(d->message, d->size);
+}
+}  // namespace
+
+Participant::Participant(const Domain& domain, const std::string& partition)
+    : partition_(partition),
+      security_identity_(domain.security_identity()),
+      permissions_file_(domain.permissions_file()) {
+  std::vector<std::string> errors;
+  if (!security_identity_.empty()) dds_set_log_sink(remember_log_line, &errors);
+  const dds_entity_t pp = dds_create_participant(domain.id(), nullptr, nullptr);
+  if (!security_identity_.empty()) dds_set_log_sink(nullptr, nullptr);
+  if (pp < 0 && !security_identity_.empty()) {
+    std::string why;
+    for (auto& e : errors) why += (why.empty() ? "" : "; ") + e.substr(0, e.find_last_not_of("\n") + 1);
+    throw Error("DDS Security refused this process's identity '" + security_identity_ + "' (permissions " +
+                permissions_file_ + "): " + (why.empty() ? dds_strretcode(pp) : why) +
+                ". A governance or permissions file changed after it was signed, a grant outside its validity, "
+                "a subject that is not the certificate's, or a certificate of another CA: remake them with "
+                "launch_scripts/make_pki.sh");
+  }
+  participant_ = Entity(dds_check(pp, "dds_create_participant(domain " + std::to_string(domain.id()) + ")"));
   Qos q;
   dds_qset_partition1(q.get(), partition.c_str());
   publisher_ = Entity(dds_check(dds_create_publisher(participant_.get(), q.get(), nullptr), "dds_create_publisher"));
   subscriber_ = Entity(dds_check(dds_create_subscriber(participant_.get(), q.get(), nullptr), "dds_create_subscriber"));
+}
+
+dds_entity_t Participant::create_writer(TopicId id, const dds_qos_t* qos, const std::string& what) {
+  const dds_entity_t w = dds_create_writer(publisher_.get(), topic(id), qos, nullptr);
+  if (w == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY)
+    throw Error("DDS Security: identity '" + security_identity_ + "' may not publish " + topic_info(id).name +
+                " (its permissions: " + permissions_file_ + ")");
+  return dds_check(w, "dds_create_writer(" + what + ")");
 }
 
 dds_entity_t Participant::topic(TopicId id) {

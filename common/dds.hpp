@@ -52,10 +52,14 @@ class Domain {
   uint32_t id() const { return id_; }
   // What the domain was configured with, in the form CYCLONEDDS_URI takes (for ddsperf, logs).
   const std::string& config_uri() const { return config_uri_; }
+  // With transport.security: the identity and its permissions file, for errors; else "".
+  const std::string& security_identity() const { return security_identity_; }
+  const std::string& permissions_file() const { return permissions_file_; }
 
  private:
   uint32_t id_;
   std::string config_uri_;
+  std::string security_identity_, permissions_file_;
   dds_entity_t domain_ = 0;  // 0 when deferring to CYCLONEDDS_URI
 };
 
@@ -82,9 +86,13 @@ class Participant {
   dds_entity_t subscriber() const { return subscriber_.get(); }
   dds_entity_t topic(TopicId id);
   const std::string& partition() const { return partition_; }
+  // A writer on `id` in this participant's partition. Throws lfh::Error; under DDS Security one
+  // this identity's permissions do not allow says so, naming the topic and the permissions file.
+  dds_entity_t create_writer(TopicId id, const dds_qos_t* qos, const std::string& what);
 
  private:
   std::string partition_;
+  std::string security_identity_, permissions_file_;
   Entity participant_;  // owns the publisher, subscriber and topics
   Entity publisher_;
   Entity subscriber_;

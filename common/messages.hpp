@@ -10,7 +10,7 @@
 
 namespace lfh {
 
-inline constexpr uint32_t kSchemaVersion = 1;  // must equal lfh::SCHEMA_VERSION in the IDL
+inline constexpr uint32_t kSchemaVersion = 2;  // must equal lfh::SCHEMA_VERSION in the IDL
 
 enum class ImageEncoding : int32_t { RawRgb8 = 0, Png = 1, Jpeg = 2 };
 enum class GroupKind : int32_t { Train = 0, Eval = 1, Demo = 2 };

@@ -44,6 +44,8 @@ Config start_process(const std::string& role, const ProcessOptions& o) {
   }
   if (o.domain_id >= 0) c.transport.domain_id = static_cast<uint32_t>(o.domain_id);
   if (!o.log_level.empty()) c.logging.level = o.log_level;
+  if (c.transport.security.enabled() && c.transport.security.identity.empty())
+    c.transport.security.identity = security_identity_for(role);
   log::Options lo{role, o.id, c.logging.level, o.log_file};
   if (lo.file.empty() && !c.logging.dir.empty()) {
     std::filesystem::create_directories(c.logging.dir);

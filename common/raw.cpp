@@ -84,8 +84,7 @@ std::vector<RawSample> RawReader::take(std::chrono::milliseconds timeout, size_t
 
 RawWriter::RawWriter(Participant& p, TopicId topic, const Qos& qos) : topic_(topic) {
   const TopicInfo& info = topic_info(topic);
-  writer_ = Entity(dds_check(dds_create_writer(p.publisher(), p.topic(topic), qos.get(), nullptr),
-                             std::string("dds_create_writer(raw ") + info.name + ")"));
+  writer_ = Entity(p.create_writer(topic, qos.get(), std::string("raw ") + info.name));
   sertype_ = probe_sertype(p, topic);
 }
 

@@ -24,8 +24,9 @@ struct ReadFilter {
   bool groups = true, hindsight = true, weights = false;
 };
 
-// Throws lfh::Error when the file cannot be opened or is not MCAP; a file cut or corrupted
-// after its start is returned with `problem` set and every message before the damage.
+// Throws lfh::Error when the file cannot be opened or is not MCAP, or when every lfh message in
+// it is of another schema version (naming both versions); a file cut or corrupted after its
+// start is returned with `problem` set and every message before the damage.
 Recorded read_recording(const std::string& path, const ReadFilter& filter = {});
 
 }  // namespace lfh

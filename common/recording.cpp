@@ -3,9 +3,12 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cstring>
+#include <filesystem>
 #include <memory>
 #include <thread>
 
+#include "common/cdr_decode.hpp"
 #include "common/error.hpp"
 #include "common/raw.hpp"
 #include "common/shutdown.hpp"
@@ -21,7 +24,83 @@ std::vector<TopicId> or_all(const std::vector<TopicId>& v) {
   return all;
 }
 
+// The oldest schema version whose layout of each type is this build's: upgrade() rewrites
+// the version of messages from it on. 2 added WorkOrder and changed no existing layout.
+uint32_t same_layout_since(TopicId id) {
+  switch (id) {
+    case TopicId::WorkOrder:
+      return 2;
+    default:
+      return 1;
+  }
+}
+
+template <class Msg>
+bool decodes(const std::vector<uint8_t>& bytes) {
+  Msg m;
+  return cdr::decode(bytes.data(), bytes.size(), m);
+}
+
+bool decodes_as(TopicId id, const std::vector<uint8_t>& b) {
+  switch (id) {
+    case TopicId::TrajectoryGroup:
+      return decodes<TrajectoryGroup>(b);
+    case TopicId::HindsightGroup:
+      return decodes<HindsightGroup>(b);
+    case TopicId::PolicyWeights:
+      return decodes<PolicyWeights>(b);
+    case TopicId::Status:
+      return decodes<Status>(b);
+    case TopicId::WorkOrder:
+      return decodes<WorkOrder>(b);
+  }
+  return false;
+}
+
 }  // namespace
+
+UpgradeResult upgrade(const std::string& in, const std::string& out) {
+  if (std::filesystem::exists(out) && std::filesystem::equivalent(in, out))
+    throw Error("upgrade: " + out + " is the input itself; write the upgraded copy elsewhere");
+  mcap::Reader reader(in);
+  UpgradeResult r;
+  try {
+    mcap::Writer w(out);
+    std::map<uint16_t, uint16_t> channels;  // input channel -> output channel
+    mcap::Message m;
+    while (reader.next(m)) {
+      const auto& ch = reader.channels().at(m.channel_id);
+      const auto id = topic_from_name(ch.topic);
+      auto& c = channels[m.channel_id];
+      if (c == 0) {
+        const auto& s = reader.schemas().at(ch.schema_id);
+        auto meta = ch.metadata;
+        if (id) meta["schema_version"] = std::to_string(kSchemaVersion);
+        c = 1 + w.add_channel(w.add_schema(s.name, s.encoding, id ? std::string(kIdlText) : s.data), ch.topic,
+                              ch.message_encoding, meta);
+      }
+      const uint32_t v = id ? cdr::schema_version(m.data.data(), m.data.size()) : kSchemaVersion;
+      const std::string where = in + ": message " + std::to_string(m.sequence) + " on " + ch.topic;
+      if (v > kSchemaVersion || (id && v < same_layout_since(*id)))
+        throw Error(where + " is of schema version " + std::to_string(v) + ", which this build cannot upgrade to " +
+                    std::to_string(kSchemaVersion) + " (its layout differs)");
+      if (v < kSchemaVersion) {
+        std::memcpy(m.data.data() + 4, &kSchemaVersion, 4);  // the first member, after the CDR header
+        if (!decodes_as(*id, m.data)) throw Error(where + " does not decode as this build's type");
+        ++r.upgraded;
+      } else {
+        ++r.unchanged;
+      }
+      w.write(c - 1, m.log_time, m.publish_time, m.data.data(), m.data.size());
+    }
+    w.close();
+  } catch (...) {
+    std::filesystem::remove(out);
+    throw;
+  }
+  r.problem = reader.problem();
+  return r;
+}
 
 uint16_t add_topic_channel(mcap::Writer& w, TopicId id, const std::string& partition) {
   const TopicInfo& info = topic_info(id);

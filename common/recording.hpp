@@ -57,6 +57,19 @@ struct ReplayResult {
 ReplayResult replay(Participant& p, const ReplayOptions& o, Heartbeat* heartbeat,
                     const std::function<void(const ReplayResult&)>& progress);
 
+struct UpgradeResult {
+  uint64_t upgraded = 0;               // messages of an older schema version rewritten as this build's
+  uint64_t unchanged = 0;              // already this build's version, or not an lfh topic (copied as they are)
+  std::optional<std::string> problem;  // the input's problem (truncation, corruption), if any
+};
+
+// Copies the recording at `in` to `out` with every lfh message of an older schema version
+// rewritten as this build's, where its type's layout has not changed since that version (each
+// channel gets this build's schema text). Throws lfh::Error, naming the message, for a version
+// whose layout differs, a newer one, or a message that does not decode after the rewrite; `out`
+// is then removed.
+UpgradeResult upgrade(const std::string& in, const std::string& out);
+
 // Adds the schema and channel of a topic to a writer; returns the channel id.
 uint16_t add_topic_channel(mcap::Writer& w, TopicId id, const std::string& partition);
 

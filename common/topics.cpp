@@ -70,13 +70,24 @@ Qos weights_writer() {
   return q;
 }
 
-Qos weights_reader() {
+namespace {
+
+// Keep-last 1 per writer is the topic's contract, but the reader keeps a few: PolicyWeights has
+// one instance, so with depth 1 a stray publisher's sample delivered right after the learner's
+// (both transient-local, to a late-joining actor) would replace it before the actor takes it,
+// and the actor, refusing the stray, would wait forever. The actor takes them in order and its
+// rules (experiment, creation time) choose.
+Qos weights_reader_of_depth(int depth) {
   Qos q;
   dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, kMaxBlocking);
   dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
-  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, depth);
   return q;
 }
+
+}  // namespace
+
+Qos weights_reader() { return weights_reader_of_depth(8); }
 
 Qos status_writer() {
   Qos q;
@@ -109,8 +120,9 @@ Qos writer_for(TopicId id) {
 Qos reader_for(TopicId id) {
   switch (id) {
     case TopicId::PolicyWeights:
-    case TopicId::WorkOrder:
       return weights_reader();
+    case TopicId::WorkOrder:
+      return weights_reader_of_depth(1);
     case TopicId::Status:
       return status_reader();
     default:
@@ -149,8 +161,7 @@ Writer<Msg>::Writer(Participant& p) : Writer(p, qos::writer_for(topic_of<Msg>())
 template <class Msg>
 Writer<Msg>::Writer(Participant& p, const Qos& q) {
   const TopicInfo& info = topic_info(topic_of<Msg>());
-  writer_ = Entity(dds_check(dds_create_writer(p.publisher(), p.topic(info.id), q.get(), nullptr),
-                             std::string("dds_create_writer(") + info.name + ")"));
+  writer_ = Entity(p.create_writer(info.id, q.get(), info.name));
   unregister_after_write_ = info.id == TopicId::TrajectoryGroup || info.id == TopicId::HindsightGroup;
 }
 

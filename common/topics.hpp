@@ -59,8 +59,10 @@ namespace qos {
 // limits so that a slow reader applies back-pressure instead of losing groups.
 Qos stream_writer();
 Qos stream_reader();
-// PolicyWeights: reliable, transient-local, keep-last 1 (+ matching durability_service), so a
-// late joiner gets the newest version and only that. WorkOrder has the same profile.
+// PolicyWeights: reliable, transient-local, keep-last 1 per writer (+ matching
+// durability_service), so a late joiner gets each writer's newest version; the reader keeps 8,
+// so that a stray writer's sample cannot replace the learner's before it is taken. WorkOrder has
+// the writer's profile and a reader of depth 1 (one learner writes it).
 Qos weights_writer();
 Qos weights_reader();
 // Status heartbeats: reliable, transient-local, keep-last 1 per process.

@@ -5,6 +5,8 @@ add_library(lfh_learner SHARED loss.cpp pack.cpp batch.cpp update.cpp sft.cpp ex
 target_include_directories(lfh_learner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lfh_learner PUBLIC lfh_policy PRIVATE nlohmann_json::nlohmann_json)
 lfh_use_torch_pch(lfh_learner)
+lfh_torch_unity(lfh_learner 4)
+lfh_torch_free(eval_book.cpp work_planner.cpp)
 
 add_executable(lfh-learner main.cpp)
 target_link_libraries(lfh-learner PRIVATE lfh_learner nlohmann_json::nlohmann_json)

@@ -16,7 +16,7 @@
 #include "common/config.hpp"
 #include "common/topics.hpp"
 #include "learner/eval_book.hpp"
-#include "policy/network.hpp"
+#include "policy/architecture.hpp"
 
 namespace lfh::learner {
 

@@ -18,6 +18,7 @@
 #include "common/shutdown.hpp"
 #include "learner/batch.hpp"
 #include "policy/checkpoint.hpp"
+#include "policy/device.hpp"
 #include "learner/sft.hpp"
 #include "learner/train.hpp"
 #include "learner/update.hpp"
@@ -54,8 +55,10 @@ std::string save_initial(const std::string& dir, const char* kind, policy::Polic
 }
 
 int run_sft(const Config& config, const std::string& demos_path, std::string out, uint64_t seed) {
+  const torch::Device device = policy::device_for("learner.device", config.learner.device);
   const auto demos = load_demos(demos_path);
   policy::PolicyNet net = fresh_policy(config, demos[0], seed);
+  net->to(device);
   const policy::Architecture& arch = net->architecture();
   spdlog::info("sft: {} demonstration groups from {}; policy of {} parameters ({} words, architecture {})",
                demos.size(), demos_path, policy::parameter_count(*net), arch.vocabulary.size(), arch.hash());
@@ -79,6 +82,7 @@ int run_sft(const Config& config, const std::string& demos_path, std::string out
                  config.learner.sft.epochs);
     return 130;
   }
+  net->to(torch::kCPU);  // checkpoints hold CPU tensors, whatever trained them
   const std::string where = save_initial(out, "sft", net);
   spdlog::info("sft: {} train / {} validation samples ({} unsuccessful demonstrations left out); checkpoint {}",
                res.train_samples, res.val_samples, res.failed_trajectories, where);

@@ -56,13 +56,19 @@ Samples to_samples(const std::vector<const TrajectoryGroup*>& groups, const poli
   return s;
 }
 
+// The samples stay on the CPU (a demonstration set can be larger than a GPU); each batch goes to
+// the network's device.
+torch::Device device_of(policy::PolicyNet& net) { return net->parameters().front().device(); }
+
 double mse(policy::PolicyNet& net, const Samples& s, int batch) {
   torch::NoGradGuard ng;
+  const torch::Device d = device_of(net);
   double sum = 0;
   for (int64_t b = 0; b < s.n; b += batch) {
     const int64_t e = std::min(s.n, b + batch);
-    const auto mean = net->mean(s.frames.slice(0, b, e), s.tokens.slice(0, b, e), s.proprio.slice(0, b, e));
-    sum += (mean - s.actions.slice(0, b, e)).pow(2).sum(1).sum().item<double>();
+    const auto mean =
+        net->mean(s.frames.slice(0, b, e).to(d), s.tokens.slice(0, b, e).to(d), s.proprio.slice(0, b, e).to(d));
+    sum += (mean - s.actions.slice(0, b, e).to(d)).pow(2).sum(1).sum().item<double>();
   }
   return s.n ? sum / static_cast<double>(s.n) : 0;
 }
@@ -126,6 +132,7 @@ SftResult run_sft(policy::PolicyNet& net, const std::vector<TrajectoryGroup>& de
     throw Error("sft: none of the " + std::to_string(res.failed_trajectories) +
                 " demonstration trajectories succeeded: nothing to clone");
 
+  const torch::Device d = device_of(net);
   std::vector<torch::Tensor> params;
   for (const auto& p : net->named_parameters())
     if (p.key() != "log_std") params.push_back(p.value());
@@ -146,9 +153,9 @@ SftResult run_sft(policy::PolicyNet& net, const std::vector<TrajectoryGroup>& de
       }
       const int64_t e = std::min(tr.n, b + config.batch);
       const auto idx = torch::tensor(std::vector<int64_t>(order.begin() + b, order.begin() + e));
-      const auto frames = random_shift(tr.frames.index_select(0, idx), config.augment_shift, rng);
-      const auto mean = net->mean(frames, tr.tokens.index_select(0, idx), tr.proprio.index_select(0, idx));
-      const auto loss = (mean - tr.actions.index_select(0, idx)).pow(2).sum(1).mean();
+      const auto frames = random_shift(tr.frames.index_select(0, idx), config.augment_shift, rng).to(d);
+      const auto mean = net->mean(frames, tr.tokens.index_select(0, idx).to(d), tr.proprio.index_select(0, idx).to(d));
+      const auto loss = (mean - tr.actions.index_select(0, idx).to(d)).pow(2).sum(1).mean();
       opt.zero_grad();
       loss.backward();
       torch::nn::utils::clip_grad_norm_(params, 1.0);

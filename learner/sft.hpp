@@ -34,7 +34,8 @@ struct SftResult {
   bool interrupted = false;         // SIGINT/SIGTERM: stopped after the last epoch in `epochs`
 };
 
-// Groups are split into train/validation by hash of group_id (val_fraction), independent of
+// The network trains on the device it is on (lfh-learner sft moves it to learner.device and
+// back). Groups are split into train/validation by hash of group_id (val_fraction), independent of
 // their order in the file; trajectories the expert did not succeed in are left out. A shutdown
 // request (SIGINT/SIGTERM) stops it at the end of the current batch (`interrupted`). Throws
 // lfh::Error naming the group for a step the policy cannot take, or when none succeeded.

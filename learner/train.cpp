@@ -27,6 +27,7 @@
 #include "learner/step_record.hpp"
 #include "learner/update.hpp"
 #include "policy/checkpoint.hpp"
+#include "policy/device.hpp"
 #include "policy/weights.hpp"
 
 namespace lfh::learner {
@@ -81,21 +82,6 @@ struct Model {
   RunState state;
 };
 
-// learner.device as a torch device; CUDA only where this LibTorch has it and the GPU exists.
-torch::Device training_device(const std::string& name) {
-  const torch::Device d(name);
-  if (!d.is_cuda()) return d;
-  if (!torch::cuda::is_available())
-    throw Error("learner.device is '" + name +
-                "' but this LibTorch sees no CUDA device (torch::cuda::is_available() is false; Debian's LibTorch "
-                "is CPU-only): set learner.device: cpu, or build lfh against a CUDA LibTorch on a GPU host "
-                "(cmake -DTorch_DIR=<libtorch>/share/cmake/Torch)");
-  if (d.has_index() && d.index() >= static_cast<int>(torch::cuda::device_count()))
-    throw Error("learner.device is '" + name + "' but only " + std::to_string(torch::cuda::device_count()) +
-                " CUDA device(s) are visible");
-  return d;
-}
-
 // AdamW's moments follow the parameters to the device (a checkpoint loads them on the CPU).
 void move_optimizer_state(torch::optim::AdamW& optimizer, const torch::Device& device) {
   for (auto& [key, state] : optimizer.state()) {
@@ -114,7 +100,7 @@ Model open_model(const LearnerConfig& lc, const TrainOptions& opt, const Paths& 
                     ? "learner: --resume found no checkpoint in " + paths.checkpoints + " and no --init was given"
                     : "learner: --init <SFT checkpoint> is required (or --resume)");
   Model m;
-  m.device = training_device(lc.device);
+  m.device = policy::device_for("learner.device", lc.device);
   m.net = policy::load_policy(resume_from ? *resume_from : opt.init);
   m.net = apply_exploration_std(m.net, lc.exploration_std, resume_from.has_value());
   m.net->to(m.device);

@@ -14,14 +14,28 @@ function(lfh_use_torch_pch target)
   target_precompile_headers(${target} REUSE_FROM lfh_torch_pch)
 endfunction()
 
+# Every translation unit that loads the torch header pays ~8 s before its own first line (the
+# header's inline code and statics), so a torch target compiles its files in unity batches and
+# pays it once per batch (lfh_torch_unity). Files of a torch target that include no torch
+# header are named with lfh_torch_free: they skip the precompiled header (with it they take
+# longer than without it) and stay out of the batches.
+function(lfh_torch_unity target batch)
+  set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${batch})
+endfunction()
+function(lfh_torch_free)
+  set_source_files_properties(${ARGN} PROPERTIES SKIP_PRECOMPILE_HEADERS ON SKIP_UNITY_BUILD_INCLUSION ON)
+endfunction()
+
 add_library(lfh_policy SHARED
   network.cpp
   weights_codec.cpp
   weights.cpp
   checkpoint.cpp
   inference.cpp
+  device.cpp
 )
 target_include_directories(lfh_policy PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lfh_policy PUBLIC lfh_common lfh_tasks ${TORCH_LIBRARIES} PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(lfh_policy PUBLIC ${TORCH_CXX_FLAGS})
 lfh_use_torch_pch(lfh_policy)
+lfh_torch_unity(lfh_policy 3)

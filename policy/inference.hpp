@@ -14,10 +14,14 @@ namespace lfh::policy {
 
 class Inference {
  public:
-  // From a PolicyWeights sample (its architecture and parameters) or a checkpoint directory.
-  static std::unique_ptr<Inference> from_weights(const PolicyWeights& w);
-  static std::unique_ptr<Inference> from_checkpoint(const std::string& path);
+  // From a PolicyWeights sample (its architecture and parameters) or a checkpoint directory,
+  // running on `device` (actor.device: cpu, cuda, cuda:N). Throws lfh::Error for a CUDA device
+  // this LibTorch or host does not have, naming the setting.
+  static std::unique_ptr<Inference> from_weights(const PolicyWeights& w, const std::string& device = "cpu");
+  static std::unique_ptr<Inference> from_checkpoint(const std::string& path, const std::string& device = "cpu");
   ~Inference();
+  // Throws lfh::Error, naming actor.device, for a device this LibTorch or host does not have.
+  static void check_device(const std::string& device);
 
   // Takes a newer sample's parameters. Throws lfh::Error (keeping the current ones) on a
   // checksum or architecture mismatch.

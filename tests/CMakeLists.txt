@@ -121,8 +121,7 @@ set_tests_properties(test_slurm PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIMEO
 add_test(NAME test_two_learners COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_two_learners.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_two_learners PROPERTIES LABELS slow TIMEOUT 120)
 
-# actor.work: demand: actors joining and one killed mid-run fill the learner's steps; and
-# learner.device: cuda on a LibTorch without CUDA stops at start, saying so.
+# actor.work: demand: actors joining and one killed mid-run fill the learner's steps.
 add_test(NAME test_demand COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_demand.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_demand PROPERTIES LABELS slow TIMEOUT 300)
 
@@ -130,3 +129,14 @@ set_tests_properties(test_demand PROPERTIES LABELS slow TIMEOUT 300)
 # unanswered groups, and takes answers again from a restarted relabeler.
 add_test(NAME test_dead_relabeler COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_dead_relabeler.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_dead_relabeler PROPERTIES LABELS slow TIMEOUT 400)
+
+# learner.device / actor.device: a CUDA device that is not there stops train, sft, lfh-actor and
+# lfh-eval at start, naming the setting; cpu runs.
+add_test(NAME test_device COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_device.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_device PROPERTIES LABELS quick TIMEOUT 180)
+
+# DDS Security with a test PKI (make_pki.sh): a secure tiny run works, a stranger without
+# certificates sees nothing, an actor's identity cannot publish weights, tampered permissions stop
+# a process at start. Skipped (77) without openssl.
+add_test(NAME test_security COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_security.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_security PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIMEOUT 400)

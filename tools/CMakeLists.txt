@@ -1,5 +1,6 @@
-# The command-line tools around the topics (record, replay, status) and the config (lfh-config).
-foreach(tool record replay status config)
+# The command-line tools around the topics (record, replay, status), recordings of an older
+# schema (upgrade) and the config (lfh-config).
+foreach(tool record replay status config upgrade)
   add_executable(lfh-${tool} ${tool}.cpp)
   target_link_libraries(lfh-${tool} PRIVATE lfh_common)
 endforeach()

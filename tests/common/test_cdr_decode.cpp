@@ -2,11 +2,18 @@
 // truncated or garbled bytes without reading past them.
 #include <catch2/catch.hpp>
 
+#include <filesystem>
 #include <random>
+
+#include <unistd.h>
 
 #include "common/cdr_decode.hpp"
 #include "common/dds.hpp"
+#include "common/error.hpp"
+#include "common/mcap.hpp"
 #include "common/raw.hpp"
+#include "common/read_recording.hpp"
+#include "common/recording.hpp"
 #include "common/topics.hpp"
 #include "tests/support/process.hpp"
 #include "tests/support/samples.hpp"
@@ -81,4 +88,58 @@ TEST_CASE("garbled bytes are refused or decoded without a crash", "[cdr]") {
   }
   bytes[1] = 0x07;  // XCDR2 header: not for this decoder
   CHECK_FALSE(cdr::decodable(bytes.data(), bytes.size()));
+}
+
+TEST_CASE("a recording of another schema version is refused by name; a mixed one keeps its own", "[cdr]") {
+  Domain d(test::on_domain(16));
+  Participant p(d, "cdr");
+  TrajectoryGroup ours = test::make_group(1, 2, 4, 1001);
+  TrajectoryGroup old = ours;
+  old.schema_version = kSchemaVersion - 1;
+  old.group_id = "old-group";
+  const auto ours_bytes = serialized(p, ours), old_bytes = serialized(p, old);
+  const auto dir = std::filesystem::temp_directory_path() / ("lfh-schema-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto write = [&](const std::string& name, const std::vector<const std::vector<uint8_t>*>& messages) {
+    const std::string path = (dir / name).string();
+    mcap::Writer w(path);
+    const uint16_t c = w.add_channel(w.add_schema("lfh::TrajectoryGroup", "omgidl", "module lfh {};"),
+                                     topic_info(TopicId::TrajectoryGroup).name, "cdr", {});
+    for (const auto* m : messages) w.write(c, 1, 1, m->data(), m->size());
+    w.close();
+    return path;
+  };
+  const std::string old_only = write("old.mcap", {&old_bytes, &old_bytes});
+  const std::string mixed = write("mixed.mcap", {&old_bytes, &ours_bytes});
+  using Catch::Matchers::Contains;
+  CHECK_THROWS_WITH(read_recording(old_only), Contains(old_only) &&
+                                                  Contains("schema version " + std::to_string(kSchemaVersion - 1)) &&
+                                                  Contains("reads version " + std::to_string(kSchemaVersion)));
+  const Recorded r = read_recording(mixed);
+  REQUIRE(r.groups.size() == 1);
+  CHECK(r.groups[0].group_id == ours.group_id);
+  CHECK(r.skipped == 1);
+
+  // lfh-upgrade's rewrite: the old messages read back as this build's, everything else equal.
+  const std::string upgraded = (dir / "upgraded.mcap").string();
+  const auto u = recording::upgrade(mixed, upgraded);
+  CHECK(u.upgraded == 1);
+  CHECK(u.unchanged == 1);
+  const Recorded back = read_recording(upgraded);
+  REQUIRE(back.groups.size() == 2);
+  CHECK(back.skipped == 0);
+  TrajectoryGroup expected = old;
+  expected.schema_version = kSchemaVersion;
+  CHECK(back.groups[0] == expected);
+  CHECK(back.groups[1] == ours);
+  // A newer version than this build's is refused by name, and no half file is left.
+  TrajectoryGroup newer = ours;
+  newer.schema_version = kSchemaVersion + 1;
+  const auto newer_bytes = serialized(p, newer);
+  const std::string future = write("future.mcap", {&newer_bytes});
+  const std::string none = (dir / "none.mcap").string();
+  CHECK_THROWS_WITH(recording::upgrade(future, none),
+                    Contains("schema version " + std::to_string(kSchemaVersion + 1)) && Contains("cannot upgrade"));
+  CHECK_FALSE(std::filesystem::exists(none));
+  std::filesystem::remove_all(dir);
 }

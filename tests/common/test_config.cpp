@@ -260,14 +260,38 @@ TEST_CASE("an actor shard must be one of its count", "[config]") {
   CHECK(parse_config("actor:\n  shard_index: 1\n  shard_count: 2\n", "s.yaml").actor.shard_index == 1);
 }
 
-TEST_CASE("learner.device and actor.work take only what they name", "[config]") {
+TEST_CASE("learner.device, actor.device and actor.work take only what they name", "[config]") {
   CHECK(parse_config("", "d.yaml").learner.device == "cpu");
   CHECK(parse_config("learner:\n  device: cuda:1\n", "d.yaml").learner.device == "cuda:1");
   CHECK(parse_config("learner:\n  device: cuda\n", "d.yaml").learner.device == "cuda");
   CHECK_THROWS_WITH(parse_config("learner:\n  device: gpu0\n", "d.yaml"),
                     Catch::Contains("d.yaml") && Catch::Contains("learner.device") && Catch::Contains("gpu0"));
+  CHECK(parse_config("", "d.yaml").actor.device == "cpu");
+  CHECK(parse_config("actor:\n  device: cuda:0\n", "d.yaml").actor.device == "cuda:0");
+  CHECK_THROWS_WITH(parse_config("actor:\n  device: cuda:x\n", "d.yaml"),
+                    Catch::Contains("d.yaml") && Catch::Contains("actor.device") && Catch::Contains("cuda:x"));
   CHECK(parse_config("", "w.yaml").actor.work == "static");
   CHECK(parse_config("actor:\n  work: demand\n", "w.yaml").actor.work == "demand");
   CHECK_THROWS_WITH(parse_config("actor:\n  work: greedy\n", "w.yaml"),
                     Catch::Contains("w.yaml") && Catch::Contains("work") && Catch::Contains("greedy"));
+}
+
+TEST_CASE("transport.security: the pki folder or every file, a missing file named at start", "[config]") {
+  CHECK_FALSE(parse_config("", "s.yaml").transport.security.enabled());
+  const Config c = parse_config("transport:\n  security: {pki: /nowhere/pki}\n", "s.yaml");
+  CHECK(c.transport.security.enabled());
+  CHECK(c.transport.security.identity.empty());  // the process's role decides, at start
+  CHECK(security_identity_for("actor") == "actor");
+  CHECK(security_identity_for("record") == "observer");
+  CHECK_THROWS_WITH(
+      parse_config("transport:\n  security: {certificate: a.pem}\n", "s.yaml"),
+      Contains("s.yaml") && Contains("transport.security.identity_ca") && Contains("transport.security.pki"));
+  CHECK_THROWS_WITH(parse_config("transport:\n  security: {pki: p, identity: ../actor}\n", "s.yaml"),
+                    Contains("transport.security.identity") && Contains("../actor"));
+  CHECK_THROWS_WITH(parse_config("transport:\n  security: {pki: p, keyfile: k}\n", "s.yaml"), Contains("keyfile"));
+  TransportConfig t = c.transport;
+  t.domain_id = 91;
+  t.security.identity = "actor";
+  CHECK_THROWS_WITH(Domain(t), Contains("transport.security.identity_ca") && Contains("/nowhere/pki/identity_ca.pem") &&
+                                   Contains("make_pki.sh"));
 }

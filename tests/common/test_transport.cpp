@@ -4,6 +4,7 @@
 #include <spdlog/sinks/ringbuffer_sink.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <thread>
 
 #include "common/dds.hpp"
@@ -103,6 +104,26 @@ TEST_CASE("a late-joining PolicyWeights reader gets the newest version and only 
   CHECK(got[0] == test::make_weights(5));
 }
 
+TEST_CASE("a stray writer's weights do not push the learner's out of a late joiner's reader", "[transport]") {
+  // Both transient-local on the one PolicyWeights instance, the stray's written last: a reader
+  // of depth 1 would hand a late-joining actor only the stray's, which it refuses, and the
+  // actor would wait for weights forever (seen in test_e2e under load).
+  const uint32_t domain = 18;
+  Domain d(test::on_domain(domain));
+  Participant learner(d, "stray"), stray(d, "stray"), actor(d, "stray");
+  Writer<PolicyWeights> ours(learner), theirs(stray);
+  PolicyWeights mine = test::make_weights(3), other = test::make_weights(99);
+  mine.experiment = "stray";
+  other.experiment = "another";
+  ours.write(mine);
+  theirs.write(other);
+  Reader<PolicyWeights> r(actor);
+  auto got = collect(r, 2, 10s);
+  for (auto& m : r.take(500ms, 16)) got.push_back(std::move(m));
+  REQUIRE(got.size() == 2);
+  CHECK(std::count_if(got.begin(), got.end(), [](const PolicyWeights& w) { return w.experiment == "stray"; }) == 1);
+}
+
 TEST_CASE("two experiments on one domain do not see each other's samples", "[transport]") {
   const uint32_t domain = 13;
   Domain d(test::on_domain(domain));
@@ -152,7 +173,9 @@ TEST_CASE("a sample of another schema version is skipped with one clear error", 
   const auto lines = sink->last_formatted();
   size_t errors = 0;
   for (const auto& l : lines)
-    if (l.find("schema version 2") != std::string::npos && l.find("lfh/TrajectoryGroup") != std::string::npos) ++errors;
+    if (l.find("schema version " + std::to_string(kSchemaVersion + 1)) != std::string::npos &&
+        l.find("lfh/TrajectoryGroup") != std::string::npos)
+      ++errors;
   CHECK(errors == 1);  // once per writer, not once per sample
 }
 

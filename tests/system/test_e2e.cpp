@@ -13,6 +13,7 @@
 #include <set>
 #include <thread>
 
+#include "common/jsonl.hpp"
 #include "common/dds.hpp"
 #include "common/mcap.hpp"
 #include "common/read_recording.hpp"
@@ -52,14 +53,6 @@ std::string config_with_steps(const std::string& path, const std::string& steps)
   text.replace(text.find("steps: 3"), 8, "steps: " + steps);
   std::ofstream(path) << text;
   return path;
-}
-
-std::vector<nlohmann::json> read_metrics(const std::string& path) {
-  std::vector<nlohmann::json> out;
-  std::ifstream in(path);
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty()) out.push_back(nlohmann::json::parse(line));
-  return out;
 }
 
 double surrogate(double r, double a) { return -std::min(r * a, std::clamp(r, 0.8, 1.2) * a); }
@@ -153,7 +146,7 @@ TEST_CASE("learner, relabeler and actor train over DDS and stop cleanly", "[e2e]
     INFO(learner.err());
     REQUIRE(rc == 0);
   }
-  auto lines = read_metrics(metrics);
+  auto lines = read_jsonl(metrics);
   REQUIRE(lines.size() == 3);
   for (size_t i = 0; i < lines.size(); ++i) {
     INFO(lines[i].dump());
@@ -189,7 +182,7 @@ TEST_CASE("learner, relabeler and actor train over DDS and stop cleanly", "[e2e]
   // The EVAL groups were reported per version, not trained on (the training lines above count
   // only the training actor's groups and rollouts). The final version is always evaluated;
   // an earlier one may be skipped when the learner outpaced the evaluating actor.
-  const auto evals = read_metrics(dir + "/eval.jsonl");
+  const auto evals = read_jsonl(dir + "/eval.jsonl");
   REQUIRE(!evals.empty());
   int64_t last_version = -1;
   for (const auto& e : evals) {
@@ -252,7 +245,7 @@ TEST_CASE("learner, relabeler and actor train over DDS and stop cleanly", "[e2e]
     CHECK_THAT(learner.err(), Contains("group stray-1 belongs to experiment 'other', not 'e2e'"));
     CHECK_THAT(learner.err(), Contains("group odd-1 trajectory 0 step 0: the policy frame is not raw RGB 32x32"));
   }
-  lines = read_metrics(metrics);
+  lines = read_jsonl(metrics);
   REQUIRE(lines.size() == 4);
   CHECK(lines[3]["step"] == 4);
   CHECK(lines[3]["foreign"].get<int>() >= 1);
@@ -266,8 +259,8 @@ TEST_CASE("learner, relabeler and actor train over DDS and stop cleanly", "[e2e]
     const std::string cfg0 = config_with_steps(dir + "/e2e0.yaml", "0");
     test::Process learner({test::bin("lfh-learner"), "--config", cfg0, "train", "--resume", "--metrics", metrics,
                            "--checkpoint-dir", ckpts});
-    for (int i = 0; i < 900 && read_metrics(metrics).size() < 7; ++i) std::this_thread::sleep_for(200ms);
-    REQUIRE(read_metrics(metrics).size() >= 7);  // step 7: its checkpoint is step 6's, one behind
+    for (int i = 0; i < 900 && read_jsonl(metrics).size() < 7; ++i) std::this_thread::sleep_for(200ms);
+    REQUIRE(read_jsonl(metrics).size() >= 7);  // step 7: its checkpoint is step 6's, one behind
     learner.signal(SIGKILL);
     learner.wait(30s);
   }
@@ -275,7 +268,7 @@ TEST_CASE("learner, relabeler and actor train over DDS and stop cleanly", "[e2e]
   REQUIRE(newest);
   policy::CheckpointMeta killed_at;
   policy::load_policy(*newest, &killed_at);
-  const size_t had = read_metrics(metrics).size();
+  const size_t had = read_jsonl(metrics).size();
   REQUIRE(static_cast<int64_t>(had) > killed_at.step);
   {
     const std::string cfg9 = config_with_steps(dir + "/e2e9.yaml", std::to_string(had + 1));
@@ -286,7 +279,7 @@ TEST_CASE("learner, relabeler and actor train over DDS and stop cleanly", "[e2e]
     REQUIRE(rc == 0);
     CHECK_THAT(learner.err(), Contains("metrics.jsonl: cut back to step " + std::to_string(killed_at.step)));
   }
-  lines = read_metrics(metrics);
+  lines = read_jsonl(metrics);
   REQUIRE(lines.size() == had + 1);
   for (size_t i = 0; i < lines.size(); ++i) CHECK(lines[i]["step"] == i + 1);
 

@@ -41,16 +41,6 @@ wait_steps() {  # wait_steps N WHAT
   done
   fail "$2: no step $1 in 120 s: $(tail -n 5 "$dir/learner.log")"
 }
-# A GPU asked for that is not there (no CUDA in Debian's LibTorch; device 99 on a CUDA build):
-# a clear stop at start.
-rc=0
-"$bin/lfh-learner" "${cfg[@]}" --set learner.device=cuda:99 train --init "$src/data/base_policy" \
-  --checkpoint-dir "$dir/ck-cuda" --metrics "$dir/cuda.jsonl" > "$dir/cuda.log" 2>&1 || rc=$?
-[ "$rc" -ne 0 ] || fail "learner.device: cuda:99 did not stop the learner"
-grep -Eq "learner.device is 'cuda:99' but (this LibTorch sees no CUDA device|only [0-9]+ CUDA device)" "$dir/cuda.log" ||
-  fail "learner.device: cuda:99 stopped without saying why: $(tail -n 3 "$dir/cuda.log")"
-[ ! -e "$dir/cuda.jsonl" ] || fail "the refused learner wrote metrics"
-
 start learner.log "$bin/lfh-learner" "${cfg[@]}" train --init "$src/data/base_policy" --checkpoint-dir "$dir/ck" \
   --metrics "$dir/metrics.jsonl"
 # Actor 1's episodes run longer (40 control steps), so that it is surely mid-rollout when the
