@@ -73,7 +73,7 @@ class PolicySource {
       const bool have_budget = inference_ && used_ < per_version_;
       // An evaluation finishes its version before it looks at newer weights.
       if (have_budget && eval_every_ > 0) return true;
-      for (auto& w : reader_->take(have_budget ? 0ms : 200ms, 4)) accept(w);
+      for (auto& w : reader_->take(have_budget ? 0ms : 200ms, 8)) accept(w);
       if (inference_ && used_ < per_version_) return true;
       if (shutdown::requested()) return false;
       if (std::chrono::steady_clock::now() - last_log > 5s) {
@@ -91,7 +91,7 @@ class PolicySource {
   // Demand mode paces by the WorkOrder: weights are only taken, never budgeted.
   void take(std::chrono::milliseconds timeout) {
     if (reader_)
-      for (auto& w : reader_->take(timeout, 4)) accept(w);
+      for (auto& w : reader_->take(timeout, 8)) accept(w);
   }
   // Weights of at least `min_version`, published at or after `since_ns` (a learner's start: weights
   // of an earlier learner, e.g. before a restart, carry versions the new one has not reached).

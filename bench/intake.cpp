@@ -103,6 +103,7 @@ std::vector<TrajectoryGroup> groups_to_send(const Options& o, int s) {
   for (auto& g : r.groups) {
     g.experiment = "bench.intake";
     g.kind = GroupKind::Train;
+    g.policy_version = 0;  // the Inbox takes groups of its (version 0) policy only
   }
   return std::move(r.groups);
 }

@@ -22,6 +22,17 @@ SecurityConfig parse_security(config::Node n) {
   s.governance = n.get_string("governance", s.governance);
   s.permissions = n.get_string("permissions", s.permissions);
   n.finish();
+  if (s.pki.empty() && s.certificate.empty())
+    for (const auto& [key, value] : {std::pair{"identity_ca", s.identity_ca},
+                                     {"private_key", s.private_key},
+                                     {"permissions_ca", s.permissions_ca},
+                                     {"governance", s.governance},
+                                     {"permissions", s.permissions},
+                                     {"identity", s.identity}})
+      if (!value.empty())
+        throw config::ConfigError(n.file() + ": 'transport.security." + key +
+                                  "' is set but security is off: give 'transport.security.pki' (or "
+                                  "'transport.security.certificate' and the other files)");
   if (s.pki.empty() && !s.certificate.empty())
     for (const auto& [key, value] : {std::pair{"identity_ca", s.identity_ca},
                                      {"private_key", s.private_key},

@@ -6,10 +6,12 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstring>
 
 #include <cstdlib>
 #include <filesystem>
+#include <mutex>
 #include <sstream>
 #include <thread>
 
@@ -136,6 +138,9 @@ Domain::Domain(const TransportConfig& given) : id_(given.domain_id) {
     t.interface = route_source(t.hosts.at(0));
     spdlog::info("transport: interface {} (the route to {}, the first of transport.hosts)", t.interface, t.hosts[0]);
   }
+  if (t.security.enabled() && !t.cyclone_config.empty())
+    throw Error("transport.security works with lfh's built-in Cyclone config; with transport.cyclone_config '" +
+                t.cyclone_config + "' put the Security element in that config instead");
   if (t.cyclone_config == "env") {
     const char* uri = std::getenv("CYCLONEDDS_URI");
     config_uri_ = uri ? uri : "";
@@ -143,9 +148,6 @@ Domain::Domain(const TransportConfig& given) : id_(given.domain_id) {
   }
   std::string config, security;
   if (t.security.enabled()) {
-    if (!t.cyclone_config.empty())
-      throw Error("transport.security works with lfh's built-in Cyclone config; with transport.cyclone_config '" +
-                  t.cyclone_config + "' put the Security element in that file instead");
     const SecurityFiles f = security_files(t.security);
     security = security_xml(f);
     security_identity_ = t.security.identity.empty() ? "(from " + f.certificate + ")" : t.security.identity;
@@ -178,9 +180,17 @@ Qos::Qos(const Qos& o) : q_(dds_create_qos()) { dds_copy_qos(q_, o.q_); }
 // Cyclone says why DDS Security refused a participant only in its log: keep its errors while
 // the participant is created, to put them in the exception.
 namespace {
-void remember_log_line(void* lines, const dds_log_data_t* d) {
-  if (d->priority & (DDS_LC_ERROR | DDS_LC_FATAL))
-    static_cast<std::vector<std::string>*>(lines)->emplace_back(d->message, d->size);
+struct LogLines {
+  std::mutex mutex;  // Cyclone may call the sink from several threads at once
+  std::vector<std::string> errors;
+};
+// Everything still goes to stderr, as Cyclone's own sink would write it; errors are also kept.
+void remember_log_line(void* arg, const dds_log_data_t* d) {
+  std::fwrite(d->message, 1, d->size, stderr);
+  if (!(d->priority & (DDS_LC_ERROR | DDS_LC_FATAL))) return;
+  auto* lines = static_cast<LogLines*>(arg);
+  std::lock_guard<std::mutex> lock(lines->mutex);
+  lines->errors.emplace_back(d->message, d->size);
 }
 }  // namespace
 
@@ -188,15 +198,19 @@ Participant::Participant(const Domain& domain, const std::string& partition)
     : partition_(partition),
       security_identity_(domain.security_identity()),
       permissions_file_(domain.permissions_file()) {
-  std::vector<std::string> errors;
-  if (!security_identity_.empty()) dds_set_log_sink(remember_log_line, &errors);
+  LogLines log;
+  if (!security_identity_.empty()) dds_set_log_sink(remember_log_line, &log);
   const dds_entity_t pp = dds_create_participant(domain.id(), nullptr, nullptr);
   if (!security_identity_.empty()) dds_set_log_sink(nullptr, nullptr);
   if (pp < 0 && !security_identity_.empty()) {
     std::string why;
-    for (auto& e : errors) why += (why.empty() ? "" : "; ") + e.substr(0, e.find_last_not_of("\n") + 1);
+    for (auto& e : log.errors) why += (why.empty() ? "" : "; ") + e.substr(0, e.find_last_not_of("\n") + 1);
+    if (why.empty())
+      throw Error("dds_create_participant(domain " + std::to_string(domain.id()) + ") failed with DDS Security on (" +
+                  dds_strretcode(pp) + "; identity '" + security_identity_ + "', permissions " + permissions_file_ +
+                  ")");
     throw Error("DDS Security refused this process's identity '" + security_identity_ + "' (permissions " +
-                permissions_file_ + "): " + (why.empty() ? dds_strretcode(pp) : why) +
+                permissions_file_ + "): " + why +
                 ". A governance or permissions file changed after it was signed, a grant outside its validity, "
                 "a subject that is not the certificate's, or a certificate of another CA: remake them with "
                 "launch_scripts/make_pki.sh");

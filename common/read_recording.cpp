@@ -70,8 +70,8 @@ Recorded read_recording(const std::string& path, const ReadFilter& f) {
   if (versions.other > 0 && versions.ours == 0)
     throw Error(path + ": recorded with message schema version " + theirs + "; this build reads version " + mine +
                 " only (" + std::to_string(versions.other) +
-                " messages). Record it again with this build's lfh-record (tests/data/README.md has the "
-                "fixtures' commands)");
+                " messages). Rewrite it for this build with `lfh-upgrade " + path +
+                " -o NEW.mcap` (where no layout changed in between), or record it again");
   if (versions.other > 0)
     spdlog::warn("{}: {} messages of schema version {} skipped (this build reads {}); {} read", path, versions.other,
                  theirs, mine, versions.ours);

@@ -25,15 +25,9 @@ std::vector<TopicId> or_all(const std::vector<TopicId>& v) {
 }
 
 // The oldest schema version whose layout of each type is this build's: upgrade() rewrites
-// the version of messages from it on. 2 added WorkOrder and changed no existing layout.
-uint32_t same_layout_since(TopicId id) {
-  switch (id) {
-    case TopicId::WorkOrder:
-      return 2;
-    default:
-      return 1;
-  }
-}
+// the version of messages from it on. Version 2 changed no layout (WorkOrder came with builds
+// that still said 1, so its version-1 messages have today's layout too).
+uint32_t same_layout_since(TopicId) { return 1; }
 
 template <class Msg>
 bool decodes(const std::vector<uint8_t>& bytes) {

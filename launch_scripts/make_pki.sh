@@ -14,12 +14,22 @@
 # both every identity could sign itself more rights. Never sign an identity with the
 # permissions CA. docs/SECURITY.md says what this protects and what it does not.
 #
-# Usage: launch_scripts/make_pki.sh DIR [DAYS]     (a test PKI; keep DIR's *.key files private)
+# Usage: launch_scripts/make_pki.sh DIR [DAYS]     (DIR holds every identity, for one host;
+#        DIR/for-<role>/ one role's files for a host of several; DIR/ca/ the CA keys, offline)
 #   LFH_PKI_DOMAINS="MIN MAX"  the DDS domain ids the governance and grants cover (default 0 230)
+#   LFH_PKI_PROTECTION=full    every RTPS message, every submessage and every payload encrypted
+#                     =data    payloads encrypted, messages and submessages not (authentication
+#                              and access control unchanged; 3-5x the throughput of full,
+#                              docs/PERFORMANCE.md)
 set -euo pipefail
 dir="${1:?usage: make_pki.sh DIR [DAYS]}"
 days="${2:-365}"
 read -r dmin dmax <<< "${LFH_PKI_DOMAINS:-0 230}"
+case "${LFH_PKI_PROTECTION:-full}" in
+  full) wire=ENCRYPT ;;
+  data) wire=NONE ;;
+  *) echo "make_pki: LFH_PKI_PROTECTION must be full or data, not '$LFH_PKI_PROTECTION'" >&2; exit 2 ;;
+esac
 roles="learner actor relabeler observer"
 command -v openssl > /dev/null || { echo "make_pki: openssl is not installed (apt-get install openssl)" >&2; exit 2; }
 mkdir -p "$dir"
@@ -57,7 +67,7 @@ cat > governance.xml << XML
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
       <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
-      <rtps_protection_kind>ENCRYPT</rtps_protection_kind>
+      <rtps_protection_kind>$wire</rtps_protection_kind>
       <topic_access_rules>
         <topic_rule>
           <topic_expression>lfh/*</topic_expression>
@@ -65,7 +75,7 @@ cat > governance.xml << XML
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
+          <metadata_protection_kind>$wire</metadata_protection_kind>
           <data_protection_kind>ENCRYPT</data_protection_kind>
         </topic_rule>
       </topic_access_rules>
@@ -114,4 +124,13 @@ for r in $roles; do
   sign "permissions_$r.xml" "permissions_$r.p7s"
 done
 chmod 644 ./*.pem ./*.xml ./*.p7s
-echo "make_pki: $(pwd): identities ${roles// /, }; domains $dmin-$dmax; valid $days days"
+# The CA keys sign, nothing else needs them: ca/ stays offline. A host of several gets only its
+# role's folder: the CA certificates, the governance and that one identity.
+mkdir -p ca
+mv identity_ca.key permissions_ca.key ca/
+for r in $roles; do
+  mkdir -p "for-$r"
+  cp identity_ca.pem permissions_ca.pem governance.p7s "$r.pem" "$r.key" "permissions_$r.p7s" "for-$r/"
+done
+echo "make_pki: $(pwd): identities ${roles// /, }; domains $dmin-$dmax; valid $days days;" \
+  "CA keys in ca/ (keep offline); a host of one role needs only for-<role>/"

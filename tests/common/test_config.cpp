@@ -289,6 +289,8 @@ TEST_CASE("transport.security: the pki folder or every file, a missing file name
   CHECK_THROWS_WITH(parse_config("transport:\n  security: {pki: p, identity: ../actor}\n", "s.yaml"),
                     Contains("transport.security.identity") && Contains("../actor"));
   CHECK_THROWS_WITH(parse_config("transport:\n  security: {pki: p, keyfile: k}\n", "s.yaml"), Contains("keyfile"));
+  CHECK_THROWS_WITH(parse_config("transport:\n  security: {governance: g.p7s}\n", "s.yaml"),
+                    Contains("transport.security.governance") && Contains("security is off"));
   TransportConfig t = c.transport;
   t.domain_id = 91;
   t.security.identity = "actor";

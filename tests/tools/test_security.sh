@@ -26,7 +26,7 @@ config() {  # config FILE PKI_DIR ("" for none)
   [ -z "$2" ] || security=", security: {pki: $2}"
   cat > "$1" << YAML
 experiment: $experiment
-transport: {domain_id: 57$security}
+transport: {domain_id: 62$security}
 policy: {image_size: 64, stem_channels: [16, 32, 32], film_blocks: 2, hidden: 128, log_std: -1.2, log_std_min: -3.0}
 learner: {algorithm: lfh, groups_per_step: 2, epochs: 1, micro_batch: 64, global_batch: 128, steps: 0,
           checkpoint_every: 100, hindsight_timeout_s: 120}
@@ -67,7 +67,9 @@ learner=$started
 start recorder.log "$bin/lfh-record" "${secure[@]}" -o "$dir/secure.mcap" --topics PolicyWeights
 recorder=$started
 start relabeler.log "$bin/lfh-relabeler" "${secure[@]}"
-start actor.log "$bin/lfh-actor" "${secure[@]}" --id 1
+# The actor from its host's folder only (make_pki.sh's for-actor/: no key that could sign or
+# publish weights).
+start actor.log "$bin/lfh-actor" "${secure[@]}" --set transport.security.pki="$dir/pki/for-actor" --id 1
 # A stranger without certificates, in the same domain, listening from the start.
 start stranger-rec.log "$bin/lfh-record" "${plain[@]}" -o "$dir/stranger.mcap" --topics PolicyWeights,TrajectoryGroup
 stranger=$started
@@ -85,7 +87,7 @@ for role in learner actor relabeler; do
   grep -q "$role" "$dir/status-secure.txt" || fail "secure lfh-status does not list the $role: $(cat "$dir/status-secure.txt")"
 done
 "$bin/lfh-status" "${plain[@]}" --wait 3 > "$dir/status-plain.txt" 2>&1 || true
-! grep -Eq "learner|actor[0-9]|relabeler[0-9]" "$dir/status-plain.txt" ||
+! grep -Eq "^(learner|actor|relabeler) " "$dir/status-plain.txt" ||
   fail "a process without certificates sees the secure run: $(cat "$dir/status-plain.txt")"
 
 # The actor's identity may not publish PolicyWeights: replaying the recorded weights as it is refused.
