@@ -22,12 +22,13 @@ double percentile(const std::vector<double>& sorted, double q) {
 }  // namespace
 
 Service::Service(Backend& backend, Rules rules, int concurrency, int queue_limit, std::string relabeler_id,
-                 Publish publish)
+                 Publish publish, size_t latency_window)
     : backend_(backend),
       rules_(std::move(rules)),
       queue_limit_(static_cast<size_t>(std::max(1, queue_limit))),
       id_(std::move(relabeler_id)),
-      publish_(std::move(publish)) {
+      publish_(std::move(publish)),
+      latency_window_(std::max<size_t>(1, latency_window)) {
   for (int i = 0; i < std::max(1, concurrency); ++i) workers_.emplace_back([this] { work(); });
 }
 
@@ -99,7 +100,13 @@ void Service::answer(HindsightGroup h, const TrajectoryGroup& g, double latency_
   ++stats_.answered;
   ++stats_.outcomes[to_string(h.status)];
   stats_.queries += h.queries;
-  if (h.status != HindsightStatus::NotSelected) latencies_.push_back(latency_s);
+  if (h.status == HindsightStatus::NotSelected) return;
+  if (latencies_.size() < latency_window_) {
+    latencies_.push_back(latency_s);
+  } else {
+    latencies_[latency_next_] = latency_s;
+    latency_next_ = (latency_next_ + 1) % latency_window_;
+  }
 }
 
 void Service::drain() {
@@ -132,6 +139,7 @@ ServiceStats Service::stats() const {
   s.latency_p50 = percentile(sorted, 0.5);
   s.latency_p90 = percentile(sorted, 0.9);
   s.latency_p99 = percentile(sorted, 0.99);
+  s.latency_samples = sorted.size();
   return s;
 }
 

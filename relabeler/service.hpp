@@ -22,14 +22,18 @@ struct ServiceStats {
   uint64_t submitted = 0, answered = 0, dropped = 0, queries = 0;
   std::map<std::string, uint64_t> outcomes;  // by status name
   size_t queue_depth = 0, in_flight = 0;
-  double latency_p50 = 0, latency_p90 = 0, latency_p99 = 0;  // s, over answered groups
+  // Seconds, over the last `latency_samples` answered groups (at most the service's latency
+  // window: a relabeler that runs for weeks keeps a bounded record, and the recent latencies).
+  double latency_p50 = 0, latency_p90 = 0, latency_p99 = 0;
+  size_t latency_samples = 0;
 };
 
 class Service {
  public:
   // Called from worker threads with the answer and the group it answers.
   using Publish = std::function<void(const HindsightGroup&, const TrajectoryGroup&)>;
-  Service(Backend& backend, Rules rules, int concurrency, int queue_limit, std::string relabeler_id, Publish publish);
+  Service(Backend& backend, Rules rules, int concurrency, int queue_limit, std::string relabeler_id, Publish publish,
+          size_t latency_window = 4096);
   ~Service();  // stop()
   Service(const Service&) = delete;
   Service& operator=(const Service&) = delete;
@@ -56,7 +60,9 @@ class Service {
   size_t in_flight_ = 0;
   bool stopping_ = false;
   ServiceStats stats_;
-  std::vector<double> latencies_;
+  std::vector<double> latencies_;  // a ring of the last latency_window_ answers
+  size_t latency_window_;
+  size_t latency_next_ = 0;
   std::vector<std::thread> workers_;
 };
 

@@ -290,6 +290,26 @@ TEST_CASE("the service answers every group once, also on queue overflow and shut
   CHECK(relabeled <= 4);
 }
 
+TEST_CASE("the service's latency percentiles cover a bounded window of the latest answers", "[relabeler][service]") {
+  ScriptedBackend b;
+  b.next.kind = Proposal::Kind::Instruction;
+  b.next.instruction = "pick up the green cube";
+  Service s(
+      b, Rules{}, 2, 100, "r", [](const HindsightGroup&, const TrajectoryGroup&) {}, 8);
+  for (int i = 0; i < 5; ++i)
+    s.submit(group("w" + std::to_string(i), "pick up the red cube", {"idle", "idle"}, {0, 0}));
+  s.drain();
+  CHECK(s.stats().latency_samples == 5);
+  b.delay = std::chrono::milliseconds(30);  // the next answers are slower: the window follows them
+  for (int i = 5; i < 25; ++i)
+    s.submit(group("w" + std::to_string(i), "pick up the red cube", {"idle", "idle"}, {0, 0}));
+  s.drain();
+  const auto st = s.stats();
+  CHECK(st.answered == 25);
+  CHECK(st.latency_samples == 8);  // not 25: the record stays bounded on a long run
+  CHECK(st.latency_p50 >= 0.025);  // only the slow, recent answers are in it
+}
+
 TEST_CASE("evaluate: the noiseless oracle agrees with the truth, a noisy one does not", "[relabeler][evaluate]") {
   std::vector<TrajectoryGroup> groups;
   for (int i = 0; i < 40; ++i)
