@@ -50,8 +50,20 @@ void Inbox::expire(uint64_t version) {
     if (it->second.policy_version + config_.max_version_lag < version) {
       ++dropped_stale_;
       answers_.erase(it->first);
+      answer_arrived_.erase(it->first);
       arrived_.erase(it->first);
       it = pending_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  const auto horizon = static_cast<int64_t>(2 * config_.hindsight_timeout_s * 1e9);
+  const int64_t now = dds_time();
+  for (auto it = answer_arrived_.begin(); it != answer_arrived_.end();) {
+    if (now - it->second > horizon && !pending_.count(it->first)) {
+      answers_.erase(it->first);
+      it = answer_arrived_.erase(it);
+      ++answers_dropped_;
     } else {
       ++it;
     }
@@ -79,6 +91,7 @@ bool Inbox::take_answer(const std::string& group_id, HindsightGroup& out) {
   if (it == answers_.end()) return false;
   out = std::move(it->second);
   answers_.erase(it);
+  answer_arrived_.erase(group_id);
   return true;
 }
 
@@ -118,6 +131,7 @@ void Inbox::accept(HindsightGroup&& h) {
         h.group_id, to_string(h.mode), to_string(mode_));
     return;
   }
+  answer_arrived_[h.group_id] = dds_time();
   answers_[h.group_id] = std::move(h);
 }
 

@@ -26,7 +26,11 @@ class Inbox {
 
   // Pulls what arrived within `timeout`.
   void poll(uint64_t version, std::chrono::milliseconds timeout);
-  // Drops groups that became too old for `version` (counted).
+  // Drops groups that became too old for `version` (counted), and answers that no step can use
+  // any more: for no pending group, and older than twice learner.hindsight_timeout_s (a group
+  // taken for a step waits at most that long for its answer; an answer that came before its
+  // group is joined by it long before). Without it a long run keeps every answer to a refused,
+  // unwanted or already trained group.
   void expire(uint64_t version);
   size_t ready() const { return pending_.size(); }
   // Pending groups per actor id.
@@ -42,6 +46,8 @@ class Inbox {
   uint64_t refused() const { return refused_; }
   uint64_t foreign() const { return foreign_; }
   uint64_t malformed() const { return malformed_; }
+  uint64_t answers_dropped() const { return answers_dropped_; }
+  size_t answers_held() const { return answers_.size(); }
   // A last say over TRAIN groups that pass every other rule (actor.work: demand: is it for an
   // open draw?); a group it refuses is dropped, the filter counts it.
   void set_filter(std::function<bool(const TrajectoryGroup&)> f) { filter_ = std::move(f); }
@@ -63,9 +69,10 @@ class Inbox {
   std::map<std::string, TrajectoryGroup> pending_;
   std::map<std::string, int64_t> arrived_, taken_arrived_;
   std::map<std::string, HindsightGroup> answers_;
+  std::map<std::string, int64_t> answer_arrived_;
   std::set<std::string> consumed_;
   std::function<bool(const TrajectoryGroup&)> filter_;
-  uint64_t dropped_stale_ = 0, refused_ = 0, foreign_ = 0, malformed_ = 0;
+  uint64_t dropped_stale_ = 0, refused_ = 0, foreign_ = 0, malformed_ = 0, answers_dropped_ = 0;
 };
 
 }  // namespace lfh::learner

@@ -55,6 +55,9 @@ lfh_add_torch_test(test_loss quick SOURCES learner/test_loss.cpp)
 target_link_libraries(test_loss PRIVATE lfh_learner)
 lfh_add_torch_test(test_update quick SOURCES learner/test_update.cpp)
 target_link_libraries(test_update PRIVATE lfh_learner)
+# The Inbox includes no torch header: a plain test against lfh_learner.
+lfh_add_test(test_inbox quick SOURCES learner/test_inbox.cpp)
+target_link_libraries(test_inbox PRIVATE lfh_learner)
 
 lfh_add_test(test_sim quick SOURCES actor/test_sim.cpp)
 target_link_libraries(test_sim PRIVATE lfh_sim)
