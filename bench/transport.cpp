@@ -233,25 +233,22 @@ Figures measure_ddsperf(const Options& o, size_t size, const std::string& config
   return f;
 }
 
-// Secure lfh against plain lfh, size by size, in the same run.
-int run_secure(const Options& o, const std::string& self, const std::string& logs) {
-  std::printf(
-      "lfh-bench transport --secure: TrajectoryGroup between two processes with DDS Security (%s) vs "
-      "without (same run)\n",
-      o.secure_pki.c_str());
-  std::printf("%-8s | %12s %12s %7s | %14s %14s %7s\n", "size", "plain MB/s", "secure MB/s", "ratio", "plain lat us",
-              "secure lat us", "ratio");
+// Size by size: `ours` against `base`, both measured in this run. Throughput ratio ours / base,
+// latency ratio base / ours (higher is better for both).
+template <class Ours, class Base>
+void compare(const Options& o, const char* ours_name, const char* base_name, Ours&& ours, Base&& base) {
+  const auto col = [](const char* who, const char* what) { return std::string(who) + " " + what; };
+  std::printf("%-8s | %12s %12s %7s | %14s %14s %7s\n", "size", col(ours_name, "MB/s").c_str(),
+              col(base_name, "MB/s").c_str(), "ratio", col(ours_name, "lat us").c_str(),
+              col(base_name, "lat us").c_str(), "ratio");
   std::fflush(stdout);
   for (const auto& s : o.sizes) {
     const size_t size = parse_size(s);
-    const Figures plain = measure_lfh(o, size, "", self, logs);
-    const Figures secure = measure_lfh(o, size, o.secure_pki, self, logs);
-    std::printf("%-8s | %12.1f %12.1f %7.2f | %14.0f %14.0f %7.2f\n", s.c_str(), plain.mb_s, secure.mb_s,
-                secure.mb_s / plain.mb_s, plain.latency_us, secure.latency_us, plain.latency_us / secure.latency_us);
+    const Figures a = ours(size), b = base(size);
+    std::printf("%-8s | %12.1f %12.1f %7.2f | %14.0f %14.0f %7.2f\n", s.c_str(), a.mb_s, b.mb_s, a.mb_s / b.mb_s,
+                a.latency_us, b.latency_us, b.latency_us / a.latency_us);
     std::fflush(stdout);
   }
-  std::printf("throughput ratio = secure / plain; latency ratio = plain / secure (1.0: security costs nothing)\n");
-  return 0;
 }
 
 int run(const Options& o) {
@@ -262,22 +259,23 @@ int run(const Options& o) {
   if (o.peer) return run_peer(o.domain, o.secure_pki);
   const std::string logs = std::filesystem::temp_directory_path() / ("lfh-bench-" + std::to_string(getpid()));
   std::filesystem::create_directories(logs);
+  const auto lfh = [&](const std::string& pki) {
+    return [&, pki](size_t size) { return measure_lfh(o, size, pki, self, logs); };
+  };
+
+  if (!o.secure_pki.empty()) {
+    std::printf(
+        "lfh-bench transport --secure: TrajectoryGroup between two processes with DDS Security (%s) vs "
+        "without (same run)\n",
+        o.secure_pki.c_str());
+    compare(o, "secure", "plain", lfh(o.secure_pki), lfh(""));
+    std::printf("throughput ratio = secure / plain; latency ratio = plain / secure (1.0: security costs nothing)\n");
+    return 0;
+  }
   // ddsperf runs with exactly the Cyclone config lfh's processes use.
   const std::string config_uri = cyclone_xml(transport_on(o.domain));
-
-  if (!o.secure_pki.empty()) return run_secure(o, self, logs);
   std::printf("lfh-bench transport: TrajectoryGroup between two processes vs ddsperf (same config, same run)\n");
-  std::printf("%-8s | %12s %12s %7s | %14s %14s %7s\n", "size", "lfh MB/s", "ddsperf MB/s", "ratio", "lfh lat us",
-              "ddsperf lat us", "ratio");
-  std::fflush(stdout);
-  for (const auto& s : o.sizes) {
-    const size_t size = parse_size(s);
-    const Figures ours = measure_lfh(o, size, "", self, logs);
-    const Figures base = measure_ddsperf(o, size, config_uri, logs);
-    std::printf("%-8s | %12.1f %12.1f %7.2f | %14.0f %14.0f %7.2f\n", s.c_str(), ours.mb_s, base.mb_s,
-                ours.mb_s / base.mb_s, ours.latency_us, base.latency_us, base.latency_us / ours.latency_us);
-    std::fflush(stdout);
-  }
+  compare(o, "lfh", "ddsperf", lfh(""), [&](size_t size) { return measure_ddsperf(o, size, config_uri, logs); });
   std::printf("throughput ratio = lfh / ddsperf; latency ratio = ddsperf / lfh (both: higher is better, aim >= 0.8)\n");
   return 0;
 }

@@ -22,6 +22,7 @@ PACKAGES=(
   libzstd-dev zstd
   gnuplot-nox ffmpeg jq
   iproute2 procps
+  openssl
   slurm-wlm munge
   clang-format
 )
