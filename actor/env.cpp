@@ -21,6 +21,8 @@ const std::map<std::string, double>& Env::footprints() {
   return f;
 }
 
+tasks::SceneVocabulary Env::tabletop_vocabulary() { return {kObjects, kFixtures}; }
+
 Tabletop load_tabletop() {
   return {std::make_shared<const sim::Model>(std::string(LFH_SIM_ASSETS) + "/tabletop.xml"),
           tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml")};
@@ -126,11 +128,12 @@ StepResult Env::step(const float* action, Observation* next) {
   }
   tasks::WorldState w = world();  // once per step: judged here, then handed to the observation
   const tasks::Judgement j = tasks::judge(goal_, initial_, w, thresholds_);
-  if (j.holds) {
+  const bool time_up = steps_ >= max_steps_;
+  if (j.holds && (spec_.end_on_success || time_up)) {
     r.done = r.success = true;
     r.reward = 1.f;
     r.termination = "success";
-  } else if (steps_ >= max_steps_) {
+  } else if (time_up) {
     r.done = true;
     r.termination = "timeout";
     if (spec_.progress_reward) r.reward = static_cast<float>(tasks::progress(goal_, initial_, w, thresholds_));

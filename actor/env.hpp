@@ -24,6 +24,9 @@ struct EnvSpec {
   int max_steps = 40;            // control steps per episode
   double settle_s = 0.1;         // physics time after a reset before the first observation
   bool progress_reward = false;  // an episode that fails ends with tasks::progress, not 0
+  // false: the goal is judged only when the episode's time is up (a lab episode runs its whole
+  // length; nothing in the scene tells the robot it has succeeded).
+  bool end_on_success = true;
   sim::ControllerConfig controller;
 };
 
@@ -63,6 +66,8 @@ class Env {
   const std::vector<std::string>& objects() const { return objects_; }
   const std::vector<std::string>& fixtures() const { return fixtures_; }
   tasks::SceneVocabulary vocabulary() const { return {objects_, fixtures_}; }
+  // The same names without an env (no renderer is made).
+  static tasks::SceneVocabulary tabletop_vocabulary();
   // Radius of each object's footprint on the table, m (for layout checks).
   static const std::map<std::string, double>& footprints();
   const EnvSpec& spec() const { return spec_; }

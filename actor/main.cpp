@@ -10,6 +10,7 @@
 #include <random>
 
 #include "actor/network_policy.hpp"
+#include "actor/policy_source.hpp"
 #include "actor/rollout.hpp"
 #include "actor/work_queue.hpp"
 #include "common/video.hpp"
@@ -46,125 +47,9 @@ struct ActorOptions {
   int wait_readers = 1;
 };
 
-// Where the policy comes from: newest PolicyWeights (with lag-0 pacing) or a frozen checkpoint.
-class PolicySource {
- public:
-  PolicySource(Participant& p, Heartbeat& hb, const ActorOptions& o, std::string experiment)
-      : hb_(hb),
-        experiment_(std::move(experiment)),
-        device_(o.device),
-        per_version_(o.groups_per_version),
-        eval_every_(o.eval_every) {
-    policy::Inference::check_device(device_);  // at start, not at the first weights
-    if (!o.checkpoint.empty()) {
-      inference_ = policy::Inference::from_checkpoint(o.checkpoint, o.device);
-      spdlog::info("running frozen checkpoint {} (policy version {})", o.checkpoint, inference_->version());
-    } else {
-      reader_ = std::make_unique<Reader<PolicyWeights>>(p);
-    }
-  }
-  // The policy for the next group: waits for the first weights, and with lag 0 for a version
-  // newer than the one that already produced `groups_per_version` groups. False on shutdown.
-  bool ready() {
-    if (!reader_) return true;
-    const auto t0 = std::chrono::steady_clock::now();
-    auto last_log = t0;
-    for (;;) {
-      const bool have_budget = inference_ && used_ < per_version_;
-      // An evaluation finishes its version before it looks at newer weights.
-      if (have_budget && eval_every_ > 0) return true;
-      for (auto& w : reader_->take(have_budget ? 0ms : 200ms, 8)) accept(w);
-      if (inference_ && used_ < per_version_) return true;
-      if (shutdown::requested()) return false;
-      if (std::chrono::steady_clock::now() - last_log > 5s) {
-        last_log = std::chrono::steady_clock::now();
-        const double waited = std::chrono::duration<double>(last_log - t0).count();
-        if (inference_)
-          spdlog::info("rolled {} group(s) with policy version {}; waiting for the next version ({:.0f} s)", used_,
-                       inference_->version(), waited);
-        else
-          spdlog::info("waiting for the first PolicyWeights (is lfh-learner running on this experiment?) ({:.0f} s)",
-                       waited);
-      }
-    }
-  }
-  // Demand mode paces by the WorkOrder: weights are only taken, never budgeted.
-  void take(std::chrono::milliseconds timeout) {
-    if (reader_)
-      for (auto& w : reader_->take(timeout, 8)) accept(w);
-  }
-  // Weights of at least `min_version`, published at or after `since_ns` (a learner's start: weights
-  // of an earlier learner, e.g. before a restart, carry versions the new one has not reached).
-  bool has_version(uint64_t min_version, int64_t since_ns) const {
-    return inference_ && inference_->version() >= min_version && last_created_ns_ >= since_ns;
-  }
-  void used_once() { ++used_; }
-  int used() const { return used_; }
-  policy::Inference& inference() { return *inference_; }
-
- private:
-  // Strangers on the partition: weights of another experiment, or older than the newest taken (a
-  // replayed recording keeps its samples' creation times), are refused and counted; a learner
-  // restart republishes with a newer creation time and is taken even at a lower version.
-  bool stranger(const PolicyWeights& w) {
-    std::string why;
-    if (w.experiment != experiment_)
-      why = "of experiment '" + w.experiment + "', not '" + experiment_ + "'";
-    else if (inference_ && w.created_ns < last_created_ns_)
-      why = "created before the weights in use (version " + std::to_string(inference_->version()) + ")";
-    if (why.empty()) return false;
-    ++refused_;
-    hb_.set_counter("weights_refused", static_cast<double>(refused_));
-    if (refused_ == 1 || refused_ % 100 == 0)
-      spdlog::error(
-          "refused PolicyWeights version {} from {} {} (a stray publisher on this partition?); {} refused so far",
-          w.version, w.learner_id, why, refused_);
-    return true;
-  }
-
-  void accept(const PolicyWeights& w) {
-    if (stranger(w)) return;
-    try {
-      if (!inference_) {
-        inference_ = policy::Inference::from_weights(w, device_);
-        spdlog::info("policy version {} received (architecture {})", w.version, w.architecture_hash);
-      } else if (w.version != inference_->version()) {
-        inference_->apply(w);
-        spdlog::debug("policy version {} applied", w.version);
-      } else if (w.created_ns != last_created_ns_) {
-        // A restarted learner republishes its checkpoint's version: the groups rolled for the
-        // first publication died with the old learner, so this version gets its groups again.
-        inference_->apply(w);
-        spdlog::info("policy version {} republished (learner restart): rolling its groups again", w.version);
-      } else {
-        return;
-      }
-      last_created_ns_ = w.created_ns;
-      // Versions an evaluating actor does not evaluate get no budget: it waits for the next.
-      used_ = eval_every_ > 0 && w.version % static_cast<uint64_t>(eval_every_) != 0 ? per_version_ : 0;
-      hb_.set_counter("policy_version", static_cast<double>(w.version));
-    } catch (const Error& e) {
-      spdlog::error("refused PolicyWeights: {}; keeping {}", e.what(),
-                    inference_ ? "version " + std::to_string(inference_->version()) : "no weights");
-      hb_.set_error(e.what());
-    }
-  }
-
-  Heartbeat& hb_;
-  std::string experiment_;
-  std::string device_;
-  uint64_t refused_ = 0;
-  int per_version_;
-  int eval_every_;
-  int used_ = 0;
-  int64_t last_created_ns_ = 0;
-  std::unique_ptr<Reader<PolicyWeights>> reader_;
-  std::unique_ptr<policy::Inference> inference_;
-};
-
 // Demand mode: the next draw the learner gives this actor, once weights of at least its
 // version are here. Nullopt on shutdown.
-std::optional<actor::Job> next_job(actor::WorkQueue& queue, PolicySource& source) {
+std::optional<actor::Job> next_job(actor::WorkQueue& queue, actor::PolicySource& source) {
   const auto t0 = std::chrono::steady_clock::now();
   auto last_log = t0;
   for (;;) {
@@ -257,8 +142,11 @@ int body(int argc, char** argv) {
   Participant participant(domain, config.experiment);
   Heartbeat heartbeat(participant, config.experiment, "actor", po.id);
   Writer<TrajectoryGroup> writer(participant);
-  std::unique_ptr<PolicySource> source;
-  if (!o.demos) source = std::make_unique<PolicySource>(participant, heartbeat, o, config.experiment);
+  std::unique_ptr<actor::PolicySource> source;
+  if (!o.demos)
+    source = std::make_unique<actor::PolicySource>(
+        participant, heartbeat, actor::PolicySourceOptions{o.device, o.checkpoint, o.groups_per_version, o.eval_every},
+        config.experiment);
   // Demand applies to the training actors on the learner's weights; evaluation, demonstration
   // and frozen-checkpoint actors of the same experiment roll on their own.
   std::unique_ptr<actor::WorkQueue> queue;

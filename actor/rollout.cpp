@@ -28,7 +28,9 @@ Image jpeg_frame(Env& env, int size, int quality) {
   return {static_cast<uint16_t>(size), static_cast<uint16_t>(size), 3, ImageEncoding::Jpeg, std::move(jpg)};
 }
 
-PrivilegedState privileged(Env& env, const tasks::WorldState& w) {
+}  // namespace
+
+PrivilegedState privileged_state(Env& env, const tasks::WorldState& w) {
   PrivilegedState p;
   const mjData* d = env.sim().data();
   for (size_t i = 0; i < env.objects().size(); ++i) {
@@ -41,8 +43,6 @@ PrivilegedState privileged(Env& env, const tasks::WorldState& w) {
   for (const auto& f : env.fixtures()) p.fixture_qpos.push_back(static_cast<float>(w.fixtures.at(f)));
   return p;
 }
-
-}  // namespace
 
 EnvPool::EnvPool(std::shared_ptr<const sim::Model> model, const EnvSpec& spec, const tasks::Thresholds& thresholds,
                  int k) {
@@ -88,7 +88,7 @@ void EnvPool::rollout(const tasks::Task& task, const InitialState& init, const B
       s.proprio.assign(obs[i].proprio.begin(), obs[i].proprio.end());
       s.action.assign(actions[b].begin(), actions[b].end());  // the raw sample, before the env clips it
       s.logprob = logprobs[b];
-      s.state = privileged(env, obs[i].world);
+      s.state = privileged_state(env, obs[i].world);
       t.steps.push_back(std::move(s));
       const StepResult r = env.step(executed.empty() ? actions[b].data() : executed[b].data(), &obs[i]);
       if (r.done) {
@@ -96,7 +96,7 @@ void EnvPool::rollout(const tasks::Task& task, const InitialState& init, const B
         t.reward = r.reward;
         t.success = r.success;
         t.termination = r.termination;
-        t.final_state = privileged(env, obs[i].world);
+        t.final_state = privileged_state(env, obs[i].world);
         // The final frame, so the relabeler sees how the episode ended.
         if (o.relabel_every > 0) {
           t.relabel_frames.push_back(jpeg_frame(env, o.relabel_size, o.jpeg_quality));

@@ -51,6 +51,10 @@ class EnvPool {
   std::vector<std::unique_ptr<Env>> envs_;
 };
 
+// The privileged state of `env` at world state `w` (object poses, fixture joints, contacts): what
+// a simulated group carries for the oracle relabeler.
+PrivilegedState privileged_state(Env& env, const tasks::WorldState& w);
+
 // The scripted expert of the goal as a BatchPolicy (one expert per env; log-prob 0). With
 // noise > 0 the env executes the expert's motion plus Gaussian noise of that std (gripper
 // unperturbed) while the expert's own action is recorded (DART-style demonstrations).

@@ -1,6 +1,7 @@
 #include "common/config.hpp"
 
 #include <charconv>
+#include <type_traits>
 #include <cstdint>
 #include <regex>
 
@@ -235,6 +236,55 @@ RelabelerConfig parse_relabeler(config::Node n) {
   return r;
 }
 
+RobotConfig parse_robot(config::Node n) {
+  RobotConfig r;
+  r.backend = n.get_enum("backend", r.backend, {"sim", "franka"});
+  r.task = n.get_string("task", r.task);
+  r.k = static_cast<int>(n.get_int("k", r.k, 2, 64));
+  r.episode_s = n.get_double("episode_s", r.episode_s, 0.1, 3600);
+  r.control_hz = n.get_double("control_hz", r.control_hz, 1, 1000);
+  r.reward = n.get_enum("reward", r.reward, {"web", "terminal"});
+  r.page_bind = n.get_string("page_bind", r.page_bind);
+  r.page_port = static_cast<int>(n.get_int("page_port", r.page_port, 0, 65535));
+  r.sim_speed = n.get_double("sim_speed", r.sim_speed, 0, 1000);
+  r.dir = n.get_string("dir", r.dir);
+  r.policy_camera = n.get_enum("policy_camera", r.policy_camera, {"third_person", "wrist"});
+  r.scene_objects = n.get_string_list("scene_objects", r.scene_objects);
+  r.fixtures = n.get_string_list("fixtures", r.fixtures);
+  config::Node c = n.section("cameras");
+  r.cameras.third_person = c.get_string("third_person", r.cameras.third_person);
+  r.cameras.wrist = c.get_string("wrist", r.cameras.wrist);
+  r.cameras.stale_s = c.get_double("stale_s", r.cameras.stale_s, 0.05, 60);
+  c.finish();
+  config::Node s = n.section("safety");
+  r.safety.workspace_min = s.get_double_list("workspace_min", r.safety.workspace_min, -2, 2, 3);
+  r.safety.workspace_max = s.get_double_list("workspace_max", r.safety.workspace_max, -2, 2, 3);
+  r.safety.max_step_m = s.get_double("max_step_m", r.safety.max_step_m, 0.0001, 0.2);
+  r.safety.joint_margin_rad = s.get_double("joint_margin_rad", r.safety.joint_margin_rad, 0, 0.5);
+  r.safety.watchdog_s = s.get_double("watchdog_s", r.safety.watchdog_s, 0.01, 10);
+  s.finish();
+  config::Node f = n.section("franka");
+  r.franka.host = f.get_string("host", r.franka.host);
+  r.franka.base_to_table = f.get_double_list("base_to_table", r.franka.base_to_table, -3, 3, 3);
+  f.finish();
+  n.finish();
+  for (int k = 0; k < 3; ++k)
+    if (!(r.safety.workspace_min[k] < r.safety.workspace_max[k]))
+      throw config::ConfigError(n.file() +
+                                ": 'robot.safety.workspace_min' must be below 'robot.safety.workspace_max' "
+                                "on every axis (axis " +
+                                std::to_string(k) + ": " + std::to_string(r.safety.workspace_min[k]) + " against " +
+                                std::to_string(r.safety.workspace_max[k]) + ")");
+  if (r.backend == "sim" && r.control_hz != 10)
+    throw config::ConfigError(n.file() + ": 'robot.control_hz' is " + std::to_string(r.control_hz) +
+                              ": the sim backend's controller (and the policy trained on it) runs at 10 Hz");
+  if (r.backend == "franka" && r.scene_objects.empty())
+    throw config::ConfigError(n.file() +
+                              ": 'robot.scene_objects' is empty: the franka backend needs the lab scene's "
+                              "objects (the task grammar's words; the relabeler's object list)");
+  return r;
+}
+
 Config parse(config::Node root) {
   Config c;
   c.source = root.file();
@@ -250,6 +300,7 @@ Config parse(config::Node root) {
   c.learner = parse_learner(root.section("learner"));
   c.actor = parse_actor(root.section("actor"));
   c.relabeler = parse_relabeler(root.section("relabeler"));
+  c.robot = parse_robot(root.section("robot"));
   root.finish();
   if (c.relabeler.openai.max_words > c.policy.max_words)
     throw config::ConfigError(root.file() + ": 'relabeler.openai.max_words' (" +
@@ -275,6 +326,15 @@ Config parse_config(const std::string& text, const std::string& name, const std:
 
 namespace {
 
+// The shortest text that reads back as the same double (0.0003, not 0.00029999999999999997),
+// plain decimals while they stay short.
+std::string shortest(double v) {
+  char buf[400];
+  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed);
+  if (r.ec != std::errc() || r.ptr - buf > 12) r = std::to_chars(buf, buf + sizeof buf, v);  // 1e-08, not 0.00000001
+  return std::string(buf, r.ptr);
+}
+
 // One YAML mapping being written: key, value pairs in the order parse() reads them.
 class Out {
  public:
@@ -285,18 +345,18 @@ class Out {
     e_ << YAML::Key << key << YAML::Value << v;
     return *this;
   }
-  // The shortest text that reads back as the same double (0.0003, not 0.00029999999999999997),
-  // plain decimals while they stay short.
   Out& operator()(const char* key, double v) {
-    char buf[400];
-    auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed);
-    if (r.ec != std::errc() || r.ptr - buf > 12) r = std::to_chars(buf, buf + sizeof buf, v);  // 1e-08, not 0.00000001
-    e_ << YAML::Key << key << YAML::Value << std::string(buf, r.ptr);
+    e_ << YAML::Key << key << YAML::Value << shortest(v);
     return *this;
   }
   Out& list(const char* key, const auto& v) {
     e_ << YAML::Key << key << YAML::Value << YAML::Flow << YAML::BeginSeq;
-    for (const auto& x : v) e_ << x;
+    for (const auto& x : v) {
+      if constexpr (std::is_same_v<std::decay_t<decltype(x)>, double>)
+        e_ << shortest(x);
+      else
+        e_ << x;
+    }
     e_ << YAML::EndSeq;
     return *this;
   }
@@ -362,6 +422,21 @@ void dump(YAML::Emitter& e, const RelabelerConfig& r) {
       "max_words", a.max_words)("cassette", a.cassette)("cassette_path", a.cassette_path);
 }
 
+void dump(YAML::Emitter& e, const RobotConfig& r) {
+  Out o(e);
+  o("backend", r.backend)("task", r.task)("k", r.k)("episode_s", r.episode_s)("control_hz", r.control_hz)(
+      "reward", r.reward)("page_bind", r.page_bind)("page_port", r.page_port)("sim_speed", r.sim_speed)("dir", r.dir)(
+      "policy_camera", r.policy_camera)
+      .list("scene_objects", r.scene_objects)
+      .list("fixtures", r.fixtures);
+  Out{o.key("cameras")}("third_person", r.cameras.third_person)("wrist", r.cameras.wrist)("stale_s", r.cameras.stale_s);
+  Out{o.key("safety")}
+      .list("workspace_min", r.safety.workspace_min)
+      .list("workspace_max", r.safety.workspace_max)("max_step_m", r.safety.max_step_m)(
+          "joint_margin_rad", r.safety.joint_margin_rad)("watchdog_s", r.safety.watchdog_s);
+  Out{o.key("franka")}("host", r.franka.host).list("base_to_table", r.franka.base_to_table);
+}
+
 }  // namespace
 
 std::string dump_config(const Config& c) {
@@ -375,6 +450,7 @@ std::string dump_config(const Config& c) {
     dump(o.key("learner"), c.learner);
     dump(o.key("actor"), c.actor);
     dump(o.key("relabeler"), c.relabeler);
+    dump(o.key("robot"), c.robot);
   }
   return std::string(e.c_str()) + "\n";
 }

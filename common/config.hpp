@@ -196,6 +196,47 @@ struct RelabelerConfig {
   OpenAiConfig openai;
 };
 
+// The lab actor (lfh-robot-actor, docs/LAB.md): one arm, K episodes of one instruction one after
+// another, rewards from a person.
+struct RobotSafetyConfig {
+  std::vector<double> workspace_min = {-0.35, -0.40, 0.01};  // grip point bounds, m, policy frame
+  std::vector<double> workspace_max = {0.35, 0.40, 0.50};
+  double max_step_m = 0.03;        // translation per control period
+  double joint_margin_rad = 0.05;  // a joint this close to a limit ends the episode
+  double watchdog_s = 0.5;         // no command for this long: the arm is halted, the episode aborted
+};
+
+struct RobotCamerasConfig {
+  // A device index ("0"), a URL, a video file, "sim" (the sim backend's camera) or "" (none).
+  std::string third_person = "sim";
+  std::string wrist = "sim";
+  double stale_s = 2.0;  // a camera with no new frame for this long is an error, never a hang
+};
+
+struct FrankaConfig {
+  std::string host = "172.16.0.2";                   // the FR3's FCI address
+  std::vector<double> base_to_table = {0.45, 0, 0};  // the policy frame's origin in the robot's base frame, m
+};
+
+struct RobotConfig {
+  std::string backend = "sim";  // sim | franka
+  std::string task;             // a task id of actor.suite ("" : its first)
+  int k = 4;                    // episodes per group, rolled one after another
+  double episode_s = 30;
+  double control_hz = 10;
+  std::string reward = "web";  // web (the page) | terminal
+  std::string page_bind = "127.0.0.1";
+  int page_port = 8090;  // 0: any free port (written to <dir>/page_port)
+  double sim_speed = 1;  // sim backend: 1 real time, 2 twice as fast, 0 unpaced
+  std::string dir;       // episodes on disk; "" : runs/<experiment>/robot
+  std::string policy_camera = "third_person";
+  std::vector<std::string> scene_objects;  // franka: what the scene holds (the task grammar's words)
+  std::vector<std::string> fixtures;
+  RobotCamerasConfig cameras;
+  RobotSafetyConfig safety;
+  FrankaConfig franka;
+};
+
 struct Config {
   std::string experiment = "default";
   TransportConfig transport;
@@ -204,6 +245,7 @@ struct Config {
   LearnerConfig learner;
   ActorConfig actor;
   RelabelerConfig relabeler;
+  RobotConfig robot;
   std::string source;  // the file it came from, or "<defaults>"
 };
 

@@ -205,6 +205,24 @@ std::vector<int64_t> Node::get_int_list(const std::string& key, const std::vecto
   return v;
 }
 
+std::vector<double> Node::get_double_list(const std::string& key, const std::vector<double>& def, double min,
+                                          double max, size_t size) {
+  YAML::Node n = lookup(key);
+  if (!n.IsDefined() || n.IsNull()) return def;
+  std::ostringstream expected;
+  expected << (size ? "a list of " + std::to_string(size) : std::string("a non-empty list of")) << " numbers in ["
+           << min << ", " << max << "]";
+  if (!n.IsSequence() || n.size() == 0 || (size && n.size() != size)) fail(key, n, expected.str());
+  std::vector<double> v;
+  for (const auto& e : n) {
+    double x;
+    if (!e.IsScalar() || !YAML::convert<double>::decode(e, x) || !std::isfinite(x) || x < min || x > max)
+      fail(key, e, expected.str());
+    v.push_back(x);
+  }
+  return v;
+}
+
 std::vector<std::string> Node::keys() {
   std::vector<std::string> k;
   if (!node_.IsMap()) return k;

@@ -44,6 +44,9 @@ class Node {
   std::string get_string(const std::string& key, const std::string& def);
   std::string get_enum(const std::string& key, const std::string& def, const std::vector<std::string>& allowed);
   std::vector<std::string> get_string_list(const std::string& key, const std::vector<std::string>& def);
+  // `size` 0: any non-empty length.
+  std::vector<double> get_double_list(const std::string& key, const std::vector<double>& def, double min, double max,
+                                      size_t size);
   std::vector<int64_t> get_int_list(const std::string& key, const std::vector<int64_t>& def, int64_t min, int64_t max);
 
   // The keys of this mapping, for sections whose keys are names (e.g. object names); they

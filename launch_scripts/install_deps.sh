@@ -25,6 +25,7 @@ PACKAGES=(
   openssl
   slurm-wlm munge
   clang-format
+  chromium
 )
 
 SUDO=""
@@ -50,9 +51,11 @@ if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends nodejs npm
 fi
 
-# npm packages for the MCAP interoperability test, pinned by the lockfile.
+# npm packages for the MCAP interoperability test and the robot page's browser test (a CDP
+# client that downloads no browser: the test drives Debian's chromium), pinned by the lockfile.
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-if [ -f "$here/tests/npm/package-lock.json" ] && [ ! -d "$here/tests/npm/node_modules/@mcap/core" ]; then
+if [ -f "$here/tests/npm/package-lock.json" ] && { [ ! -d "$here/tests/npm/node_modules/@mcap/core" ] ||
+  [ ! -d "$here/tests/npm/node_modules/puppeteer-core" ]; }; then
   echo "install_deps: npm ci in tests/npm"
   (cd "$here/tests/npm" && npm ci --no-audit --no-fund --loglevel=error)
 fi

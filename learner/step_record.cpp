@@ -72,6 +72,9 @@ StepRecord describe_step(const std::vector<TrajectoryGroup>& groups, const StepB
     for (const auto& t : g.trajectories) {
       ++r.trajectories;
       r.successes += t.success;
+      auto& [n, ok] = r.success_by_actor[g.actor_id];
+      ++n;
+      ok += t.success;
     }
   for (const auto& u : batch.groups) {
     r.groups_grpo += u.grpo;
@@ -109,6 +112,9 @@ nlohmann::ordered_json StepRecord::to_json() const {
   j["lag_mean"] = lag_mean;
   j["lag_max"] = lag_max;
   j["groups_by_actor"] = groups_by_actor;
+  nlohmann::ordered_json by_actor = nlohmann::ordered_json::object();
+  for (const auto& [actor, tally] : success_by_actor) by_actor[actor] = double(tally.second) / tally.first;
+  j["train_success_by_actor"] = by_actor;
   if (on_demand) {
     j["work_unwanted"] = work_unwanted;
     j["work_reassigned"] = work_reassigned;

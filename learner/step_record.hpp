@@ -33,6 +33,9 @@ struct StepRecord {
   double lag_mean = 0;
   uint64_t lag_max = 0;
   std::map<std::string, int> groups_by_actor;
+  // Per source (actor id: actor<N>, robot<N>): trajectories and successes, so a sim actor and a
+  // lab robot feeding one learner are told apart.
+  std::map<std::string, std::pair<int, int>> success_by_actor;
   bool on_demand = false;  // actor.work: demand (the two counts below, cumulative)
   uint64_t work_unwanted = 0, work_reassigned = 0;
   UpdateStats update;

@@ -143,3 +143,14 @@ set_tests_properties(test_device PROPERTIES LABELS quick TIMEOUT 180)
 # a process at start. Skipped (77) without openssl.
 add_test(NAME test_security COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_security.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_security PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIMEOUT 400)
+
+lfh_add_test(test_robot quick SOURCES actor/test_robot.cpp)
+target_link_libraries(test_robot PRIVATE lfh_robot)
+# lfh-robot-actor (sim backend, terminal rewards) feeding a learner: a person's rewards reach
+# the learner's step; a SIGKILL mid-group resumes from disk; an emergency stop aborts the episode.
+add_test(NAME test_robot_actor COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_robot_actor.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_robot_actor PROPERTIES LABELS slow TIMEOUT 400)
+# The robot actor's page in headless chromium: emergency stop mid-episode, then a group judged
+# by clicks and published; the learner's step carries the clicked rewards. Skipped (77) without chromium.
+add_test(NAME test_robot_page COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_robot_page.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_robot_page PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIMEOUT 400)

@@ -4,18 +4,7 @@
 # (counted as "missing"), and when a relabeler is started again it says so and the groups are
 # answered again.
 # Usage: test_dead_relabeler.sh BIN_DIR SOURCE_DIR
-set -euo pipefail
-bin="$(cd "$1" && pwd)" src="$(cd "$2" && pwd)"
-dir="$(mktemp -d)"
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -INT "$p" 2> /dev/null || true; done
-  sleep 1
-  for p in "${pids[@]}"; do kill -KILL "$p" 2> /dev/null || true; done
-  [ -n "${KEEP:-}" ] || rm -rf "$dir"
-}
-trap cleanup EXIT
-fail() { echo "FAILED: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/../support/shell.sh"
 cat > "$dir/c.yaml" << YAML
 experiment: deadrl-$$
 transport: {domain_id: 55}

@@ -4,18 +4,7 @@
 # killed without a word (SIGKILL), has its open draws moved to the second, and the steps go on.
 # No draw is rolled twice and nothing is thrown away as stale or unwanted.
 # Usage: test_demand.sh BIN_DIR SOURCE_DIR
-set -euo pipefail
-bin="$(cd "$1" && pwd)" src="$(cd "$2" && pwd)"
-dir="$(mktemp -d)"
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -INT "$p" 2> /dev/null || true; done
-  sleep 1
-  for p in "${pids[@]}"; do kill -KILL "$p" 2> /dev/null || true; done
-  rm -rf "$dir"
-}
-trap cleanup EXIT
-fail() { echo "FAILED: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/../support/shell.sh"
 cat > "$dir/c.yaml" << YAML
 experiment: demand-$$
 transport: {domain_id: 54}

@@ -6,19 +6,8 @@
 # actor's identity cannot publish PolicyWeights; a permissions file changed after signing stops
 # a process at start, saying which file and why. Skipped (77) without openssl.
 # Usage: test_security.sh BIN_DIR SOURCE_DIR
-set -euo pipefail
-bin="$(cd "$1" && pwd)" src="$(cd "$2" && pwd)"
 command -v openssl > /dev/null || { echo "test_security: skipped: openssl is not installed"; exit 77; }
-dir="$(mktemp -d)"
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -INT "$p" 2> /dev/null || true; done
-  sleep 1
-  for p in "${pids[@]}"; do kill -KILL "$p" 2> /dev/null || true; done
-  [ -n "${KEEP:-}" ] || rm -rf "$dir"
-}
-trap cleanup EXIT
-fail() { echo "FAILED: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/../support/shell.sh"
 bash "$src/launch_scripts/make_pki.sh" "$dir/pki" 2 > "$dir/pki.log" 2>&1 || fail "make_pki: $(tail -n 3 "$dir/pki.log")"
 experiment="secure-$$"
 config() {  # config FILE PKI_DIR ("" for none)

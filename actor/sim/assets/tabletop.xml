@@ -77,6 +77,8 @@
                     <body name="hand" pos="0 0 0.107" quat="0.92388 0 0 -0.382683">
                       <geom class="link" type="box" size="0.02 0.1 0.025" pos="0 0 0.03" rgba="0.9 0.9 0.9 1"/>
                       <site name="grip" pos="0 0 0.1034" size="0.005" rgba="1 0 1 0"/>
+                      <!-- The lab's wrist camera: on the hand, looking down past the fingers at the table. -->
+                      <camera name="wrist" pos="-0.08 0 0" xyaxes="0 -1 0 -0.6 0 0.8" fovy="75"/>
                       <body name="finger_left" pos="0 0 0.0584">
                         <joint name="finger_left" class="finger" axis="0 1 0"/>
                         <geom class="finger" type="box" size="0.008 0.004 0.025" pos="0 0.004 0.025"/>

@@ -1,0 +1,99 @@
+#include "actor/robot/episode.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <random>
+
+#include "common/error.hpp"
+
+namespace lfh::robot {
+namespace {
+
+Image raw_image(const cv::Mat& bgr) {
+  return {static_cast<uint16_t>(bgr.cols), static_cast<uint16_t>(bgr.rows), 3, ImageEncoding::RawRgb8, rgb_bytes(bgr)};
+}
+
+Image jpeg_image(const cv::Mat& bgr) {
+  return {static_cast<uint16_t>(bgr.cols), static_cast<uint16_t>(bgr.rows), 3, ImageEncoding::Jpeg,
+          jpeg_bytes(bgr, 90)};
+}
+
+}  // namespace
+
+EpisodeResult run_episode(Robot& robot, std::map<std::string, View*> views, policy::Inference& policy,
+                          const std::string& instruction, const EpisodeSpec& spec, const SafetyLimits& limits,
+                          Watchdog& watchdog, Desk& desk, const std::function<bool()>& stop_requested) {
+  View* eye = views.at(spec.policy_camera);
+  EpisodeResult r;
+  Trajectory& t = r.trajectory;
+  std::mt19937_64 rng(spec.noise_seed);
+  std::normal_distribution<float> normal(0.f, 1.f);
+  const JointLimits joints = robot.joint_limits();
+  bool closed = false;
+  watchdog.arm();
+  for (int step = 0; step < spec.steps; ++step) {
+    if (desk.estopped() || stop_requested()) {
+      r.aborted = true;
+      r.why = desk.estopped() ? "emergency stop" : "the actor was stopped";
+      break;
+    }
+    if (watchdog.tripped()) {
+      r.aborted = true;
+      r.why = "watchdog: no command for " + std::to_string(limits.watchdog_s) + " s";
+      break;
+    }
+    const RobotState state = robot.state();
+    const cv::Mat frame = eye->square(spec.image_size);
+    for (auto& [name, v] : views) desk.set_view(name, jpeg_bytes(v->square(spec.view_size), 80));
+    r.video.push_back(raw_image(eye->square(spec.view_size)));
+    if (spec.relabel_every > 0 && step % spec.relabel_every == 0) {
+      t.relabel_frames.push_back(jpeg_image(eye->square(spec.relabel_size)));
+      t.relabel_frame_steps.push_back(static_cast<uint32_t>(step));
+    }
+    Step s;
+    s.frame = raw_image(frame);
+    s.proprio = {static_cast<float>(state.ee_position[0]), static_cast<float>(state.ee_position[1]),
+                 static_cast<float>(state.ee_position[2]), static_cast<float>(state.gripper_width)};
+    std::vector<float> noise;
+    if (spec.explore)
+      for (int k = 0; k < policy.action_dim(); ++k) noise.push_back(normal(rng));
+    std::vector<float> action, logprob;
+    const std::array<float, 4> proprio = {s.proprio[0], s.proprio[1], s.proprio[2], s.proprio[3]};
+    policy.act({s.frame.data.data()}, {proprio}, instruction, noise, action, logprob);
+    s.action = action;
+    s.logprob = logprob.at(0);
+    if (spec.privileged) s.state = spec.privileged();
+    const SafeCommand safe = make_safe(action.data(), state, closed, limits, joints);
+    r.safety_clips += safe.clipped_box || safe.clipped_step || safe.refused;
+    t.steps.push_back(std::move(s));
+    if (!safe.joint_violation.empty()) {
+      robot.stop();
+      r.why = "safety: " + safe.joint_violation;
+      break;
+    }
+    closed = safe.command.close_gripper;
+    const std::string fault = robot.command(safe.command);
+    watchdog.feed();
+    if (!fault.empty()) {
+      // A stop pressed during the period halts the arm before the loop sees the desk.
+      r.aborted = desk.estopped();
+      r.why = r.aborted ? "emergency stop" : fault;
+      break;
+    }
+  }
+  watchdog.disarm();
+  if (watchdog.tripped() && !r.aborted) {
+    r.aborted = true;
+    r.why = "watchdog: no command for " + std::to_string(limits.watchdog_s) + " s";
+  }
+  if (r.why.empty()) r.why = "timeout";
+  if (!r.aborted && spec.relabel_every > 0) {  // the last frame: how the episode ended
+    t.relabel_frames.push_back(jpeg_image(eye->square(spec.relabel_size)));
+    t.relabel_frame_steps.push_back(static_cast<uint32_t>(t.steps.size()));
+  }
+  t.termination = r.why;
+  if (spec.privileged) t.final_state = spec.privileged();
+  return r;
+}
+
+}  // namespace lfh::robot

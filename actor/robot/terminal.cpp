@@ -1,0 +1,96 @@
+#include "actor/robot/terminal.hpp"
+
+#include <poll.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <memory>
+#include <mutex>
+#include <sstream>
+
+namespace lfh::robot {
+namespace {
+
+// The line for a state, "" when there is nothing to say.
+std::string state_line(const nlohmann::json& s) {
+  const std::string phase = s["phase"];
+  const int ep = s["episode"].get<int>() + 1;
+  const size_t k = s["k"];
+  std::string line;
+  if (phase == "waiting_reset")
+    line = "episode " + std::to_string(ep) + "/" + std::to_string(k) + ": arrange the scene, then r (reset done)";
+  else if (phase == "running")
+    line = "episode " + std::to_string(ep) + " running (e: emergency stop)";
+  else if (phase == "waiting_reward")
+    line = "episode " + std::to_string(ep) + " over (video " + "in the run folder): s success, f failure";
+  else if (phase == "waiting_publish")
+    line = "group complete, rewards " + s["rewards"].dump() + ": p publish, or s N / f N to correct episode N";
+  if (s["estop"].get<bool>()) line = "EMERGENCY STOP engaged (" + s["estop_by"].get<std::string>() + "): x releases";
+  if (!s["message"].get<std::string>().empty()) line += "  [" + s["message"].get<std::string>() + "]";
+  return line;
+}
+
+}  // namespace
+
+std::string press_line(Desk& desk, const std::string& line) {
+  std::istringstream in(line);
+  std::string key;
+  in >> key;
+  int n = 0;
+  const bool numbered = static_cast<bool>(in >> n);
+  if (key == "r") return desk.press_reset_done();
+  if (key == "s" || key == "f") {
+    const int episode = numbered ? n - 1 : desk.state()["episode"].get<int>();
+    return desk.press_reward(episode, key == "s");
+  }
+  if (key == "p") return desk.press_publish();
+  if (key == "e") {
+    desk.press_estop("terminal");
+    return "";
+  }
+  if (key == "x") return desk.press_release();
+  if (key.empty()) return "";
+  return "unknown key '" + key + "' (r, s, f, s N, f N, p, e, x)";
+}
+
+Terminal::Terminal(Desk& desk, int in_fd) : desk_(desk), fd_(in_fd) {
+  // Printed when it changes: a state change that leaves the line as it was says nothing new.
+  // (Listeners run on whichever thread changed the state: the actor's or this one.)
+  struct Last {
+    std::mutex mutex;
+    std::string line;
+  };
+  desk_.on_change([last = std::make_shared<Last>()](const nlohmann::json& s) {
+    const std::string line = state_line(s);
+    std::lock_guard lock(last->mutex);
+    if (line.empty() || line == last->line) return;
+    last->line = line;
+    std::fprintf(stderr, "robot> %s\n", line.c_str());
+  });
+  thread_ = std::thread([this] { run(); });
+}
+
+Terminal::~Terminal() {
+  stopping_ = true;
+  thread_.join();
+}
+
+void Terminal::run() {
+  std::string pending;
+  char buf[256];
+  while (!stopping_) {
+    pollfd p{fd_, POLLIN, 0};
+    if (poll(&p, 1, 200) <= 0) continue;
+    const ssize_t n = read(fd_, buf, sizeof buf);
+    if (n <= 0) return;  // end of input: the page (if any) or a restart takes over
+    pending.append(buf, static_cast<size_t>(n));
+    for (size_t nl; (nl = pending.find('\n')) != std::string::npos;) {
+      const std::string line = pending.substr(0, nl);
+      pending.erase(0, nl + 1);
+      const std::string refused = press_line(desk_, line);
+      if (!refused.empty()) std::fprintf(stderr, "robot> %s\n", refused.c_str());
+    }
+  }
+}
+
+}  // namespace lfh::robot

@@ -1,0 +1,120 @@
+#!/usr/bin/env bash
+# The paper's real-robot run (docs/LAB.md): one held-out instruction, K = 4 episodes of 30 s
+# judged by a person, the dual clip c = 3, one group per learner step; the learner and the
+# relabeler on one host, the robot actor on the lab PC wired to the arm.
+#
+# Usage: launch_scripts/run_lab.sh MODE [experiment] [config]     (config: configs/lab_fr3.yaml)
+#   learner   this host: lfh-learner (from LFH_INIT, default data/base_policy) and lfh-relabeler
+#   robot     this host: lfh-robot-actor (the page on robot.page_port) and lfh-record of its groups
+#   rehearse  everything here on the sim backend, for each of LFH_METHODS (default "grpo lfh"):
+#             the learner, the oracle relabeler standing in for the VLM (lfh-robot-actor
+#             --sim-privileged), the robot actor, and a scripted person in headless chromium
+#             (tests/npm/person.mjs) giving the sim's verdicts through the page; then the curve
+#             runs/<experiment>/rehearsal.png and rehearsal.md. LFH_REHEARSAL_SPEED (0: unpaced)
+#             and the config's learner.steps x robot.k set the rollouts (40 x 4 = 160 per method).
+# Ctrl-C stops every process cleanly (the learner checkpoints; the robot actor keeps its episodes
+# on disk); running it again resumes.
+{
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$here"
+mode="${1:-}"
+experiment="${2:-lab}"
+config="${3:-launch_scripts/configs/lab_fr3.yaml}"
+case "$mode" in
+  learner | robot | rehearse) ;;
+  *) echo "run_lab: MODE is learner, robot or rehearse, not '$mode'" >&2; exit 2 ;;
+esac
+source launch_scripts/lib.sh
+lfh_need_config "$config"
+lfh_setup "$experiment" "$config" "${LFH_DOMAIN:-0}"
+trap lfh_interrupted INT TERM
+init="${LFH_INIT:-data/base_policy}"
+
+# train_here RUN_DIR PARTITION: the learner and (LfH) the relabeler of one run, in the background.
+train_here() {
+  local rdir="$1" part="$2" resume=()
+  mkdir -p "$rdir/logs"
+  lfh_has_checkpoint "$rdir/checkpoints" && resume=(--resume)
+  local run=("${common[@]}" --experiment "$part" "${METHOD_SETS[@]}")
+  "$bin/lfh-config" "${run[@]}" dump > "$rdir/config.yaml" || exit 2
+  if [ "${RELABELER:-0}" = 1 ]; then
+    lfh_start relabeler "$rdir/logs/relabeler.log" "$bin/lfh-relabeler" "${run[@]}" "${RELABELER_SETS[@]}"
+  fi
+  LFH_TORCH_THREADS="${LFH_TORCH_THREADS:-2}" "$bin/lfh-learner" "${run[@]}" train --init "$init" \
+    --checkpoint-dir "$rdir/checkpoints" --metrics "$rdir/metrics.jsonl" "${resume[@]}" 2>> "$rdir/logs/learner.log" &
+  learner_pid=$!
+}
+
+steps=$(lfh_config_get "$config" learner.steps)
+RELABELER_SETS=()
+case "$mode" in
+  learner)
+    lfh_method "${LFH_METHOD:-lfh}"
+    train_here "$run_dir" "$experiment"
+    lfh_follow "$run_dir/metrics.jsonl" lfh_metrics_progress "$steps"
+    while kill -0 "$learner_pid" 2> /dev/null; do lfh_check_alive "$run_dir/logs"; sleep 2; done
+    lfh_stop_all
+    ;;
+  robot)
+    lfh_start recorder "$run_dir/logs/record.log" "$bin/lfh-record" "${common[@]}" --experiment "$experiment" \
+      --topics TrajectoryGroup -o "$run_dir/robot_groups_$(date +%Y%m%d_%H%M%S).mcap"
+    echo "run_lab: the robot actor; its page: http://$(lfh_config_get "$config" robot.page_bind):$(lfh_config_get "$config" robot.page_port)/"
+    "$bin/lfh-robot-actor" "${common[@]}" --experiment "$experiment" --set "robot.dir=$run_dir/robot" \
+      2>> "$run_dir/logs/robot.log" || true
+    lfh_stop_all
+    ;;
+  rehearse)
+    [ -d tests/npm/node_modules/puppeteer-core ] && [ -x /usr/bin/chromium ] ||
+      { echo "run_lab: the rehearsal's person needs chromium and tests/npm's packages (install_deps.sh)" >&2; exit 2; }
+    k=$(lfh_config_get "$config" robot.k)
+    for m in ${LFH_METHODS:-grpo lfh}; do
+      lfh_method "$m"
+      rdir="$run_dir/$m"
+      if [ "$(lfh_steps_done "$rdir/metrics.jsonl")" -ge "$steps" ]; then echo "run_lab: $m already has $steps steps"; continue; fi
+      echo "run_lab: rehearsing $m: $steps steps of one group of $k, rewards through the page"
+      # The sim stands in for the arm; the oracle, reading the sim's state, for the lab's VLM.
+      METHOD_SETS+=(--set robot.backend=sim --set robot.cameras.third_person=sim --set robot.cameras.wrist=sim
+        --set robot.page_bind=127.0.0.1 --set robot.page_port=0 --set "robot.sim_speed=${LFH_REHEARSAL_SPEED:-0}" --set "robot.dir=$rdir/robot")
+      RELABELER_SETS=(--set relabeler.backend=oracle)
+      train_here "$rdir" "$experiment.$m"
+      rm -f "$rdir/robot/page_port"
+      lfh_start robot "$rdir/logs/robot.log" "$bin/lfh-robot-actor" "${common[@]}" --experiment "$experiment.$m" \
+        "${METHOD_SETS[@]}" --sim-privileged
+      for _ in $(seq 1 600); do [ -s "$rdir/robot/page_port" ] && break; lfh_check_alive "$rdir/logs"; sleep 0.5; done
+      url="http://127.0.0.1:$(cat "$rdir/robot/page_port")/"
+      (cd tests/npm && exec node person.mjs "$url" "$rdir/robot") >> "$rdir/person_rewards.jsonl" 2>> "$rdir/logs/person.log" &
+      pids+=($!)
+      names+=(person)
+      lfh_follow "$rdir/metrics.jsonl" lfh_metrics_progress "$steps"
+      while kill -0 "$learner_pid" 2> /dev/null; do lfh_check_alive "$rdir/logs"; sleep 2; done
+      lfh_stop_all
+    done
+    # The curve: the person's success rate per group (K rollouts) against rollouts, per method.
+    tmp=$(mktemp -d)
+    methods=(${LFH_METHODS:-grpo lfh})
+    source launch_scripts/plot.sh
+    for m in "${methods[@]}"; do
+      [ -s "$run_dir/$m/metrics.jsonl" ] || continue
+      jq -r '[.rollouts, .train_success] | @tsv' "$run_dir/$m/metrics.jsonl" |
+        awk -F'\t' '{ r += $1; s[NR] = $2; t = 0; n = 0; for (i = NR; i > NR - 5 && i > 0; i--) { t += s[i]; n++ } printf "%d\t%.4f\n", r, t / n }' \
+        > "$tmp/$m.curve"
+    done
+    lfh_plot "$run_dir/rehearsal.png" "lab rehearsal (sim backend, a scripted person): success over the last 5 groups" \
+      rollouts "success" curve 1:2 lines
+    {
+      echo "# Lab rehearsal: $experiment"
+      echo
+      echo "| method | rollouts | success, all groups | success, last 10 groups |"
+      echo "|---|---|---|---|"
+      for m in "${methods[@]}"; do
+        [ -s "$run_dir/$m/metrics.jsonl" ] || continue
+        jq -rs --arg m "$m" '"| \($m) | \(map(.rollouts) | add) | \(map(.train_success) | add / length * 1000 | round / 1000) | \(.[-10:] | map(.train_success) | add / length * 1000 | round / 1000) |"' "$run_dir/$m/metrics.jsonl"
+      done
+    } > "$run_dir/rehearsal.md"
+    rm -rf "$tmp"
+    cat "$run_dir/rehearsal.md"
+    ;;
+esac
+exit 0
+}

@@ -1,0 +1,314 @@
+// The lab actor's parts without a robot: the Safety layer and watchdog, the person's desk and
+// its terminal keys, the on-disk episode store (resume, damage, aborts), cameras from a video
+// file the test makes (and missing ones), and the sim backend behind the Robot interface.
+#include <catch2/catch.hpp>
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <atomic>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "actor/robot/camera.hpp"
+#include "actor/robot/desk.hpp"
+#include "actor/robot/episode_store.hpp"
+#include "actor/robot/franka_robot.hpp"
+#include "actor/robot/safety.hpp"
+#include "actor/robot/sim_robot.hpp"
+#include "actor/robot/terminal.hpp"
+#include "common/config.hpp"
+#include "common/error.hpp"
+
+using namespace lfh;
+using namespace lfh::robot;
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+namespace {
+
+RobotState at(double x, double y, double z) {
+  RobotState s;
+  s.ee_position = {x, y, z};
+  s.joints = {0, 0, 0, -1.5, 0, 1.5, 0};
+  return s;
+}
+
+const JointLimits kLimits = {{-2.9, -1.8, -2.9, -3.0, -2.8, 0.5, -3.0}, {2.9, 1.8, 2.9, -0.15, 2.8, 4.5, 3.0}};
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("lfh_test_robot_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+Trajectory episode(int steps, uint8_t shade) {
+  Trajectory t;
+  for (int i = 0; i < steps; ++i) {
+    Step s;
+    s.frame = {8, 8, 3, ImageEncoding::RawRgb8, std::vector<uint8_t>(8 * 8 * 3, static_cast<uint8_t>(shade + i))};
+    s.proprio = {0.1f * i, 0.f, 0.2f, 0.08f};
+    s.action = {0.5f, -0.5f, 0.f, 1.f};
+    s.logprob = -1.5f - i;
+    s.state.object_pose = {0.1f * i, 0.2f, 0.02f, 1, 0, 0, 0};
+    s.state.touching = {static_cast<uint8_t>(i % 2)};
+    t.steps.push_back(s);
+  }
+  t.relabel_frames.push_back({4, 4, 3, ImageEncoding::Jpeg, {0xff, 0xd8, 1, 2, 3}});
+  t.relabel_frame_steps.push_back(0);
+  t.termination = "timeout";
+  t.final_state.fixture_qpos = {0.05f};
+  return t;
+}
+
+}  // namespace
+
+TEST_CASE("safety scales actions, limits the step and keeps the grip point in its box") {
+  SafetyLimits l;  // box x [-0.35, 0.35], y [-0.4, 0.4], z [0.01, 0.5]; 0.03 m per unit
+  const float a[4] = {1.f, 0.f, 0.f, 1.f};
+  SafeCommand s = make_safe(a, at(0, 0, 0.2), false, l, kLimits);
+  CHECK(s.command.delta[0] == Approx(0.03));
+  CHECK_FALSE(s.command.close_gripper);
+  CHECK_FALSE((s.clipped_box || s.clipped_step || s.clipped_action));
+
+  const float big[4] = {5.f, 0.f, 0.f, -1.f};  // outside [-1, 1]: clipped to one unit
+  s = make_safe(big, at(0, 0, 0.2), false, l, kLimits);
+  CHECK(s.clipped_action);
+  CHECK(s.command.delta[0] == Approx(0.03));
+  CHECK(s.command.close_gripper);
+
+  l.max_step_m = 0.02;  // a diagonal of 0.03 * sqrt(3) is cut to 0.02 m, direction kept
+  const float diag[4] = {1.f, 1.f, -1.f, 1.f};
+  s = make_safe(diag, at(0, 0, 0.2), false, l, kLimits);
+  CHECK(s.clipped_step);
+  const auto& d = s.command.delta;
+  CHECK(std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) == Approx(0.02));
+  CHECK(d[0] == Approx(-d[2]));
+
+  // At the table (z near its floor 0.01) a push down stops at the floor.
+  l.max_step_m = 0.03;
+  const float down[4] = {0.f, 0.f, -1.f, 1.f};
+  s = make_safe(down, at(0, 0, 0.02), false, l, kLimits);
+  CHECK(s.clipped_box);
+  CHECK(0.02 + s.command.delta[2] == Approx(0.01));
+  // Outside the box already: motion further out is refused, motion back in allowed.
+  const float out[4] = {1.f, 0.f, 0.f, 1.f}, in[4] = {-1.f, 0.f, 0.f, 1.f};
+  CHECK(make_safe(out, at(0.4, 0, 0.2), false, l, kLimits).command.delta[0] == Approx(0.0));
+  CHECK(make_safe(in, at(0.4, 0, 0.2), false, l, kLimits).command.delta[0] == Approx(-0.03));
+}
+
+TEST_CASE("safety refuses a non-finite action and stops at the joint margins") {
+  SafetyLimits l;
+  const float nan_action[4] = {NAN, 0.f, 0.f, -1.f};
+  SafeCommand s = make_safe(nan_action, at(0, 0, 0.2), true, l, kLimits);
+  CHECK(s.refused);
+  CHECK(s.command.delta == std::array<double, 3>{0, 0, 0});
+  CHECK(s.command.close_gripper);  // the gripper stays as it was
+
+  RobotState near = at(0, 0, 0.2);
+  near.joints[3] = -0.17;  // joint 4's upper limit is -0.15, the margin 0.05
+  const float a[4] = {1.f, 0.f, 0.f, 1.f};
+  s = make_safe(a, near, false, l, kLimits);
+  CHECK_THAT(s.joint_violation, Catch::Contains("joint 4"));
+  CHECK(s.command.delta == std::array<double, 3>{0, 0, 0});
+
+  SafetyLimits bad;
+  bad.workspace_min[2] = 0.6;
+  CHECK_THROWS_WITH(check_limits(bad), Catch::Contains("workspace_min z"));
+}
+
+TEST_CASE("the watchdog halts when no command comes in time, and not while fed") {
+  std::atomic<int> halts{0};
+  Watchdog w(100ms, [&] { ++halts; });
+  w.arm();
+  for (int i = 0; i < 6; ++i) {
+    std::this_thread::sleep_for(30ms);
+    w.feed();
+  }
+  CHECK(halts == 0);
+  CHECK_FALSE(w.tripped());
+  std::this_thread::sleep_for(250ms);
+  CHECK(halts == 1);  // once, not every period
+  CHECK(w.tripped());
+  w.disarm();
+  w.arm();
+  CHECK_FALSE(w.tripped());
+  w.disarm();
+  std::this_thread::sleep_for(200ms);
+  CHECK(halts == 1);  // disarmed: nothing
+}
+
+TEST_CASE("the desk takes the person's presses in order and allows corrections until publication") {
+  std::atomic<int> halts{0};
+  Desk desk([&] { ++halts; });
+  desk.begin_group("g1", "push the red cube left", {-1, -1});
+  CHECK_THAT(desk.press_reward(0, true), Catch::Contains("no video"));
+  CHECK_THAT(desk.press_publish(), Catch::Contains("not complete"));
+  std::thread person([&] {
+    for (int i = 0; i < 200 && desk.state()["phase"] != "waiting_reset"; ++i) std::this_thread::sleep_for(5ms);
+    desk.press_estop("test");
+    CHECK(halts == 1);  // the arm stopped before anything else
+    CHECK_THAT(desk.press_reset_done(), Catch::Contains("emergency stop"));
+    CHECK(desk.press_release().empty());
+    CHECK(desk.press_reset_done().empty());
+  });
+  CHECK(desk.wait_reset_done(0));
+  person.join();
+  desk.running(0);
+  std::thread judge([&] {
+    for (int i = 0; i < 200 && desk.state()["phase"] != "waiting_reward"; ++i) std::this_thread::sleep_for(5ms);
+    CHECK(press_line(desk, "s").empty());  // the terminal's key for the current episode
+  });
+  CHECK(desk.wait_reward(0, "/nowhere/video.mp4") == std::optional<bool>(true));
+  judge.join();
+  CHECK(desk.video(0) == "/nowhere/video.mp4");
+  std::thread judge2([&] {
+    for (int i = 0; i < 200 && desk.state()["phase"] != "waiting_reward"; ++i) std::this_thread::sleep_for(5ms);
+    CHECK(desk.press_reward(1, false).empty());
+  });
+  CHECK(desk.wait_reward(1, "v1.mp4") == std::optional<bool>(false));
+  judge2.join();
+  std::thread publisher([&] {
+    for (int i = 0; i < 200 && desk.state()["phase"] != "waiting_publish"; ++i) std::this_thread::sleep_for(5ms);
+    CHECK(press_line(desk, "f 1").empty());  // episode 1 (numbered from 1) corrected to a failure
+    CHECK_THAT(press_line(desk, "q"), Catch::Contains("unknown key"));
+    CHECK(desk.press_publish().empty());
+  });
+  const auto rewards = desk.wait_publish();
+  publisher.join();
+  REQUIRE(rewards);
+  CHECK(*rewards == std::vector<int>{0, 0});
+  desk.stop();
+  CHECK_FALSE(desk.wait_reset_done(0));  // stopped: waits return
+}
+
+TEST_CASE("the episode store keeps a group's episodes and rewards for a restart") {
+  const fs::path dir = temp_dir("store");
+  {
+    EpisodeStore store(dir.string());
+    CHECK_FALSE(store.pending());
+    store.begin({"robot0-v3-1", "heldout/push", "push the red cube left", 3, 2, 5});
+    store.save_episode(0, episode(4, 10));
+    store.save_reward(0, true);
+    store.abort_episode(1, episode(2, 50), "emergency stop");
+  }
+  EpisodeStore store(dir.string());  // a restarted actor
+  const auto g = store.pending();
+  REQUIRE(g);
+  CHECK(g->group_id == "robot0-v3-1");
+  CHECK(g->policy_version == 3);
+  CHECK(g->initial_state == 5);
+  CHECK(store.episodes() == 1);  // the aborted one is not in the group
+  const Trajectory t = store.load_episode(0);
+  const Trajectory want = episode(4, 10);
+  CHECK(t.steps == want.steps);
+  CHECK(t.relabel_frames == want.relabel_frames);
+  CHECK(t.final_state == want.final_state);
+  CHECK(t.success);
+  CHECK(t.reward == 1.f);
+  CHECK_FALSE(store.reward(1));
+  int aborted = 0;
+  for (const auto& e : fs::directory_iterator(dir / "aborted")) {
+    ++aborted;
+    CHECK(fs::exists(e.path() / "steps.bin"));
+  }
+  CHECK(aborted == 1);
+
+  // A damaged steps file is named with its byte offset, never read as a shorter episode.
+  const fs::path steps = dir / "pending/ep0/steps.bin";
+  fs::resize_file(steps, fs::file_size(steps) - 7);
+  CHECK_THROWS_WITH(store.load_episode(0), Catch::Contains("steps.bin is damaged at byte"));
+
+  store.published();
+  CHECK_FALSE(store.pending());
+  CHECK(fs::exists(dir / "published/robot0-v3-1/group.json"));
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a camera reads a video file the test makes; missing sources are named errors") {
+  const fs::path dir = temp_dir("camera");
+  const std::string path = (dir / "cam.mp4").string();
+  {
+    cv::VideoWriter w(path, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), 20, cv::Size(160, 120));
+    REQUIRE(w.isOpened());
+    for (int i = 0; i < 20; ++i) {
+      cv::Mat f(120, 160, CV_8UC3, cv::Scalar(0, 0, 0));
+      cv::rectangle(f, cv::Rect(70, 50, 20, 20), cv::Scalar(0, 0, 255), cv::FILLED);  // red square, centre
+      w.write(f);
+    }
+  }
+  {
+    Camera cam({"third_person", path, 2.0, 5.0});
+    const cv::Mat sq = cam.square(64);
+    CHECK(sq.cols == 64);
+    CHECK(sq.rows == 64);
+    const cv::Vec3b centre = sq.at<cv::Vec3b>(32, 32);
+    CHECK(centre[2] > 150);  // red (BGR) survives crop and resize
+    CHECK(centre[0] < 80);
+    const std::vector<uint8_t> rgb = rgb_bytes(sq);
+    CHECK(rgb.size() == 64u * 64 * 3);
+    CHECK(rgb[(32 * 64 + 32) * 3] > 150);  // R first
+    std::this_thread::sleep_for(1500ms);   // past the file's 1 s: it loops, frames keep coming
+    CHECK_NOTHROW(cam.latest());
+    CHECK(cam.frames() > 20);
+  }
+  CHECK_THROWS_WITH(Camera({"wrist", (dir / "none.mp4").string(), 1.0, 1.0}),
+                    Catch::Contains("camera 'wrist'") && Catch::Contains("no such file"));
+  CHECK_THROWS_WITH(Camera({"wrist", "97", 1.0, 1.0}), Catch::Contains("no device /dev/video97"));
+  std::ofstream(dir / "garbage.mp4") << "not a video at all";
+  const auto t0 = std::chrono::steady_clock::now();
+  CHECK_THROWS_WITH(Camera({"wrist", (dir / "garbage.mp4").string(), 1.0, 1.0}), Catch::Contains("camera 'wrist'"));
+  CHECK(std::chrono::steady_clock::now() - t0 < 10s);  // an error, not a hang
+  fs::remove_all(dir);
+}
+
+TEST_CASE("the sim robot moves the grip point as commanded, halts on stop, and paces to the clock") {
+  const actor::Tabletop scene = actor::load_tabletop();
+  const tasks::Suite suite =
+      tasks::load_suite(tasks::suite_path("heldout_compose_hard"), actor::Env::tabletop_vocabulary());
+  SimRobot robot(scene, actor::EnvSpec{}, suite, suite.tasks[0], {0.0, 12});
+  robot.reset();
+  const RobotState s0 = robot.state();
+  CHECK(s0.joints.size() == 7);
+  Command c;
+  c.delta = {0.0, 0.0, -0.03};  // down, from the start pose near the top of the box
+  for (int i = 0; i < 5; ++i) CHECK(robot.command(c).empty());
+  const RobotState s1 = robot.state();
+  CHECK(s1.ee_position[2] < s0.ee_position[2] - 0.05);
+  CHECK(std::abs(s1.ee_position[0] - s0.ee_position[0]) < (s0.ee_position[2] - s1.ee_position[2]) / 2);  // mostly down
+  std::unique_ptr<View> third = robot.view("third_person"), wrist = robot.view("wrist");
+  const cv::Mat a = third->square(64), b = wrist->square(64);
+  CHECK(a.cols == 64);
+  CHECK(cv::norm(a, b) > 0);  // two different cameras
+  CHECK_THROWS_WITH(robot.view("ceiling"), Catch::Contains("no simulated camera 'ceiling'"));
+  robot.stop();
+  CHECK(robot.command(c) == "halted");
+  CHECK_FALSE(robot.state().moving_allowed);
+  robot.reset();
+  for (int i = 0; i < 12; ++i) robot.command({});
+  CHECK(robot.command({}) == "the episode's time is up");
+
+  SimRobot paced(scene, actor::EnvSpec{}, suite, suite.tasks[0], {2.0, 50});  // 10 Hz at twice real time
+  paced.reset();
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < 6; ++i) paced.command({});
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  CHECK(took >= 0.29);  // 6 periods of 50 ms
+}
+
+TEST_CASE("robot config: limits, backends and the franka backend's absence are named") {
+  CHECK_THROWS_WITH(parse_config("robot: {safety: {workspace_min: [0, 0, 0.6]}}", "r.yaml"),
+                    Catch::Contains("robot.safety.workspace_min"));
+  CHECK_THROWS_WITH(parse_config("robot: {safety: {workspace_min: [0, 0]}}", "r.yaml"),
+                    Catch::Contains("a list of 3 numbers"));
+  CHECK_THROWS_WITH(parse_config("robot: {control_hz: 20}", "r.yaml"), Catch::Contains("10 Hz"));
+  CHECK_THROWS_WITH(parse_config("robot: {backend: franka}", "r.yaml"), Catch::Contains("robot.scene_objects"));
+  CHECK_THROWS_WITH(parse_config("robot: {k: 1}", "r.yaml"), Catch::Contains("robot.k"));
+  const Config c = parse_config("robot: {backend: franka, scene_objects: [red cube], control_hz: 20}", "r.yaml");
+  CHECK(c.robot.control_hz == 20);
+  CHECK(parse_config(dump_config(c), "dump").robot.scene_objects == std::vector<std::string>{"red cube"});
+  if (!have_franka())
+    CHECK_THROWS_WITH(make_franka_robot({}), Catch::Contains("no libfranka") && Catch::Contains("Franka_DIR"));
+}
