@@ -5,6 +5,9 @@
 
 pids=()
 names=()
+cmds=()      # per started process: its command line (printf %q), to start it again
+logs_of=()   # per started process: its log
+restarts=()  # per started process: how often it was started again
 lfh_lock_fds=()
 learner_pid=""
 progress_pid=""
@@ -250,6 +253,9 @@ lfh_stop_all() {
   [ "${#pids[@]}" -eq 0 ] || lfh_stop "${pids[@]}"
   pids=()
   names=()
+  cmds=()
+  logs_of=()
+  restarts=()
 }
 
 lfh_interrupted() {
@@ -287,23 +293,68 @@ lfh_start() {
   "$@" >>"$log" 2>&1 &
   pids+=($!)
   names+=("$name")
+  cmds+=("$(printf '%q ' "$@")")
+  logs_of+=("$log")
+  restarts+=(0)
 }
 
-# Stops everything if one of the started processes died, naming it and its exit code, or if the
-# supervisor (lfh-status --fail-stale) found a process that stopped sending heartbeats.
+# lfh_backoff N: seconds to wait before the N-th restart (1, 2, 4, ... at most LFH_RESTART_CAP_S, 30).
+lfh_backoff() {
+  local d=$((1 << ($1 > 5 ? 5 : $1)))
+  [ "$d" -le "${LFH_RESTART_CAP_S:-30}" ] || d="${LFH_RESTART_CAP_S:-30}"
+  echo "$d"
+}
+
+# lfh_restart I WHY: starts process I again with its command after the back-off, or, past
+# LFH_RESTART_MAX (10) restarts of it, stops the run. Its log gets a line saying why.
+lfh_restart() {
+  local i="$1" why="$2" n=$((restarts[$1] + 1))
+  if [ "$n" -gt "${LFH_RESTART_MAX:-10}" ]; then
+    echo "$(basename "$0" .sh): ${names[$i]} $why, restarted ${restarts[$i]} times already; stopping the run" >&2
+    lfh_stop_all
+    exit 1
+  fi
+  local d
+  d=$(lfh_backoff "$n")
+  echo "$(basename "$0" .sh): ${names[$i]} $why; starting it again in $d s (restart $n of ${LFH_RESTART_MAX:-10})" >&2
+  echo "--- $(date -Is) $(basename "$0" .sh): $why; restart $n" >> "${logs_of[$i]}"
+  sleep "$d"
+  eval "exec ${cmds[$i]}" >> "${logs_of[$i]}" 2>&1 &  # exec: the pid is the process
+  pids[$i]=$!
+  restarts[$i]=$n
+}
+
+# Checks the started processes. A dead one stops everything, naming it and its exit code; so
+# does a process the supervisor (lfh-status --fail-stale) found silent. With LFH_RESTART=1 (long
+# and cluster runs) a dead process is started again instead, after a back-off, and a silent one
+# (hung, stopped) is killed first and then started again; the supervisor itself restarts free.
 lfh_check_alive() {
   for i in "${!pids[@]}"; do
-    if ! kill -0 "${pids[$i]}" 2>/dev/null; then
-      local rc=0
-      wait "${pids[$i]}" || rc=$?
-      if [ "${names[$i]}" = supervisor ] && [ "$rc" = 3 ]; then
-        echo "$(basename "$0" .sh): $(tail -n 1 "$1/supervisor.log"); stopping the run" >&2
-      else
-        echo "$(basename "$0" .sh): ${names[$i]} exited with code $rc (see ${1:-the logs})" >&2
+    kill -0 "${pids[$i]}" 2>/dev/null && continue
+    local rc=0
+    wait "${pids[$i]}" || rc=$?
+    if [ "${names[$i]}" = supervisor ] && [ "$rc" = 3 ]; then
+      local report
+      report=$(tail -n 1 "$1/supervisor.log")
+      if [ "${LFH_RESTART:-0}" = 1 ]; then
+        # "stale: role/id (pid N, ...)": that process is killed; the loop restarts it.
+        local stale
+        stale=$(sed -n 's/^stale: .* (pid \([0-9]*\),.*/\1/p' <<< "$report")
+        echo "$(basename "$0" .sh): $report; killing it to start it again" >&2
+        if [ -n "$stale" ]; then kill -KILL "$stale" 2>/dev/null || true; fi
+        eval "exec ${cmds[$i]}" >> "${logs_of[$i]}" 2>&1 &  # exec: the pid is the process
+        pids[$i]=$!
+        continue
       fi
-      lfh_stop_all
-      exit 1
+      echo "$(basename "$0" .sh): $report; stopping the run" >&2
+    elif [ "${LFH_RESTART:-0}" = 1 ] && [ "${names[$i]}" != supervisor ]; then
+      lfh_restart "$i" "exited with code $rc"
+      continue
+    else
+      echo "$(basename "$0" .sh): ${names[$i]} exited with code $rc (see ${1:-the logs})" >&2
     fi
+    lfh_stop_all
+    exit 1
   done
 }
 
@@ -357,15 +408,31 @@ lfh_train_run_unlocked() {
     --checkpoint-dir "$rdir/checkpoints" --metrics "$rdir/metrics.jsonl" "${resume[@]}" 2>>"$llog" &
   learner_pid=$!
   # Liveness from the heartbeats: a process that stops sending them (hung, stopped, killed
-  # without a word) stops the run within LFH_STALE_S seconds, named.
+  # without a word) stops the run within LFH_STALE_S seconds, named (LFH_RESTART=1: restarts it).
   lfh_start supervisor "$logs/supervisor.log" "$bin/lfh-status" "${run[@]}" --fail-stale "${LFH_STALE_S:-60}"
   # (its report goes to the log; lfh_check_alive shows it)
-  while kill -0 "$learner_pid" 2>/dev/null; do
-    lfh_check_alive "$logs"
-    sleep 2
+  local rc learner_restarts=0
+  for (( ; ; )); do
+    while kill -0 "$learner_pid" 2>/dev/null; do
+      lfh_check_alive "$logs"
+      sleep 2
+    done
+    rc=0
+    wait "$learner_pid" || rc=$?
+    # A learner that died (a signal, an error) resumes from its newest checkpoint; 0 is the end.
+    [ "$rc" -ne 0 ] && [ "${LFH_RESTART:-0}" = 1 ] && [ "$learner_restarts" -lt "${LFH_RESTART_MAX:-10}" ] || break
+    learner_restarts=$((learner_restarts + 1))
+    local d
+    d=$(lfh_backoff "$learner_restarts")
+    echo "$(basename "$0" .sh): lfh-learner ($label) exited with code $rc; resuming it in $d s (restart $learner_restarts of ${LFH_RESTART_MAX:-10})" >&2
+    echo "--- $(date -Is): exited with code $rc; restart $learner_restarts (--resume)" >> "$llog"
+    sleep "$d"
+    resume=()
+    lfh_has_checkpoint "$rdir/checkpoints" && resume=(--resume)
+    LFH_TORCH_THREADS="${LFH_TORCH_THREADS:-2}" "$bin/lfh-learner" "${run[@]}" train --init "$init" \
+      --checkpoint-dir "$rdir/checkpoints" --metrics "$rdir/metrics.jsonl" "${resume[@]}" 2>>"$llog" &
+    learner_pid=$!
   done
-  local rc=0
-  wait "$learner_pid" || rc=$?
   learner_pid=""
   kill "$progress_pid" 2>/dev/null || true
   progress_pid=""

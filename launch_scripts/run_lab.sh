@@ -73,9 +73,14 @@ case "$mode" in
       rdir="$run_dir/$m"
       if [ "$(lfh_steps_done "$rdir/metrics.jsonl")" -ge "$steps" ]; then echo "run_lab: $m already has $steps steps"; continue; fi
       echo "run_lab: rehearsing $m: $steps steps of one group of $k, rewards through the page"
-      # The sim stands in for the arm; the oracle, reading the sim's state, for the lab's VLM.
-      METHOD_SETS+=(--set robot.backend=sim --set robot.cameras.third_person=sim --set robot.cameras.wrist=sim
-        --set robot.page_bind=127.0.0.1 --set robot.page_port=0 --set "robot.sim_speed=${LFH_REHEARSAL_SPEED:-0}" --set "robot.dir=$rdir/robot")
+      # The sim stands in for the arm; the oracle, reading the sim's state, for the lab's VLM;
+      # every process on this host's loopback; the sim controller's own workspace box (its home
+      # pose is above the FR3 box of lab_fr3.yaml); the watchdog at 2 s, since a simulated arm
+      # on a shared two-core host renders slower than a lab PC reads its cameras.
+      METHOD_SETS+=(--set transport.interface=127.0.0.1 --set "transport.hosts=[]" --set "transport.peers=[127.0.0.1]"
+        --set robot.backend=sim --set robot.cameras.third_person=sim --set robot.cameras.wrist=sim
+        --set robot.safety.watchdog_s=2 --set "robot.safety.workspace_min=[-0.35, -0.40, 0.01]"
+        --set "robot.safety.workspace_max=[0.35, 0.40, 0.50]" --set robot.page_bind=127.0.0.1 --set robot.page_port=0 --set "robot.sim_speed=${LFH_REHEARSAL_SPEED:-0}" --set "robot.dir=$rdir/robot")
       RELABELER_SETS=(--set relabeler.backend=oracle)
       train_here "$rdir" "$experiment.$m"
       rm -f "$rdir/robot/page_port"
@@ -83,9 +88,8 @@ case "$mode" in
         "${METHOD_SETS[@]}" --sim-privileged
       for _ in $(seq 1 600); do [ -s "$rdir/robot/page_port" ] && break; lfh_check_alive "$rdir/logs"; sleep 0.5; done
       url="http://127.0.0.1:$(cat "$rdir/robot/page_port")/"
-      (cd tests/npm && exec node person.mjs "$url" "$rdir/robot") >> "$rdir/person_rewards.jsonl" 2>> "$rdir/logs/person.log" &
-      pids+=($!)
-      names+=(person)
+      lfh_start person "$rdir/logs/person.log" bash -c 'cd tests/npm && exec node person.mjs "$1" "$2" >> "$3"' \
+        person "$url" "$(realpath -m "$rdir/robot")" "$(realpath -m "$rdir/person_rewards.jsonl")"
       lfh_follow "$rdir/metrics.jsonl" lfh_metrics_progress "$steps"
       while kill -0 "$learner_pid" 2> /dev/null; do lfh_check_alive "$rdir/logs"; sleep 2; done
       lfh_stop_all
@@ -97,7 +101,7 @@ case "$mode" in
     for m in "${methods[@]}"; do
       [ -s "$run_dir/$m/metrics.jsonl" ] || continue
       jq -r '[.rollouts, .train_success] | @tsv' "$run_dir/$m/metrics.jsonl" |
-        awk -F'\t' '{ r += $1; s[NR] = $2; t = 0; n = 0; for (i = NR; i > NR - 5 && i > 0; i--) { t += s[i]; n++ } printf "%d\t%.4f\n", r, t / n }' \
+        awk -F'\t' '{ s[NR] = $2; t = 0; n = 0; for (i = NR; i > NR - 5 && i > 0; i--) { t += s[i]; n++ } printf "%d\t%.4f\n", $1, t / n }' \
         > "$tmp/$m.curve"
     done
     lfh_plot "$run_dir/rehearsal.png" "lab rehearsal (sim backend, a scripted person): success over the last 5 groups" \
@@ -109,7 +113,7 @@ case "$mode" in
       echo "|---|---|---|---|"
       for m in "${methods[@]}"; do
         [ -s "$run_dir/$m/metrics.jsonl" ] || continue
-        jq -rs --arg m "$m" '"| \($m) | \(map(.rollouts) | add) | \(map(.train_success) | add / length * 1000 | round / 1000) | \(.[-10:] | map(.train_success) | add / length * 1000 | round / 1000) |"' "$run_dir/$m/metrics.jsonl"
+        jq -rs --arg m "$m" '"| \($m) | \(.[-1].rollouts) | \(map(.train_success) | add / length * 1000 | round / 1000) | \(.[-10:] | map(.train_success) | add / length * 1000 | round / 1000) |"' "$run_dir/$m/metrics.jsonl"
       done
     } > "$run_dir/rehearsal.md"
     rm -rf "$tmp"

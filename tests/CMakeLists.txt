@@ -154,3 +154,7 @@ set_tests_properties(test_robot_actor PROPERTIES LABELS slow TIMEOUT 400)
 # by clicks and published; the learner's step carries the clicked rewards. Skipped (77) without chromium.
 add_test(NAME test_robot_page COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_robot_page.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_robot_page PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIMEOUT 400)
+# Faults as a tested property: SIGKILL and SIGSTOP of each role on a seeded schedule during a
+# tiny run under lib.sh's supervision with restarts; every step exactly once, version = step.
+add_test(NAME test_faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/test_faults.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_faults PROPERTIES LABELS slow TIMEOUT 900)

@@ -44,8 +44,12 @@ EpisodeResult run_episode(Robot& robot, std::map<std::string, View*> views, poli
     }
     const RobotState state = robot.state();
     const cv::Mat frame = eye->square(spec.image_size);
-    for (auto& [name, v] : views) desk.set_view(name, jpeg_bytes(v->square(spec.view_size), 80));
-    r.video.push_back(raw_image(eye->square(spec.view_size)));
+    // One render per camera per period serves the page and the person's video.
+    for (auto& [name, v] : views) {
+      const cv::Mat shown = v->square(spec.view_size);
+      desk.set_view(name, jpeg_bytes(shown, 80));
+      if (v == eye) r.video.push_back(raw_image(shown));
+    }
     if (spec.relabel_every > 0 && step % spec.relabel_every == 0) {
       t.relabel_frames.push_back(jpeg_image(eye->square(spec.relabel_size)));
       t.relabel_frame_steps.push_back(static_cast<uint32_t>(step));
