@@ -360,8 +360,9 @@ lfh_check_alive() {
 
 # Lines in a metrics JSONL (0 when there is none): the learner steps a run has done.
 lfh_steps_done() { [ -s "$1" ] && wc -l < "$1" || echo 0; }
-# lfh_has_checkpoint DIR: DIR (a run's checkpoints/) holds a step_* checkpoint to resume from.
-lfh_has_checkpoint() { [ -d "$1" ] && ls "$1" | grep -q step_; }
+# lfh_has_checkpoint DIR: DIR (a run's checkpoints/) holds a step_* checkpoint to resume from,
+# a kept one or the learner's resume point (DIR/resume: the newest step between kept ones).
+lfh_has_checkpoint() { [ -d "$1" ] && { ls "$1"; ls "$1/resume" 2> /dev/null || true; } | grep -q step_; }
 
 # lfh_train_run LABEL RUN_DIR PARTITION INIT STEPS LOG_DIR
 # One training run in RUN_DIR (config.yaml, metrics.jsonl, checkpoints/, videos/,

@@ -92,9 +92,21 @@ void move_optimizer_state(torch::optim::AdamW& optimizer, const torch::Device& d
   }
 }
 
+// Between the checkpoints of checkpoint_every (the ones evaluated and kept), the newest step
+// is also saved here, so that no completed step is lost to a crash; only the newest is kept.
+std::string resume_dir(const Paths& paths) { return paths.checkpoints + "/resume"; }
+
+// The newest of the kept checkpoints and the resume point, by step.
+std::optional<std::string> newest_resumable(const Paths& paths) {
+  auto kept = policy::newest_checkpoint(paths.checkpoints);
+  auto point = policy::newest_checkpoint(resume_dir(paths));
+  if (!kept || !point) return kept ? kept : point;
+  return std::filesystem::path(*point).filename() > std::filesystem::path(*kept).filename() ? point : kept;
+}
+
 Model open_model(const LearnerConfig& lc, const TrainOptions& opt, const Paths& paths, const std::string& chash) {
   std::optional<std::string> resume_from;
-  if (opt.resume) resume_from = policy::newest_checkpoint(paths.checkpoints);
+  if (opt.resume) resume_from = newest_resumable(paths);
   if (!resume_from && opt.init.empty())
     throw Error(opt.resume
                     ? "learner: --resume found no checkpoint in " + paths.checkpoints + " and no --init was given"
@@ -371,7 +383,15 @@ int train(const Config& config, const TrainOptions& opt) {
     const std::string where =
         policy::save_checkpoint(paths.checkpoints, st.meta(net->architecture(), chash), net, model.optimizer.get());
     last_checkpoint_step = st.step;
+    std::filesystem::remove_all(resume_dir(paths));  // older than this one now
     spdlog::info("checkpoint {}", where);
+  };
+  const auto resume_point = [&] {
+    const std::string where =
+        policy::save_checkpoint(resume_dir(paths), st.meta(net->architecture(), chash), net, model.optimizer.get());
+    for (const auto& e : std::filesystem::directory_iterator(resume_dir(paths)))
+      if (e.path().filename() != std::filesystem::path(where).filename()) std::filesystem::remove_all(e.path());
+    spdlog::debug("resume point {}", where);
   };
   publish();
   open_next(st.step + 1);
@@ -445,7 +465,10 @@ int train(const Config& config, const TrainOptions& opt) {
     heartbeat.set_counter("step", static_cast<double>(st.step));
     heartbeat.set_counter("rollouts", static_cast<double>(st.rollouts));
     log_step(rec, lc, seconds_since(run_start) / static_cast<double>(st.step - first_step));
-    if (st.step % lc.checkpoint_every == 0) checkpoint();
+    if (st.step % lc.checkpoint_every == 0)
+      checkpoint();
+    else
+      resume_point();
     inbox.expire(st.version);
   }
   heartbeat.set_state(ProcessState::Stopping);

@@ -145,7 +145,8 @@ add_test(NAME test_security COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_
 set_tests_properties(test_security PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIMEOUT 400)
 
 lfh_add_test(test_robot quick SOURCES actor/test_robot.cpp)
-target_link_libraries(test_robot PRIVATE lfh_robot)
+pkg_check_modules(TEST_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)  # the unplugged camera's stream
+target_link_libraries(test_robot PRIVATE lfh_robot PkgConfig::TEST_HTTPLIB)
 # lfh-robot-actor (sim backend, terminal rewards) feeding a learner: a person's rewards reach
 # the learner's step; a SIGKILL mid-group resumes from disk; an emergency stop aborts the episode.
 add_test(NAME test_robot_actor COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_robot_actor.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})

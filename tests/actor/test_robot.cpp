@@ -2,7 +2,9 @@
 // its terminal keys, the on-disk episode store (resume, damage, aborts), cameras from a video
 // file the test makes (and missing ones), and the sim backend behind the Robot interface.
 #include <catch2/catch.hpp>
+#include <httplib.h>
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -262,6 +264,49 @@ TEST_CASE("a camera reads a video file the test makes; missing sources are named
   CHECK_THROWS_WITH(Camera({"wrist", (dir / "garbage.mp4").string(), 1.0, 1.0}), Catch::Contains("camera 'wrist'"));
   CHECK(std::chrono::steady_clock::now() - t0 < 10s);  // an error, not a hang
   fs::remove_all(dir);
+}
+
+TEST_CASE("an unplugged camera (its stream stops) is an error naming it within the stale limit, never a hang") {
+  // An MJPEG stream over HTTP, as IP cameras serve them; "unplugging" ends it mid-run.
+  httplib::Server server;
+  std::atomic<bool> plugged{true};
+  server.Get("/cam.mjpg", [&](const httplib::Request&, httplib::Response& res) {
+    res.set_chunked_content_provider("multipart/x-mixed-replace; boundary=frame", [&](size_t, httplib::DataSink& sink) {
+      if (!plugged) return false;
+      const cv::Mat f(120, 160, CV_8UC3, cv::Scalar(0, 0, 255));
+      std::vector<uint8_t> jpg;
+      cv::imencode(".jpg", f, jpg);
+      const std::string head =
+          "--frame\r\nContent-Type: image/jpeg\r\nContent-Length: " + std::to_string(jpg.size()) + "\r\n\r\n";
+      sink.write(head.data(), head.size());
+      sink.write(reinterpret_cast<const char*>(jpg.data()), jpg.size());
+      sink.write("\r\n", 2);
+      std::this_thread::sleep_for(50ms);
+      return true;
+    });
+  });
+  const int port = server.bind_to_any_port("127.0.0.1");
+  std::thread serve([&] { server.listen_after_bind(); });
+  {
+    Camera cam({"wrist", "http://127.0.0.1:" + std::to_string(port) + "/cam.mjpg", 1.0, 10.0});
+    CHECK_NOTHROW(cam.latest());
+    plugged = false;
+    const auto t0 = std::chrono::steady_clock::now();
+    bool failed = false;
+    while (!failed && std::chrono::steady_clock::now() - t0 < 10s) {
+      std::this_thread::sleep_for(100ms);
+      try {
+        cam.latest();
+      } catch (const Error& e) {
+        failed = true;
+        CHECK_THAT(e.what(), Catch::Contains("camera 'wrist'"));
+      }
+    }
+    CHECK(failed);
+    CHECK(std::chrono::steady_clock::now() - t0 < 5s);  // about the stale limit (1 s), not a hang
+  }
+  server.stop();
+  serve.join();
 }
 
 TEST_CASE("the sim robot moves the grip point as commanded, halts on stop, and paces to the clock") {

@@ -2,9 +2,11 @@
 # Faults as a tested property: a tiny LfH run launched through lib.sh's lfh_train_run with
 # supervision on (LFH_RESTART=1) while a seeded schedule kills (SIGKILL) and stops (SIGSTOP: a
 # hung process, found from its heartbeat) the learner, the actor and the relabeler, each both
-# ways, at points the seed draws. The run must finish with every step's metrics line exactly once, version = step, and
-# no process of it left behind. Prints the figures (faults injected, recovered, time from each
-# fault to the run's next step) for docs/PERFORMANCE.md.
+# ways, at points the seed draws. The run must finish with every step's metrics line exactly
+# once, version = step, and no process of it left behind. Checkpoints are kept only at the end
+# (checkpoint_every 1000): a killed learner resumes from its resume point, the newest completed
+# step. Prints the figures (faults injected, recovered, time from each fault to the run's next
+# step) for docs/PERFORMANCE.md.
 # Usage: test_faults.sh BIN_DIR SOURCE_DIR [SEED] [FAULTS]
 source "$(dirname "${BASH_SOURCE[0]}")/../support/shell.sh"
 seed="${3:-7}" faults="${4:-6}" steps=90
@@ -15,7 +17,7 @@ experiment: $part
 transport: {domain_id: 59}
 policy: {image_size: 64, stem_channels: [16, 32, 32], film_blocks: 2, hidden: 128, log_std: -1.2, log_std_min: -3.0}
 learner: {algorithm: lfh, groups_per_step: 2, epochs: 1, micro_batch: 64, global_batch: 128, steps: $steps,
-          checkpoint_every: 1, hindsight_timeout_s: 20}
+          checkpoint_every: 1000, hindsight_timeout_s: 20}
 actor: {suite: heldout_compose, k: 2, groups_per_version: 2, max_steps: 6, seed: 3}
 relabeler: {mode: lfh, selection: all, backend: oracle}
 YAML

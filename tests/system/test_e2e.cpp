@@ -253,23 +253,34 @@ TEST_CASE("learner, relabeler and actor train over DDS and stop cleanly", "[e2e]
   CHECK(lines[3]["version"] == 4);
   CHECK(lines[3]["cap"].get<double>() == cap);  // the cap state came back with the checkpoint
 
-  // Killed without a word past its newest checkpoint, then resumed: the metrics are cut back to
-  // the checkpoint's step, so every step has exactly one line (they were repeated before).
+  // Killed without a word past its newest kept checkpoint, then resumed: the resume point (the
+  // newest completed step, saved every step) loses no step; a line written after the newest
+  // resume point (a kill in between) is cut back, so every step has exactly one line.
   {
     const std::string cfg0 = config_with_steps(dir + "/e2e0.yaml", "0");
     test::Process learner({test::bin("lfh-learner"), "--config", cfg0, "train", "--resume", "--metrics", metrics,
                            "--checkpoint-dir", ckpts});
     for (int i = 0; i < 900 && read_jsonl(metrics).size() < 7; ++i) std::this_thread::sleep_for(200ms);
-    REQUIRE(read_jsonl(metrics).size() >= 7);  // step 7: its checkpoint is step 6's, one behind
+    REQUIRE(read_jsonl(metrics).size() >= 7);  // step 7: past the kept checkpoint of step 6
     learner.signal(SIGKILL);
     learner.wait(30s);
   }
-  const auto newest = policy::newest_checkpoint(ckpts);
-  REQUIRE(newest);
-  policy::CheckpointMeta killed_at;
-  policy::load_policy(*newest, &killed_at);
+  // Kept checkpoints every 2 steps; the resume point holds an odd step between them (after an
+  // even one it is gone: the kept checkpoint is the newest).
+  const auto kept = policy::newest_checkpoint(ckpts);
+  const auto point = policy::newest_checkpoint(ckpts + "/resume");
+  REQUIRE(kept);
+  policy::CheckpointMeta kept_at, killed_at;
+  policy::load_policy(*kept, &kept_at);
+  std::string from = *kept;
+  killed_at = kept_at;
+  if (point) {
+    policy::load_policy(*point, &killed_at);
+    CHECK(killed_at.step == kept_at.step + 1);
+    from = *point;
+  }
   const size_t had = read_jsonl(metrics).size();
-  REQUIRE(static_cast<int64_t>(had) > killed_at.step);
+  REQUIRE(static_cast<int64_t>(had) >= killed_at.step);
   {
     const std::string cfg9 = config_with_steps(dir + "/e2e9.yaml", std::to_string(had + 1));
     test::Process learner({test::bin("lfh-learner"), "--config", cfg9, "train", "--resume", "--metrics", metrics,
@@ -277,7 +288,11 @@ TEST_CASE("learner, relabeler and actor train over DDS and stop cleanly", "[e2e]
     const int rc = learner.wait(180s);
     INFO(learner.err());
     REQUIRE(rc == 0);
-    CHECK_THAT(learner.err(), Contains("metrics.jsonl: cut back to step " + std::to_string(killed_at.step)));
+    CHECK_THAT(learner.err(), Contains("resumed from " + from));
+    if (static_cast<int64_t>(had) > killed_at.step)
+      CHECK_THAT(learner.err(), Contains("metrics.jsonl: cut back to step " + std::to_string(killed_at.step)));
+    else
+      CHECK_THAT(learner.err(), !Contains("cut back"));
   }
   lines = read_jsonl(metrics);
   REQUIRE(lines.size() == had + 1);
