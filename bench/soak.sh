@@ -33,10 +33,12 @@ pids+=($actor)
 rss() { awk '/VmRSS/ { printf "%.1f", $2 / 1024 }' "/proc/$1/status" 2> /dev/null || echo nan; }
 printf 'time_s\tstep\tlearner\tactor\trelabeler\n' > "$out/soak.tsv"
 t0=$(date +%s)
+shown=0
 while kill -0 "$learner" 2> /dev/null; do
   step=$([ -s "$dir/metrics.jsonl" ] && wc -l < "$dir/metrics.jsonl" || echo 0)
   printf '%d\t%d\t%s\t%s\t%s\n' $(($(date +%s) - t0)) "$step" "$(rss $learner)" "$(rss $actor)" "$(rss $relabeler)" >> "$out/soak.tsv"
-  [ $((step % 50)) -ne 0 ] || echo "soak: step $step/$steps"
+  if [ $((step / 100)) -gt $((shown / 100)) ]; then echo "soak: step $step/$steps"; fi
+  shown=$step
   sleep 5
 done
 wait "$learner" || { echo "soak: the learner failed: $(tail -n 3 "$dir/learner.log")" >&2; exit 1; }

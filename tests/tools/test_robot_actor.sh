@@ -5,7 +5,8 @@
 # actor is killed (SIGKILL) and restarted on the same folder and resumes the group at episode 2
 # with the reward already given; episode 2 is judged a failure, corrected twice before
 # publication. A sim actor feeds the same learner at the same time: the learner's step holds one
-# group of each, robot0's success 0.5 (the person's rewards) told apart from actor1's.
+# group of each, robot0's success 0.5 (the person's rewards) told apart from actor1's; lfh-status
+# lists the robot actor and lfh-record records both groups.
 # Usage: test_robot_actor.sh BIN_DIR SOURCE_DIR
 source "$(dirname "${BASH_SOURCE[0]}")/../support/shell.sh"
 on_fail() { echo "--- actor log:"; tail -n 25 "$dir/actor.log"; }
@@ -25,6 +26,9 @@ learner=$!
 pids+=($learner)
 "$bin/lfh-actor" "${cfg[@]}" --id 1 > "$dir/sim_actor.log" 2>&1 &
 pids+=($!)
+"$bin/lfh-record" "${cfg[@]}" --topics TrajectoryGroup -o "$dir/groups.mcap" > "$dir/record.log" 2>&1 &
+recorder=$!
+pids+=($recorder)
 
 start_actor() {
   rm -f "$dir/keys"
@@ -84,6 +88,8 @@ press "s 2"  # a correction before publication...
 await "group complete, rewards \[1,1\]" 1 30
 press "f 2"  # ...and back
 await "group complete, rewards \[1,0\]" 2 30
+"$bin/lfh-status" "${cfg[@]}" > "$dir/status.txt" 2>&1 || true
+grep -q "^actor  *robot0 " "$dir/status.txt" || fail "lfh-status does not list the robot actor: $(cat "$dir/status.txt")"
 press p
 await "published group $group" 1 30
 [ -d "$dir/robot/published/$group" ] || fail "the published group's episodes are not kept"
@@ -96,4 +102,8 @@ done
 [ -s "$dir/metrics.jsonl" ] || fail "the learner made no step from the robot's group: $(tail -n 5 "$dir/learner.log")"
 jq -e '.train_success_by_actor.robot0 == 0.5 and .groups_by_actor == {"actor1": 1, "robot0": 1} and .rollouts == 4' "$dir/metrics.jsonl" > /dev/null ||
   fail "the learner's step is not the person's rewards: $(jq -c '{train_success, train_success_by_actor, groups_by_actor, rollouts}' "$dir/metrics.jsonl")"
+kill -INT "$recorder"
+wait "$recorder" || true
+grep -q "closed .*groups.mcap: [2-9][0-9]* messages" "$dir/record.log" ||
+  fail "lfh-record did not record the robot's and the sim actor's groups: $(tail -n 2 "$dir/record.log")"
 echo "test_robot_actor: ok (group $group: resumed after SIGKILL, an e-stopped episode aborted, rewards [1, 0] trained beside a sim actor's group)"
