@@ -15,6 +15,7 @@
 
 #include "actor/robot/camera.hpp"
 #include "actor/robot/desk.hpp"
+#include "actor/robot/episode.hpp"
 #include "actor/robot/episode_store.hpp"
 #include "actor/robot/franka_robot.hpp"
 #include "actor/robot/safety.hpp"
@@ -22,6 +23,7 @@
 #include "actor/robot/terminal.hpp"
 #include "common/config.hpp"
 #include "common/error.hpp"
+#include "policy/inference.hpp"
 
 using namespace lfh;
 using namespace lfh::robot;
@@ -341,6 +343,70 @@ TEST_CASE("the sim robot moves the grip point as commanded, halts on stop, and p
   for (int i = 0; i < 6; ++i) paced.command({});
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   CHECK(took >= 0.29);  // 6 periods of 50 ms
+}
+
+TEST_CASE("on the sim backend the Safety layer holds whatever the policy does, and the watchdog aborts") {
+  const actor::Tabletop scene = actor::load_tabletop();
+  const tasks::Suite suite =
+      tasks::load_suite(tasks::suite_path("heldout_compose_hard"), actor::Env::tabletop_vocabulary());
+  SimRobot robot(scene, actor::EnvSpec{}, suite, suite.tasks[0], {0.0, 40});
+  std::unique_ptr<View> eye = robot.view("third_person");
+  auto policy = policy::Inference::from_checkpoint(std::string(LFH_SOURCE_DIR) + "/data/base_policy");
+  Desk desk([&] { robot.stop(); });
+  EpisodeSpec spec;
+  spec.steps = 40;
+  spec.view_size = 64;
+  spec.relabel_every = 0;
+  SafetyLimits box;  // a box below the start pose (z 0.5): the arm must come down into it and stay
+  box.workspace_min = {-0.2, -0.25, 0.05};
+  box.workspace_max = {0.2, 0.25, 0.3};
+  box.max_step_m = 0.01;
+  box.watchdog_s = 5;
+  {
+    Watchdog watchdog(std::chrono::duration<double>(box.watchdog_s), [&] { robot.stop(); });
+    robot.reset();
+    double z_before = robot.state().ee_position[2];
+    // A step-by-step check on what the robot reports: wrap the episode's view to sample the state.
+    struct Probe : View {
+      SimRobot& r;
+      View& inner;
+      std::vector<RobotState> seen;
+      Probe(SimRobot& r, View& v) : r(r), inner(v) {}
+      std::string name() const override { return inner.name(); }
+      cv::Mat square(int size) override {
+        seen.push_back(r.state());
+        return inner.square(size);
+      }
+    } probe(robot, *eye);
+    const EpisodeResult e = run_episode(robot, {{"third_person", &probe}}, *policy, suite.tasks[0].instruction, spec,
+                                        box, watchdog, desk, [] { return false; });
+    CHECK_FALSE(e.aborted);
+    CHECK(e.trajectory.steps.size() == 40);
+    CHECK(e.safety_clips > 0);  // the policy asked for more than the box and the step limit allow
+    bool entered = false;
+    for (const RobotState& s : probe.seen) {
+      // Never more than the step limit (+ the controller's tracking) per period, never back up
+      // out of the box once in it.
+      CHECK(z_before - s.ee_position[2] < box.max_step_m + 0.01);
+      z_before = s.ee_position[2];
+      const bool inside = s.ee_position[2] <= box.workspace_max[2] + 0.01;
+      if (entered) CHECK(inside);
+      entered = entered || s.ee_position[2] <= box.workspace_max[2];
+    }
+    CHECK(entered);
+  }
+  {
+    // A policy slower than the watchdog (its limit below one control period's inference here).
+    SafetyLimits quick = box;
+    quick.watchdog_s = 0.0001;
+    Watchdog watchdog(std::chrono::duration<double>(quick.watchdog_s), [&] { robot.stop(); });
+    robot.reset();
+    const EpisodeResult e = run_episode(robot, {{"third_person", eye.get()}}, *policy, suite.tasks[0].instruction, spec,
+                                        quick, watchdog, desk, [] { return false; });
+    CHECK(e.aborted);
+    CHECK_THAT(e.why, Catch::Contains("watchdog"));
+    CHECK(e.trajectory.steps.size() < 40);
+  }
 }
 
 TEST_CASE("robot config: limits, backends and the franka backend's absence are named") {
