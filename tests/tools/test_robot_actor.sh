@@ -5,21 +5,37 @@
 # actor is killed (SIGKILL) and restarted on the same folder and resumes the group at episode 2
 # with the reward already given; episode 2 is judged a failure, corrected twice before
 # publication. A sim actor feeds the same learner at the same time: the learner's step holds one
-# group of each, robot0's success 0.5 (the person's rewards) told apart from actor1's; lfh-status
-# lists the robot actor and lfh-record records both groups.
+# group of each, robot0's success 0.5 (the person's rewards) told apart from actor1's; the VLM
+# relabeler backend (against lfh-vlm-stub) relabels the robot's group and the learner trains its
+# hindsight group; lfh-status lists the robot actor and lfh-record records both groups.
 # Usage: test_robot_actor.sh BIN_DIR SOURCE_DIR
 source "$(dirname "${BASH_SOURCE[0]}")/../support/shell.sh"
 on_fail() { echo "--- actor log:"; tail -n 25 "$dir/actor.log"; }
 cat > "$dir/c.yaml" << YAML
 experiment: robot-$$
 transport: {domain_id: 57}
-learner: {algorithm: grpo, groups_per_step: 2, epochs: 1, micro_batch: 64, global_batch: 128, steps: 1,
+learner: {algorithm: lfh, groups_per_step: 2, epochs: 1, micro_batch: 64, global_batch: 128, steps: 1,
           checkpoint_every: 100, max_version_lag: 1}
 actor: {suite: heldout_compose_hard, seed: 5, k: 2, groups_per_version: 1, max_steps: 6}
 robot: {backend: sim, k: 2, episode_s: 3, sim_speed: 1, reward: terminal, dir: $dir/robot, safety: {watchdog_s: 2}}
 YAML
 cfg=(--config "$dir/c.yaml")
 export LFH_TORCH_THREADS=1
+# The lab's relabeler: the VLM backend, against a scripted OpenAI-compatible server.
+cat > "$dir/vlm.json" << 'JSON'
+{"rules": [
+  {"contains": "Instruction: \"push the blue cube right\"", "content": "<think>it moved right</think><answer>yes</answer>"},
+  {"contains": "told: \"pick up the blue cube\"", "content": "<think>the cube slid right</think><final>push the blue cube right</final>"}
+]}
+JSON
+"$bin/lfh-vlm-stub" --script "$dir/vlm.json" --port 0 > "$dir/vlm.out" 2> "$dir/vlm.log" &
+pids+=($!)
+for _ in $(seq 1 100); do grep -q listening "$dir/vlm.out" && break; sleep 0.1; done
+vlm_url=$(sed -n 's/^listening on //p' "$dir/vlm.out")
+[ -n "$vlm_url" ] || fail "lfh-vlm-stub did not start: $(cat "$dir/vlm.log")"
+"$bin/lfh-relabeler" "${cfg[@]}" --set relabeler.backend=openai --set "relabeler.openai.base_url=$vlm_url" \
+  --set relabeler.selection=all > "$dir/relabeler.log" 2>&1 &
+pids+=($!)
 "$bin/lfh-learner" "${cfg[@]}" train --init "$src/data/base_policy" --checkpoint-dir "$dir/ck" \
   --metrics "$dir/metrics.jsonl" > "$dir/learner.log" 2>&1 &
 learner=$!
@@ -100,10 +116,13 @@ for _ in $(seq 1 240); do
   sleep 0.5
 done
 [ -s "$dir/metrics.jsonl" ] || fail "the learner made no step from the robot's group: $(tail -n 5 "$dir/learner.log")"
+jq -e '[.hindsight[] | select(.instruction == "pick up the blue cube" and .hindsight == "push the blue cube right")] | length >= 1' \
+  "$dir/metrics.jsonl" > /dev/null ||
+  fail "the VLM relabeler's answer to the robot's group did not reach the learner: $(jq -c '{relabel, hindsight}' "$dir/metrics.jsonl")"
 jq -e '.train_success_by_actor.robot0 == 0.5 and .groups_by_actor == {"actor1": 1, "robot0": 1} and .rollouts == 4' "$dir/metrics.jsonl" > /dev/null ||
   fail "the learner's step is not the person's rewards: $(jq -c '{train_success, train_success_by_actor, groups_by_actor, rollouts}' "$dir/metrics.jsonl")"
 kill -INT "$recorder"
 wait "$recorder" || true
 grep -q "closed .*groups.mcap: [2-9][0-9]* messages" "$dir/record.log" ||
   fail "lfh-record did not record the robot's and the sim actor's groups: $(tail -n 2 "$dir/record.log")"
-echo "test_robot_actor: ok (group $group: resumed after SIGKILL, an e-stopped episode aborted, rewards [1, 0] trained beside a sim actor's group)"
+echo "test_robot_actor: ok (group $group: resumed after SIGKILL, an e-stopped episode aborted, rewards [1, 0] trained beside a sim actor's group, the VLM backend's relabel trained)"
