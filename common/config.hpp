@@ -100,6 +100,10 @@ struct LearnerConfig {
   // first micro batch's, before lambda), so the two terms pull about equally (appendix B's
   // rule); hindsight_lambda is used until then.
   bool auto_lambda = false;
+  // Hindsight that fades as the original groups become informative: each step's lambda is the
+  // lambda in force times the share of its original groups without a reward spread (GRPO learns
+  // nothing from those). 1 while every group fails alike; 0 once every group is mixed.
+  bool hindsight_fade = false;
   // The hindsight ratio. paper: pi(a|o,g') / pi_old(a|o,g), clipped (the action was sampled
   // under g, so at theta_old it is not 1). decoupled: the trust region is taken around
   // pi_old(.|o,g') — ratio pi(a|o,g') / pi_old(a|o,g'), clipped — and the off-policy weight

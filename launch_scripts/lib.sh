@@ -54,7 +54,8 @@ lfh_need_config() {
 # with it. Sets METHOD_SETS (--set KEY=VALUE pairs that every process of the method's runs
 # takes; each reads its own section) and RELABELER (1: the method runs a relabeler). LfH
 # variants chain options: lfh-lamX (hindsight_lambda), lfh-autocap, -etaX / -all / -random[X]
-# (selection; X the random fraction), -dec (the decoupled hindsight ratio) with -wcapX (its
+# (selection; X the random fraction), -fade (lambda times the share of uninformative original
+# groups, each step), -dec (the decoupled hindsight ratio) with -wcapX (its
 # weight cap), -klX (KL to the initial policy, beta X, on hindsight samples too), the prompt
 # ablations -noobjects / -nonothing / -nounsure; grpo and lfh both take -dualX (dual_clip, on
 # every term) and -stdX (exploration noise std X from the initial checkpoint on); grpo-dense is
@@ -90,6 +91,7 @@ lfh_method() {
         [[ "$opt" =~ ^random(0?\.[0-9]+|1(\.0+)?)$ ]] || { echo "$(basename "$0" .sh): '$opt' in method '$1': the random fraction is a number in [0, 1] (e.g. random0.7)" >&2; exit 2; }
         METHOD_SETS+=(--set relabeler.selection=random --set "relabeler.fraction=${opt#random}") ;;
       dec) METHOD_SETS+=(--set learner.hindsight_ratio=decoupled) ;;
+      fade) METHOD_SETS+=(--set learner.hindsight_fade=true) ;;
       wcap[0-9]*) METHOD_SETS+=(--set "learner.hindsight_weight_cap=${opt#wcap}") ;;
       kl[0-9]*) METHOD_SETS+=(--set "learner.kl_beta=${opt#kl}" --set learner.kl_hindsight=true) ;;
       noobjects) METHOD_SETS+=(--set relabeler.prompt.objects=false) ;;

@@ -13,8 +13,9 @@
 #   LFH_METHODS  runs to make (default: grpo lfh rephrase-only reward-only random-reward
 #                lfh-eta0.5 lfh-all lfh-random). lfh-etaX: threshold selection at eta = X;
 #                lfh-all / lfh-random: those group selections. LfH variants chain options:
-#                lfh-lamX (hindsight_lambda X), lfh-dualX (dual_clip X), lfh-autocap, with
-#                -etaX / -all / -random, e.g. lfh-lam0.5-dual3. grpo-stdX / lfh-stdX: exploration
+#                lfh-lamX (hindsight_lambda X), lfh-dualX (dual_clip X), lfh-autocap, lfh-fade
+#                (hindsight that fades as the original groups become informative), with
+#                -etaX / -all / -random, e.g. lfh-lam0.5-dual3, lfh-dec-fade. grpo-stdX / lfh-stdX: exploration
 #                noise std X instead of the initial checkpoint's (the noise-level ablation);
 #                grpo-dualX: GRPO with the same dual clip (like for like with lfh-dualX).
 #   LFH_SEEDS    (default "1 2 3") actor and learner seed; with LFH_INIT=scratch also the init's

@@ -25,6 +25,12 @@ int StepBatch::groups_kept() const {
       std::count_if(groups.begin(), groups.end(), [](const GroupUse& u) { return u.grpo || u.hindsight; }));
 }
 
+double StepBatch::uninformative_share() const {
+  if (groups.empty()) return 1.0;
+  const auto mixed = std::count_if(groups.begin(), groups.end(), [](const GroupUse& u) { return u.grpo; });
+  return 1.0 - static_cast<double>(mixed) / static_cast<double>(groups.size());
+}
+
 StepBatch build_batch(const std::vector<TrajectoryGroup>& given, const std::map<std::string, HindsightGroup>& hindsight,
                       const policy::Tokenizer& tokenizer, const policy::Architecture& arch) {
   // Determinism: the batch follows group_id order, whatever order the groups arrived in.

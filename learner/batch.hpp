@@ -38,6 +38,9 @@ struct StepBatch {
   int64_t orig_samples = 0, hind_samples = 0;
 
   int groups_kept() const;  // groups that give gradient through either term
+  // The share of the groups whose original rewards have no spread (all alike): what
+  // learner.hindsight_fade scales lambda by. 1 for an empty batch.
+  double uninformative_share() const;
   // The same batch with every tensor on `device` (learner.device); itself on the CPU.
   StepBatch to(const torch::Device& device) const;
 };

@@ -419,7 +419,9 @@ int train(const Config& config, const TrainOptions& opt) {
     // 3. Build the batch; 4. update.
     const auto t_compute = Clock::now();
     const StepBatch batch = build_batch(groups, answers, tokenizer, net->architecture()).to(model.device);
-    const UpdateStats us = update(net, *model.optimizer, batch, update_options(lc, st.cap, st.lambda), st.rng,
+    // learner.hindsight_fade: hindsight weighs as much as the original groups are uninformative.
+    const double lambda = lc.hindsight_fade ? st.lambda * batch.uninformative_share() : st.lambda;
+    const UpdateStats us = update(net, *model.optimizer, batch, update_options(lc, st.cap, lambda), st.rng,
                                   model.reference ? &*model.reference : nullptr);
     st.advance(us, lc);
     const double compute_s = seconds_since(t_compute);
@@ -455,7 +457,7 @@ int train(const Config& config, const TrainOptions& opt) {
     }
     rec.update = us;
     rec.cap = st.cap;
-    rec.lambda = st.lambda;
+    rec.lambda = lambda;
     rec.wait_s = wait_s;
     rec.compute_s = compute_s;
     rec.publish_s = publish_s;

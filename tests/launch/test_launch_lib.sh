@@ -132,9 +132,12 @@ lfh_method grpo-dense
 lfh_method lfh-random0.7-dec-wcap2-kl0.001-nounsure
 [ "${METHOD_SETS[*]}" = "--set learner.algorithm=lfh --set relabeler.mode=lfh --set relabeler.selection=random --set relabeler.fraction=0.7 --set learner.hindsight_ratio=decoupled --set learner.hindsight_weight_cap=2 --set learner.kl_beta=0.001 --set learner.kl_hindsight=true --set relabeler.prompt.unsure=false" ] ||
   fail "lfh-random0.7-dec-wcap2-kl0.001-nounsure: ${METHOD_SETS[*]}"
+lfh_method lfh-dec-fade
+[ "${METHOD_SETS[*]}" = "--set learner.algorithm=lfh --set relabeler.mode=lfh --set learner.hindsight_ratio=decoupled --set learner.hindsight_fade=true" ] ||
+  fail "lfh-dec-fade: ${METHOD_SETS[*]}"
 # Every method's pairs are settings the config code accepts (the real lfh-config).
 for m in grpo grpo-std0.5-dual3 grpo-dense lfh lfh-lam0.5-dual3-eta0.5 lfh-std0.5-all-autocap lfh-random lfh-random0.7 \
-         lfh-dec-wcap2 lfh-kl0.001 lfh-noobjects lfh-nonothing lfh-nounsure rephrase-only reward-only random-reward; do
+         lfh-dec-wcap2 lfh-dec-fade lfh-kl0.001 lfh-noobjects lfh-nonothing lfh-nounsure rephrase-only reward-only random-reward; do
   lfh_method "$m"
   "$real_bin/lfh-config" "${METHOD_SETS[@]}" check || fail "method $m: its --set pairs are refused"
 done

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "common/config.hpp"
 #include "common/error.hpp"
 #include "learner/batch.hpp"
 #include "policy/checkpoint.hpp"
@@ -84,6 +85,21 @@ TEST_CASE("an all-zero group gives exactly zero GRPO gradient; relabeled, it rai
   // them along with the success), but the success must gain on them: a flipped advantage would
   // reverse this.
   CHECK(d_success > d_fail);
+}
+
+TEST_CASE("hindsight_fade's share: the groups of a step whose original rewards have no spread", "[update][fade]") {
+  torch::manual_seed(5);
+  policy::PolicyNet net(test::tiny_architecture());
+  const policy::Tokenizer tok(net->architecture());
+  const auto failed = test::sampled_group(net, "a", "pick up the red cube", {0, 0, 0, 0}, 4, 1);
+  const auto mixed = test::sampled_group(net, "b", "pick up the red cube", {1, 0, 0, 1}, 4, 2);
+  const auto solved = test::sampled_group(net, "c", "pick up the red cube", {1, 1, 1, 1}, 4, 3);
+  CHECK(build_batch({failed, solved}, {}, tok, net->architecture()).uninformative_share() == 1.0);
+  CHECK(build_batch({failed, mixed}, {}, tok, net->architecture()).uninformative_share() == 0.5);
+  CHECK(build_batch({mixed}, {}, tok, net->architecture()).uninformative_share() == 0.0);
+  CHECK(build_batch({}, {}, tok, net->architecture()).uninformative_share() == 1.0);
+  CHECK(parse_config("learner: {hindsight_fade: true}", "f.yaml").learner.hindsight_fade);
+  CHECK_THROWS_WITH(parse_config("learner: {hindsight_fade: 2}", "f.yaml"), Catch::Contains("hindsight_fade"));
 }
 
 TEST_CASE("lambda scales and the cap stops the hindsight gradient", "[update]") {
