@@ -2,6 +2,7 @@
 # message types, DDS transport, QoS, config, logging, MCAP, heartbeats, shutdown.
 add_library(lfh_common SHARED
   error.cpp
+  file_io.cpp
   messages.cpp
   messages_dds.cpp
   cdr_decode.cpp

@@ -321,9 +321,15 @@ lfh_restart() {
   echo "$(basename "$0" .sh): ${names[$i]} $why; starting it again in $d s (restart $n of ${LFH_RESTART_MAX:-10})" >&2
   echo "--- $(date -Is) $(basename "$0" .sh): $why; restart $n" >> "${logs_of[$i]}"
   sleep "$d"
-  eval "exec ${cmds[$i]}" >> "${logs_of[$i]}" 2>&1 &  # exec: the pid is the process
-  pids[$i]=$!
+  lfh_respawn "$i"
   restarts[$i]=$n
+}
+
+# lfh_respawn I: process I's command started again, appending to its log (exec: the pid is the
+# process itself, so lfh_stop reaches it).
+lfh_respawn() {
+  eval "exec ${cmds[$1]}" >> "${logs_of[$1]}" 2>&1 &
+  pids[$1]=$!
 }
 
 # Checks the started processes. A dead one stops everything, naming it and its exit code; so
@@ -344,8 +350,7 @@ lfh_check_alive() {
         stale=$(sed -n 's/^stale: .* (pid \([0-9]*\),.*/\1/p' <<< "$report")
         echo "$(basename "$0" .sh): $report; killing it to start it again" >&2
         if [ -n "$stale" ]; then kill -KILL "$stale" 2>/dev/null || true; fi
-        eval "exec ${cmds[$i]}" >> "${logs_of[$i]}" 2>&1 &  # exec: the pid is the process
-        pids[$i]=$!
+        lfh_respawn "$i"
         continue
       fi
       echo "$(basename "$0" .sh): $report; stopping the run" >&2
@@ -382,6 +387,17 @@ lfh_train_run() {
   exec {fd}>&-
 }
 
+# lfh_start_learner RUN_DIR INIT LOG ARGS...: the run's learner in the background (learner_pid),
+# resumed from RUN_DIR's newest checkpoint or resume point when there is one, else from INIT.
+lfh_start_learner() {
+  local rdir="$1" init="$2" llog="$3" resume=()
+  shift 3
+  lfh_has_checkpoint "$rdir/checkpoints" && resume=(--resume)
+  LFH_TORCH_THREADS="${LFH_TORCH_THREADS:-2}" "$bin/lfh-learner" "$@" train --init "$init" \
+    --checkpoint-dir "$rdir/checkpoints" --metrics "$rdir/metrics.jsonl" "${resume[@]}" 2>>"$llog" &
+  learner_pid=$!
+}
+
 lfh_train_run_unlocked() {
   local label="$1" rdir="$2" part="$3" init="$4" steps="$5" logs="$6"
   mkdir -p "$logs"
@@ -391,9 +407,7 @@ lfh_train_run_unlocked() {
     echo "$(basename "$0" .sh): $label already has $done_steps steps"
     return 0
   fi
-  local resume=()
   if lfh_has_checkpoint "$rdir/checkpoints"; then
-    resume=(--resume)
     echo "$(basename "$0" .sh): $label resumed from its newest checkpoint ($done_steps steps in its metrics)"
   fi
   local run=("${common[@]}" --experiment "$part" "${METHOD_SETS[@]}" "${RUN_SETS[@]}" --set "learner.steps=$steps")
@@ -407,9 +421,7 @@ lfh_train_run_unlocked() {
   local llog="$logs/learner.log"
   touch "$llog"  # a resumed run appends: its earlier log stays
   lfh_follow "$rdir/metrics.jsonl" lfh_metrics_progress "$steps"
-  LFH_TORCH_THREADS="${LFH_TORCH_THREADS:-2}" "$bin/lfh-learner" "${run[@]}" train --init "$init" \
-    --checkpoint-dir "$rdir/checkpoints" --metrics "$rdir/metrics.jsonl" "${resume[@]}" 2>>"$llog" &
-  learner_pid=$!
+  lfh_start_learner "$rdir" "$init" "$llog" "${run[@]}"
   # Liveness from the heartbeats: a process that stops sending them (hung, stopped, killed
   # without a word) stops the run within LFH_STALE_S seconds, named (LFH_RESTART=1: restarts it).
   lfh_start supervisor "$logs/supervisor.log" "$bin/lfh-status" "${run[@]}" --fail-stale "${LFH_STALE_S:-60}"
@@ -430,11 +442,7 @@ lfh_train_run_unlocked() {
     echo "$(basename "$0" .sh): lfh-learner ($label) exited with code $rc; resuming it in $d s (restart $learner_restarts of ${LFH_RESTART_MAX:-10})" >&2
     echo "--- $(date -Is): exited with code $rc; restart $learner_restarts (--resume)" >> "$llog"
     sleep "$d"
-    resume=()
-    lfh_has_checkpoint "$rdir/checkpoints" && resume=(--resume)
-    LFH_TORCH_THREADS="${LFH_TORCH_THREADS:-2}" "$bin/lfh-learner" "${run[@]}" train --init "$init" \
-      --checkpoint-dir "$rdir/checkpoints" --metrics "$rdir/metrics.jsonl" "${resume[@]}" 2>>"$llog" &
-    learner_pid=$!
+    lfh_start_learner "$rdir" "$init" "$llog" "${run[@]}"
   done
   learner_pid=""
   kill "$progress_pid" 2>/dev/null || true

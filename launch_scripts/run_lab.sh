@@ -33,17 +33,14 @@ init="${LFH_INIT:-data/base_policy}"
 
 # train_here RUN_DIR PARTITION: the learner and (LfH) the relabeler of one run, in the background.
 train_here() {
-  local rdir="$1" part="$2" resume=()
+  local rdir="$1" part="$2"
   mkdir -p "$rdir/logs"
-  lfh_has_checkpoint "$rdir/checkpoints" && resume=(--resume)
   local run=("${common[@]}" --experiment "$part" "${METHOD_SETS[@]}")
   "$bin/lfh-config" "${run[@]}" dump > "$rdir/config.yaml" || exit 2
   if [ "${RELABELER:-0}" = 1 ]; then
     lfh_start relabeler "$rdir/logs/relabeler.log" "$bin/lfh-relabeler" "${run[@]}" "${RELABELER_SETS[@]}"
   fi
-  LFH_TORCH_THREADS="${LFH_TORCH_THREADS:-2}" "$bin/lfh-learner" "${run[@]}" train --init "$init" \
-    --checkpoint-dir "$rdir/checkpoints" --metrics "$rdir/metrics.jsonl" "${resume[@]}" 2>> "$rdir/logs/learner.log" &
-  learner_pid=$!
+  lfh_start_learner "$rdir" "$init" "$rdir/logs/learner.log" "${run[@]}"
 }
 
 steps=$(lfh_config_get "$config" learner.steps)

@@ -37,11 +37,7 @@ EpisodeResult run_episode(Robot& robot, std::map<std::string, View*> views, poli
       r.why = desk.estopped() ? "emergency stop" : "the actor was stopped";
       break;
     }
-    if (watchdog.tripped()) {
-      r.aborted = true;
-      r.why = "watchdog: no command for " + std::to_string(limits.watchdog_s) + " s";
-      break;
-    }
+    if (watchdog.tripped()) break;  // aborted below
     const RobotState state = robot.state();
     const cv::Mat frame = eye->square(spec.image_size);
     // One render per camera per period serves the page and the person's video.

@@ -5,9 +5,9 @@
 #include <chrono>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 
 #include "common/error.hpp"
+#include "common/file_io.hpp"
 
 namespace fs = std::filesystem;
 
@@ -16,23 +16,11 @@ namespace {
 
 constexpr char kMagic[8] = {'L', 'F', 'H', 'E', 'P', 'I', '0', '1'};
 
-// Written beside, then renamed over: a crash leaves the old file or the new one, never half.
 void write_atomic(const std::string& path, const std::string& bytes) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) throw Error("episode store: cannot write " + tmp);
-  }
-  fs::rename(tmp, path);
+  write_file_atomic(path, bytes, "episode store");
 }
 
-std::string read_all(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("episode store: cannot read " + path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
+std::string read_all(const std::string& path) { return read_file(path, "episode store"); }
 
 template <class T>
 void put(std::string& out, const T& v) {
@@ -234,7 +222,9 @@ Trajectory EpisodeStore::load_episode(int i) const {
   return t;
 }
 
-std::string EpisodeStore::video_path(int i) const { return episode_dir(i) + "/video.mp4"; }
+std::string EpisodeStore::video_path(int i) const { return episode_file(i, "video.mp4"); }
+
+std::string EpisodeStore::episode_file(int i, const std::string& name) const { return episode_dir(i) + "/" + name; }
 
 void EpisodeStore::abort_episode(int i, const Trajectory& t, const std::string& why) {
   const auto stamp = std::chrono::system_clock::now().time_since_epoch() / std::chrono::milliseconds(1);

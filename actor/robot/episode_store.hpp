@@ -39,6 +39,8 @@ class EpisodeStore {
   void save_episode(int i, const Trajectory& t);
   Trajectory load_episode(int i) const;  // throws lfh::Error naming the file for a damaged one
   std::string video_path(int i) const;
+  // A file of episode i's folder (the sim backend's verdict for a rehearsal's scripted person).
+  std::string episode_file(int i, const std::string& name) const;
   // An episode the person stopped (emergency stop, a fault): moved to aborted/, never trained.
   void abort_episode(int i, const Trajectory& t, const std::string& why);
   void save_reward(int i, bool success);

@@ -241,7 +241,7 @@ int body(int argc, char** argv) {
       store.save_episode(i, e.trajectory);
       write_episode_video(store.video_path(i), e, g->instruction, rc.control_hz);
       if (rig.sim)  // the rehearsal's scripted person reads the sim's verdict; no group carries it
-        std::ofstream(dir + "/pending/ep" + std::to_string(i) + "/sim_verdict") << (rig.sim->verdict() ? 1 : 0) << "\n";
+        std::ofstream(store.episode_file(i, "sim_verdict")) << (rig.sim->verdict() ? 1 : 0) << "\n";
       spdlog::info("episode {}/{} of {} ended ({}, {} safety clips); waiting for its reward", i + 1, g->k, g->group_id,
                    e.why, e.safety_clips);
       const std::optional<bool> reward = desk.wait_reward(i, store.video_path(i));

@@ -3,18 +3,13 @@
 #include <httplib.h>
 #include <spdlog/spdlog.h>
 
-#include <fstream>
+#include <filesystem>
 
 #include "common/error.hpp"
+#include "common/file_io.hpp"
 
 namespace lfh::robot {
 namespace {
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("robot page: cannot read " + path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
 
 // A press's result: 200, or 409 with why it did nothing.
 void answer(httplib::Response& res, const std::string& refused) {
@@ -35,7 +30,7 @@ bool int_param(const httplib::Request& req, const char* name, int& out) {
 }  // namespace
 
 Page::Page(Desk& desk, const std::string& bind, int port) : desk_(desk), server_(std::make_unique<httplib::Server>()) {
-  const std::string html = read_file(std::string(LFH_ROBOT_PAGE_DIR) + "/index.html");
+  const std::string html = read_file(std::string(LFH_ROBOT_PAGE_DIR) + "/index.html", "robot page");
   httplib::Server& s = *server_;
   s.Get("/", [html](const httplib::Request&, httplib::Response& res) { res.set_content(html, "text/html"); });
   s.Get("/api/state", [this](const httplib::Request&, httplib::Response& res) {
@@ -54,13 +49,12 @@ Page::Page(Desk& desk, const std::string& bind, int port) : desk_(desk), server_
   });
   s.Get(R"(/api/video/(\d+)\.mp4)", [this](const httplib::Request& req, httplib::Response& res) {
     const std::string path = desk_.video(std::stoi(req.matches[1]));
-    std::ifstream in(path, std::ios::binary);
-    if (path.empty() || !in) {
+    if (path.empty() || !std::filesystem::is_regular_file(path)) {
       res.status = 404;
       res.set_content("no video of episode " + std::string(req.matches[1]), "text/plain");
       return;
     }
-    res.set_content(std::string(std::istreambuf_iterator<char>(in), {}), "video/mp4");
+    res.set_content(read_file(path, "robot page"), "video/mp4");
   });
   s.Post("/api/reset_done",
          [this](const httplib::Request&, httplib::Response& res) { answer(res, desk_.press_reset_done()); });

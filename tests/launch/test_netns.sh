@@ -8,26 +8,17 @@
 # link cut, the learner's wait message names the silent actor; everything stops on SIGINT.
 # Needs root (ip netns); exits 77 (ctest: skipped) with the reason where it cannot run.
 # Usage: test_netns.sh BIN_DIR SOURCE_DIR
-set -euo pipefail
-bin="$(cd "$1" && pwd)" src="$(cd "$2" && pwd)"
+source "$(dirname "${BASH_SOURCE[0]}")/../support/shell.sh"
 skip() { echo "test_netns: SKIPPED: $*"; exit 77; }
-fail() { echo "FAILED: $*" >&2; exit 1; }
 [ "$(id -u)" = 0 ] || skip "needs root to make network namespaces (run ctest as root)"
 command -v ip > /dev/null || skip "no 'ip' command (iproute2)"
 tag="$$"
 sw="lfhsw$tag"
 ip netns add "$sw" 2> /dev/null || skip "cannot create a network namespace here (ip netns add failed)"
-dir="$(mktemp -d)"
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -INT "$p" 2> /dev/null || true; done
-  sleep 1
-  for p in "${pids[@]}"; do kill -KILL "$p" 2> /dev/null || true; done
+on_exit() {
   for h in 1 2 3; do ip netns del "lfh$h$tag" 2> /dev/null || true; done
   ip netns del "$sw" 2> /dev/null || true
-  rm -rf "$dir"
 }
-trap cleanup EXIT
 in_sw() { ip netns exec "$sw" "$@"; }
 on() { local h="$1"; shift; ip netns exec "lfh$h$tag" "$@"; }
 
