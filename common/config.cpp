@@ -119,6 +119,15 @@ SftConfig parse_sft(config::Node n) {
   return s;
 }
 
+PpoConfig parse_ppo(config::Node n) {
+  PpoConfig p;
+  p.gamma = n.get_double("gamma", p.gamma, 0, 1);
+  p.gae_lambda = n.get_double("gae_lambda", p.gae_lambda, 0, 1);
+  p.value_coef = n.get_double("value_coef", p.value_coef, 0, 100);
+  n.finish();
+  return p;
+}
+
 // A device setting's form (whether the device exists is the process's to say, at start).
 void check_device(const config::Node& n, const std::string& key, const std::string& value) {
   if (!std::regex_match(value, std::regex("cpu|cuda(:[0-9]+)?")))
@@ -127,7 +136,7 @@ void check_device(const config::Node& n, const std::string& key, const std::stri
 
 LearnerConfig parse_learner(config::Node n) {
   LearnerConfig l;
-  l.algorithm = n.get_enum("algorithm", l.algorithm, {"grpo", "lfh"});
+  l.algorithm = n.get_enum("algorithm", l.algorithm, {"grpo", "lfh", "ppo"});
   l.groups_per_step = static_cast<int>(n.get_int("groups_per_step", l.groups_per_step, 1, 4096));
   l.max_version_lag = static_cast<int>(n.get_int("max_version_lag", l.max_version_lag, 0, 1000));
   l.hindsight_timeout_s = n.get_double("hindsight_timeout_s", l.hindsight_timeout_s, 0.1, 86400);
@@ -161,6 +170,7 @@ LearnerConfig parse_learner(config::Node n) {
   l.checkpoint_every = static_cast<int>(n.get_int("checkpoint_every", l.checkpoint_every, 1, 1 << 30));
   l.seed = static_cast<uint64_t>(n.get_int("seed", static_cast<int64_t>(l.seed), 0, INT64_MAX));
   l.sft = parse_sft(n.section("sft"));
+  l.ppo = parse_ppo(n.section("ppo"));
   n.finish();
   check_device(n, "learner.device", l.device);
   if (l.dual_clip != 0 && l.dual_clip <= 1)
@@ -401,6 +411,7 @@ void dump(YAML::Emitter& e, const LearnerConfig& l) {
                                                                                   l.checkpoint_every)("seed", l.seed);
   Out{o.key("sft")}("epochs", l.sft.epochs)("batch", l.sft.batch)("lr", l.sft.lr)("val_fraction", l.sft.val_fraction)(
       "augment_shift", l.sft.augment_shift);
+  Out{o.key("ppo")}("gamma", l.ppo.gamma)("gae_lambda", l.ppo.gae_lambda)("value_coef", l.ppo.value_coef);
 }
 
 void dump(YAML::Emitter& e, const ActorConfig& a) {

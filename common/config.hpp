@@ -74,9 +74,18 @@ struct SftConfig {
   int augment_shift = 0;      // random image shift of up to this many pixels per sample (0 = off)
 };
 
+// PPO's critic and advantages (learner.algorithm = ppo): a value head on the policy's trunk,
+// GAE(gamma, gae_lambda) over each trajectory with its terminal reward, advantages normalised
+// over the step's samples; loss = L_clip + value_coef * 0.5 * (V - return)^2.
+struct PpoConfig {
+  double gamma = 0.99;
+  double gae_lambda = 0.95;
+  double value_coef = 0.5;
+};
+
 // The RL update (lfh-learner train); docs/ARCHITECTURE.md states its rules.
 struct LearnerConfig {
-  std::string algorithm = "lfh";     // grpo | lfh
+  std::string algorithm = "lfh";     // grpo | lfh | ppo
   int groups_per_step = 4;           // B: groups of the current policy version per update
   int max_version_lag = 0;           // accept groups this many versions old
   double hindsight_timeout_s = 120;  // wait for the relabeler's answer to each group
@@ -122,6 +131,7 @@ struct LearnerConfig {
   int checkpoint_every = 5;
   uint64_t seed = 1;
   SftConfig sft;
+  PpoConfig ppo;
 };
 
 struct ActorConfig {

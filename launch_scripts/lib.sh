@@ -57,9 +57,10 @@ lfh_need_config() {
 # (selection; X the random fraction), -fade (lambda times the share of uninformative original
 # groups, each step), -dec (the decoupled hindsight ratio) with -wcapX (its
 # weight cap), -klX (KL to the initial policy, beta X, on hindsight samples too), the prompt
-# ablations -noobjects / -nonothing / -nounsure; grpo and lfh both take -dualX (dual_clip, on
-# every term) and -stdX (exploration noise std X from the initial checkpoint on); grpo-dense is
-# GRPO on the dense progress reward (actor.reward = progress).
+# ablations -noobjects / -nonothing / -nounsure; every method takes -dualX (dual_clip, on
+# every term), -stdX (exploration noise std X from the initial checkpoint on) and -epN (N update
+# epochs per step); grpo-dense is GRPO on the dense progress reward (actor.reward = progress);
+# ppo is PPO with a value head (it takes -dense too).
 lfh_method() {
   METHOD_SETS=(--set learner.algorithm=lfh)
   RELABELER=1
@@ -68,8 +69,9 @@ lfh_method() {
     rephrase-only | reward-only | random-reward)
       METHOD_SETS+=(--set "relabeler.mode=$1"); return 0 ;;
     grpo | grpo-*) METHOD_SETS=(--set learner.algorithm=grpo); RELABELER=0 ;;
+    ppo | ppo-*) METHOD_SETS=(--set learner.algorithm=ppo); RELABELER=0 ;;
     lfh | lfh-*) METHOD_SETS+=(--set relabeler.mode=lfh) ;;
-    *) echo "$(basename "$0" .sh): unknown method '$1' (grpo[-options], lfh[-options], rephrase-only, reward-only, random-reward)" >&2
+    *) echo "$(basename "$0" .sh): unknown method '$1' (grpo[-options], ppo[-options], lfh[-options], rephrase-only, reward-only, random-reward)" >&2
        exit 2 ;;
   esac
   local opts opt
@@ -79,8 +81,12 @@ lfh_method() {
       echo "$(basename "$0" .sh): '$opt' in method '$1' needs a number (e.g. lam0.5)" >&2
       exit 2
     fi
-    if [ "$base" = grpo ] && [ -n "$opt" ] && [[ ! "$opt" =~ ^(std|dual|dense$) ]]; then
-      echo "$(basename "$0" .sh): '$opt' in method '$1' is an LfH option (grpo takes only stdX, dualX and dense)" >&2
+    if [[ "$opt" =~ ^ep ]] && ! [[ "$opt" =~ ^ep[1-9][0-9]*$ ]]; then
+      echo "$(basename "$0" .sh): '$opt' in method '$1' needs a whole number of epochs (e.g. ep4)" >&2
+      exit 2
+    fi
+    if [[ "$base" =~ ^(grpo|ppo)$ ]] && [ -n "$opt" ] && [[ ! "$opt" =~ ^(std|dual|ep|dense$) ]]; then
+      echo "$(basename "$0" .sh): '$opt' in method '$1' is an LfH option ($base takes only stdX, dualX, epN and dense)" >&2
       exit 2
     fi
     case "$opt" in
@@ -102,6 +108,7 @@ lfh_method() {
       dual[0-9]*) METHOD_SETS+=(--set "learner.dual_clip=${opt#dual}") ;;
       autocap) METHOD_SETS+=(--set learner.auto_cap=true) ;;
       std[0-9]*) METHOD_SETS+=(--set "learner.exploration_std=${opt#std}") ;;
+      ep[0-9]*) METHOD_SETS+=(--set "learner.epochs=${opt#ep}") ;;
       *) echo "$(basename "$0" .sh): unknown option '$opt' in method '$1'" >&2; exit 2 ;;
     esac
   done

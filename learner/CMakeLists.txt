@@ -1,6 +1,6 @@
 # lfh_learner: the learner's math and loop (loss terms, batches, the update, SFT, exploration
 # noise, the DDS training loop) on top of lfh_policy; lfh-learner is its command line.
-add_library(lfh_learner SHARED loss.cpp pack.cpp batch.cpp update.cpp sft.cpp exploration.cpp
+add_library(lfh_learner SHARED loss.cpp pack.cpp batch.cpp update.cpp value.cpp sft.cpp exploration.cpp
   eval_book.cpp inbox.cpp run_state.cpp step_record.cpp train.cpp work_planner.cpp)
 target_include_directories(lfh_learner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lfh_learner PUBLIC lfh_policy PRIVATE nlohmann_json::nlohmann_json)

@@ -32,7 +32,7 @@ double StepBatch::uninformative_share() const {
 }
 
 StepBatch build_batch(const std::vector<TrajectoryGroup>& given, const std::map<std::string, HindsightGroup>& hindsight,
-                      const policy::Tokenizer& tokenizer, const policy::Architecture& arch) {
+                      const policy::Tokenizer& tokenizer, const policy::Architecture& arch, bool every_group) {
   // Determinism: the batch follows group_id order, whatever order the groups arrived in.
   std::vector<const TrajectoryGroup*> groups;
   for (const auto& g : given) groups.push_back(&g);
@@ -49,9 +49,9 @@ StepBatch build_batch(const std::vector<TrajectoryGroup>& given, const std::map<
     u.group_id = g.group_id;
     const auto r = rewards_of(g);
     for (float x : r) u.mean_reward += x / std::max<size_t>(1, r.size());
-    u.grpo = has_variance(r);
+    u.grpo = every_group ? !r.empty() : has_variance(r);
     if (u.grpo) {
-      plans[gi].adv = group_advantages(r);
+      plans[gi].adv = every_group ? std::vector<float>(r.size(), 0.f) : group_advantages(r);
       plans[gi].tokens = tokenizer.encode(g.instruction);
     }
     if (auto it = hindsight.find(g.group_id); it != hindsight.end()) {
@@ -88,6 +88,7 @@ StepBatch build_batch(const std::vector<TrajectoryGroup>& given, const std::map<
   b.orig_adv = torch::zeros({n});
   b.hind_adv = torch::zeros({n});
   b.orig_mask = torch::zeros({n}, torch::kBool);
+  b.reward = torch::zeros({n});
   b.hind_mask = torch::zeros({n}, torch::kBool);
   int64_t row = 0;
   int64_t* row_group = b.row_group.data_ptr<int64_t>();
@@ -97,15 +98,18 @@ StepBatch build_batch(const std::vector<TrajectoryGroup>& given, const std::map<
   float* hadv = b.hind_adv.data_ptr<float>();
   bool* omask = b.orig_mask.data_ptr<bool>();
   bool* hmask = b.hind_mask.data_ptr<bool>();
+  float* reward = b.reward.data_ptr<float>();
   for (size_t gi = 0; gi < groups.size(); ++gi) {
     const GroupUse& u = b.groups[gi];
     if (!u.grpo && !u.hindsight) continue;
     const Plan& p = plans[gi];
     const TrajectoryGroup& g = *groups[gi];
-    for (size_t i = 0; i < g.trajectories.size(); ++i)
+    for (size_t i = 0; i < g.trajectories.size(); ++i) {
+      b.trajectory_begin.push_back(row);
       for (size_t si = 0; si < g.trajectories[i].steps.size(); ++si) {
         rows.put(row, g.trajectories[i].steps[si], arch, step_where(g, i, si));
         row_group[row] = static_cast<int64_t>(gi);
+        reward[row] = g.trajectories[i].reward;
         if (u.grpo) {
           omask[row] = true;
           oadv[row] = p.adv[i];
@@ -120,7 +124,9 @@ StepBatch build_batch(const std::vector<TrajectoryGroup>& given, const std::map<
         }
         ++row;
       }
+    }
   }
+  b.trajectory_begin.push_back(n);
   b.frames = rows.frames;
   b.proprio = rows.proprio;
   b.actions = rows.actions;
@@ -132,7 +138,7 @@ StepBatch StepBatch::to(const torch::Device& device) const {
   StepBatch b = *this;
   if (device == frames.device()) return b;
   for (torch::Tensor* t : {&b.frames, &b.proprio, &b.actions, &b.old_logprob, &b.row_group, &b.orig_tokens, &b.orig_adv,
-                           &b.orig_mask, &b.hind_tokens, &b.hind_adv, &b.hind_mask})
+                           &b.orig_mask, &b.hind_tokens, &b.hind_adv, &b.hind_mask, &b.reward})
     if (t->defined()) *t = t->to(device);
   return b;
 }

@@ -2,7 +2,8 @@
 // answers, turned into tensors. A row is one (trajectory, control step); it holds up to two
 // samples that share its observation: the original one (instruction g, advantage from R) when
 // the group has reward variance, and the hindsight one (g', advantage from R~) when the group
-// was RELABELED with variance in R~.
+// was RELABELED with variance in R~. For PPO (every_group) every group's rows hold an original
+// sample, whatever its rewards: the critic, not the group, is the baseline.
 #pragma once
 
 #include <torch/types.h>
@@ -34,7 +35,9 @@ struct StepBatch {
   torch::Tensor row_group;                         // int64 [N], index into `groups`
   torch::Tensor orig_tokens, orig_adv, orig_mask;  // [N, L] int64, [N] float, [N] bool
   torch::Tensor hind_tokens, hind_adv, hind_mask;
-  std::vector<GroupUse> groups;  // every group given, in group_id order
+  torch::Tensor reward;                   // float [N], the row's trajectory reward R
+  std::vector<int64_t> trajectory_begin;  // first row of each trajectory, then `rows`
+  std::vector<GroupUse> groups;           // every group given, in group_id order
   int64_t orig_samples = 0, hind_samples = 0;
 
   int groups_kept() const;  // groups that give gradient through either term
@@ -46,9 +49,11 @@ struct StepBatch {
 };
 
 // Throws lfh::Error naming the group for a frame that is not raw RGB of the policy's size or a
-// step without an action of the policy's dimension. `hindsight` may be empty (GRPO).
+// step without an action of the policy's dimension. `hindsight` may be empty (GRPO, PPO).
+// every_group (PPO): every group gives original samples; their advantages are left at 0 for
+// the update to compute from the critic.
 StepBatch build_batch(const std::vector<TrajectoryGroup>& groups,
                       const std::map<std::string, HindsightGroup>& hindsight, const policy::Tokenizer& tokenizer,
-                      const policy::Architecture& arch);
+                      const policy::Architecture& arch, bool every_group = false);
 
 }  // namespace lfh::learner

@@ -124,6 +124,10 @@ nlohmann::ordered_json StepRecord::to_json() const {
   j["loss_hindsight"] = us.loss_hindsight;
   j["loss_hindsight_capped"] = us.loss_hindsight_capped;
   j["kl"] = us.kl;
+  if (algorithm == "ppo") {
+    j["loss_value"] = us.loss_value;
+    j["value_explained_variance"] = us.value_explained_variance;
+  }
   j["clip_frac_grpo"] = us.clip_frac_grpo;
   j["clip_frac_hindsight"] = us.clip_frac_hindsight;
   j["dual_clip_frac"] = us.dual_clip_frac;

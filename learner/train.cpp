@@ -73,11 +73,13 @@ policy::PolicyNet apply_exploration_std(policy::PolicyNet& net, double std, bool
 }
 
 // The network and what trains it: from the newest checkpoint when resuming, else from the
-// initial (SFT) checkpoint; the frozen KL reference when kl_beta > 0.
+// initial (SFT) checkpoint; the frozen KL reference when kl_beta > 0; PPO's value head (a
+// fresh one, predicting 0, when starting from the initial checkpoint).
 struct Model {
   torch::Device device{torch::kCPU};
   policy::PolicyNet net{nullptr};
   std::optional<policy::PolicyNet> reference;
+  std::optional<ValueHead> value;
   std::unique_ptr<torch::optim::AdamW> optimizer;
   RunState state;
 };
@@ -127,13 +129,20 @@ Model open_model(const LearnerConfig& lc, const TrainOptions& opt, const Paths& 
   std::vector<torch::Tensor> params;
   for (const auto& p : m.net->parameters())
     if (p.requires_grad()) params.push_back(p);
+  if (lc.algorithm == "ppo") {
+    m.value.emplace(ValueHead(m.net->architecture().hidden));
+    (*m.value)->to(m.device);
+    for (const auto& p : (*m.value)->parameters()) params.push_back(p);
+  }
   m.optimizer = std::make_unique<torch::optim::AdamW>(params, torch::optim::AdamWOptions(lc.lr)
                                                                   .betas({lc.adam_beta1, lc.adam_beta2})
                                                                   .eps(lc.adam_eps)
                                                                   .weight_decay(lc.weight_decay));
   if (resume_from) {
-    m.state = RunState::restored(policy::load_checkpoint(*resume_from, m.net, m.optimizer.get(), chash), lc);
+    m.state = RunState::restored(
+        policy::load_checkpoint(*resume_from, m.net, m.optimizer.get(), chash, m.value ? m.value->get() : nullptr), lc);
     m.net->to(m.device);
+    if (m.value) (*m.value)->to(m.device);
     move_optimizer_state(*m.optimizer, m.device);
     spdlog::info("resumed from {} (step {}, policy version {})", *resume_from, m.state.step, m.state.version);
   } else {
@@ -322,6 +331,7 @@ std::string config_hash(const Config& config) {
   if (c.auto_lambda) j["auto_lambda"] = true;
   if (c.hindsight_ratio != "paper") j["hindsight_ratio"] = {c.hindsight_ratio, c.hindsight_weight_cap};
   if (c.kl_hindsight) j["kl_hindsight"] = true;
+  if (c.algorithm == "ppo") j["ppo"] = {c.ppo.gamma, c.ppo.gae_lambda, c.ppo.value_coef};
   j["seed"] = c.seed;
   return fnv1a64_hex(j.dump());
 }
@@ -381,14 +391,16 @@ int train(const Config& config, const TrainOptions& opt) {
   int64_t last_checkpoint_step = st.step;
   const auto checkpoint = [&] {
     const std::string where =
-        policy::save_checkpoint(paths.checkpoints, st.meta(net->architecture(), chash), net, model.optimizer.get());
+        policy::save_checkpoint(paths.checkpoints, st.meta(net->architecture(), chash), net, model.optimizer.get(),
+                                model.value ? model.value->get() : nullptr);
     last_checkpoint_step = st.step;
     std::filesystem::remove_all(resume_dir(paths));  // older than this one now
     spdlog::info("checkpoint {}", where);
   };
   const auto resume_point = [&] {
     const std::string where =
-        policy::save_checkpoint(resume_dir(paths), st.meta(net->architecture(), chash), net, model.optimizer.get());
+        policy::save_checkpoint(resume_dir(paths), st.meta(net->architecture(), chash), net, model.optimizer.get(),
+                                model.value ? model.value->get() : nullptr);
     for (const auto& e : std::filesystem::directory_iterator(resume_dir(paths)))
       if (e.path().filename() != std::filesystem::path(where).filename()) std::filesystem::remove_all(e.path());
     spdlog::debug("resume point {}", where);
@@ -418,11 +430,12 @@ int train(const Config& config, const TrainOptions& opt) {
 
     // 3. Build the batch; 4. update.
     const auto t_compute = Clock::now();
-    const StepBatch batch = build_batch(groups, answers, tokenizer, net->architecture()).to(model.device);
+    const StepBatch batch =
+        build_batch(groups, answers, tokenizer, net->architecture(), lc.algorithm == "ppo").to(model.device);
     // learner.hindsight_fade: hindsight weighs as much as the original groups are uninformative.
     const double lambda = lc.hindsight_fade ? st.lambda * batch.uninformative_share() : st.lambda;
     const UpdateStats us = update(net, *model.optimizer, batch, update_options(lc, st.cap, lambda), st.rng,
-                                  model.reference ? &*model.reference : nullptr);
+                                  model.reference ? &*model.reference : nullptr, model.value ? &*model.value : nullptr);
     st.advance(us, lc);
     const double compute_s = seconds_since(t_compute);
 

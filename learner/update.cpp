@@ -3,6 +3,7 @@
 #include <torch/torch.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include "common/error.hpp"
@@ -19,9 +20,17 @@ struct HindsightBase {
   int64_t capped = 0;
 };
 
+// What the original samples are measured against: the group advantages (GRPO, LfH) or, for
+// PPO, GAE advantages from the critic at theta_old, normalised over the step, and the return
+// targets of the value loss. [N] tensors over the batch's rows.
+struct OriginalBase {
+  torch::Tensor adv, returns;
+  double explained_variance = 0;
+};
+
 // One micro batch's forward: every term and what the stats need.
 struct MicroTerms {
-  torch::Tensor grpo, hindsight, hindsight_capped, kl, total;
+  torch::Tensor grpo, hindsight, hindsight_capped, kl, value, total;
   Surrogate g, h;
   torch::Tensor orig_rows, hind_rows;  // batch rows of the samples
   torch::Tensor orig_lp, hind_lp;      // new log-probs (with grad)
@@ -37,6 +46,57 @@ torch::Tensor logprob_of(policy::PolicyNet& net, const StepBatch& b, const torch
   return net->log_prob(
       net->mean(b.frames.index_select(0, rows), tokens.index_select(0, rows), b.proprio.index_select(0, rows)),
       b.actions.index_select(0, rows));
+}
+
+// V(o, g) of every row under its original instruction, without gradient.
+std::vector<float> values_of(policy::PolicyNet& net, ValueHead& value, const StepBatch& b, int micro_batch) {
+  torch::NoGradGuard ng;
+  std::vector<torch::Tensor> parts;
+  for (int64_t at = 0; at < b.rows; at += micro_batch) {
+    const int64_t end = std::min<int64_t>(at + micro_batch, b.rows);
+    const auto trunk =
+        net->trunk(net->stem(b.frames.slice(0, at, end)), net->encode_instruction(b.orig_tokens.slice(0, at, end)),
+                   b.proprio.slice(0, at, end));
+    parts.push_back(value->forward(trunk));
+  }
+  const auto v = torch::cat(parts).to(torch::kCPU, torch::kFloat32).contiguous();
+  return {v.data_ptr<float>(), v.data_ptr<float>() + v.numel()};
+}
+
+double variance(const std::vector<double>& x) {
+  if (x.size() < 2) return 0;
+  double mean = 0, ss = 0;
+  for (double v : x) mean += v / static_cast<double>(x.size());
+  for (double v : x) ss += (v - mean) * (v - mean);
+  return ss / static_cast<double>(x.size() - 1);
+}
+
+OriginalBase original_base(policy::PolicyNet& net, ValueHead* value, const StepBatch& b, const UpdateOptions& o) {
+  if (!o.ppo) return {b.orig_adv, {}, 0};
+  if (!value) throw Error("learner update: ppo needs a value head");
+  const std::vector<float> v = values_of(net, *value, b, o.micro_batch);
+  const auto reward = b.reward.to(torch::kCPU).contiguous();
+  std::vector<float> adv(b.rows), ret(b.rows);
+  for (size_t t = 0; t + 1 < b.trajectory_begin.size(); ++t) {
+    const int64_t begin = b.trajectory_begin[t], end = b.trajectory_begin[t + 1];
+    if (begin == end) continue;
+    const Gae g = gae({v.begin() + begin, v.begin() + end}, reward.data_ptr<float>()[begin], o.gamma, o.gae_lambda);
+    std::copy(g.advantages.begin(), g.advantages.end(), adv.begin() + begin);
+    std::copy(g.returns.begin(), g.returns.end(), ret.begin() + begin);
+  }
+  // Normalised over the step's samples, as PPO does: the scale of the returns is the critic's.
+  std::vector<double> a(adv.begin(), adv.end()), err(b.rows), r(ret.begin(), ret.end());
+  double mean = 0;
+  for (double x : a) mean += x / static_cast<double>(a.size());
+  const double sd = std::sqrt(variance(a));
+  for (auto& x : adv) x = static_cast<float>((x - mean) / (sd + 1e-8));
+  for (int64_t k = 0; k < b.rows; ++k) err[k] = r[k] - v[k];
+  OriginalBase ob;
+  const double var_r = variance(r);
+  ob.explained_variance = var_r > 0 ? 1.0 - variance(err) / var_r : 0.0;
+  ob.adv = torch::tensor(adv).to(b.frames.device());
+  ob.returns = torch::tensor(ret).to(b.frames.device());
+  return ob;
 }
 
 HindsightBase hindsight_base(policy::PolicyNet& net, const StepBatch& b, const UpdateOptions& o) {
@@ -61,15 +121,17 @@ HindsightBase hindsight_base(policy::PolicyNet& net, const StepBatch& b, const U
 }
 
 MicroTerms forward_micro(policy::PolicyNet& net, const StepBatch& b, const torch::Tensor& rows, const UpdateOptions& o,
-                         const HindsightBase& hb, policy::PolicyNet* reference) {
+                         const OriginalBase& ob, const HindsightBase& hb, policy::PolicyNet* reference,
+                         ValueHead* value) {
   MicroTerms m;
   const auto features = net->stem(b.frames.index_select(0, rows));
   const auto proprio = b.proprio.index_select(0, rows);
   const auto actions = b.actions.index_select(0, rows);
 
+  torch::Tensor trunk;  // of the original samples (PPO's value head reads it)
   const auto run = [&](const torch::Tensor& mask, const torch::Tensor& tokens, const torch::Tensor& adv,
-                       const torch::Tensor& old_logprob, torch::Tensor& rows_out, torch::Tensor& lp_out,
-                       Surrogate& s) -> int64_t {
+                       const torch::Tensor& old_logprob, torch::Tensor& rows_out, torch::Tensor& lp_out, Surrogate& s,
+                       torch::Tensor* trunk_out) -> int64_t {
     const auto pos = mask.index_select(0, rows).nonzero().squeeze(1);
     rows_out = rows.index_select(0, pos);
     const int64_t n = pos.numel();
@@ -78,13 +140,14 @@ MicroTerms forward_micro(policy::PolicyNet& net, const StepBatch& b, const torch
       return 0;
     }
     const auto lang = net->encode_instruction(tokens.index_select(0, rows_out));
-    const auto mean = net->head(features.index_select(0, pos), lang, proprio.index_select(0, pos));
-    lp_out = net->log_prob(mean, actions.index_select(0, pos));
+    const auto h = net->trunk(features.index_select(0, pos), lang, proprio.index_select(0, pos));
+    if (trunk_out) *trunk_out = h;
+    lp_out = net->log_prob(net->action_mean(h), actions.index_select(0, pos));
     s = clipped_surrogate(lp_out, old_logprob.index_select(0, rows_out), adv.index_select(0, rows_out), o.clip);
     return n;
   };
-  m.n_orig = run(b.orig_mask, b.orig_tokens, b.orig_adv, b.old_logprob, m.orig_rows, m.orig_lp, m.g);
-  m.n_hind = run(b.hind_mask, b.hind_tokens, hb.adv, hb.old_logprob, m.hind_rows, m.hind_lp, m.h);
+  m.n_orig = run(b.orig_mask, b.orig_tokens, ob.adv, b.old_logprob, m.orig_rows, m.orig_lp, m.g, &trunk);
+  m.n_hind = run(b.hind_mask, b.hind_tokens, hb.adv, hb.old_logprob, m.hind_rows, m.hind_lp, m.h, nullptr);
   m.grpo = m.g.loss;
   m.hindsight = m.h.loss;
   m.hindsight_capped = m.n_hind ? capped_hindsight(m.hindsight, o.lambda, o.cap) : m.hindsight;
@@ -103,7 +166,10 @@ MicroTerms forward_micro(policy::PolicyNet& net, const StepBatch& b, const torch
     }
     m.kl = k3_kl(torch::cat(lp), torch::cat(ref));
   }
-  m.total = m.grpo + m.hindsight_capped + o.kl_beta * m.kl;
+  m.value = zero_like_loss(features);
+  if (o.ppo && m.n_orig > 0)
+    m.value = 0.5 * ((*value)->forward(trunk) - ob.returns.index_select(0, m.orig_rows)).pow(2).mean();
+  m.total = m.grpo + m.hindsight_capped + o.kl_beta * m.kl + o.value_coef * m.value;
   return m;
 }
 
@@ -153,17 +219,23 @@ UpdateOptions update_options(const LearnerConfig& c, double cap, double lambda) 
   o.grad_clip = c.grad_clip;
   o.decoupled = c.hindsight_ratio == "decoupled";
   o.weight_cap = c.hindsight_weight_cap;
+  o.ppo = c.algorithm == "ppo";
+  o.gamma = c.ppo.gamma;
+  o.gae_lambda = c.ppo.gae_lambda;
+  o.value_coef = c.ppo.value_coef;
   return o;
 }
 
 UpdateStats update(policy::PolicyNet& net, torch::optim::Optimizer& optimizer, const StepBatch& b,
-                   const UpdateOptions& o, std::mt19937_64& rng, policy::PolicyNet* reference) {
+                   const UpdateOptions& o, std::mt19937_64& rng, policy::PolicyNet* reference, ValueHead* value) {
   UpdateStats st;
   if (b.rows == 0) return st;
   net->train();
   std::vector<torch::Tensor> params;
   for (const auto& p : net->parameters())
     if (p.requires_grad()) params.push_back(p);
+  if (value)
+    for (const auto& p : (*value)->parameters()) params.push_back(p);
 
   std::vector<int> samples(b.rows);
   {
@@ -171,7 +243,9 @@ UpdateStats update(policy::PolicyNet& net, torch::optim::Optimizer& optimizer, c
     const auto sum = (om + hm).cpu().contiguous();
     std::copy(sum.data_ptr<int>(), sum.data_ptr<int>() + b.rows, samples.begin());
   }
-  const HindsightBase hb = hindsight_base(net, b, o);  // before any step: theta_old
+  const OriginalBase ob = original_base(net, value, b, o);  // before any step: theta_old
+  st.value_explained_variance = ob.explained_variance;
+  const HindsightBase hb = hindsight_base(net, b, o);
   if (!hb.weights.empty()) {
     st.weight_hindsight_q10 = quantile(hb.weights, 0.1);
     st.weight_hindsight_q50 = quantile(hb.weights, 0.5);
@@ -191,7 +265,7 @@ UpdateStats update(policy::PolicyNet& net, torch::optim::Optimizer& optimizer, c
       for (const auto& [mb, me] : micros) {
         const auto rows =
             torch::tensor(std::vector<int64_t>(order.begin() + mb, order.begin() + me)).to(b.frames.device());
-        MicroTerms m = forward_micro(net, b, rows, o, hb, reference);
+        MicroTerms m = forward_micro(net, b, rows, o, ob, hb, reference, value);
         if (first) {
           st.grad_norm_grpo = grad_norm_of(m.grpo, params);
           st.grad_norm_hindsight = grad_norm_of(m.hindsight_capped, params);
@@ -203,6 +277,7 @@ UpdateStats update(policy::PolicyNet& net, torch::optim::Optimizer& optimizer, c
         st.loss_hindsight += m.hindsight.item<double>();
         st.loss_hindsight_capped += m.hindsight_capped.item<double>();
         st.kl += m.kl.item<double>();
+        st.loss_value += m.value.item<double>();
         st.loss += m.total.item<double>();
         ++st.micro_batches;
         if (m.n_orig) {
@@ -236,6 +311,7 @@ UpdateStats update(policy::PolicyNet& net, torch::optim::Optimizer& optimizer, c
   st.loss_hindsight /= nm;
   st.loss_hindsight_capped /= nm;
   st.kl /= nm;
+  st.loss_value /= nm;
   st.loss /= nm;
   st.grad_norm /= std::max(1, st.optimizer_steps);
   st.clip_frac_grpo = n_g > 0 ? clipped_g / n_g : 0;
@@ -254,12 +330,14 @@ UpdateStats update(policy::PolicyNet& net, torch::optim::Optimizer& optimizer, c
 LossReport loss_report(policy::PolicyNet& net, const StepBatch& b, const UpdateOptions& o,
                        policy::PolicyNet* reference) {
   LossReport rep;
+  if (o.ppo) throw Error("lfh-learner loss: algorithm ppo has no loss report (its value term needs the critic)");
   if (b.rows == 0) return rep;
   torch::NoGradGuard ng;
   net->eval();
   const auto rows = torch::arange(b.rows, torch::TensorOptions(torch::kInt64).device(b.frames.device()));
+  const OriginalBase ob = original_base(net, nullptr, b, o);
   const HindsightBase hb = hindsight_base(net, b, o);
-  MicroTerms m = forward_micro(net, b, rows, o, hb, reference);
+  MicroTerms m = forward_micro(net, b, rows, o, ob, hb, reference, nullptr);
   rep.loss_grpo = m.grpo.item<double>();
   rep.loss_hindsight = m.hindsight.item<double>();
   rep.loss_hindsight_capped = m.hindsight_capped.item<double>();

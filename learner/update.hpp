@@ -5,7 +5,8 @@
 //   L_m = L_GRPO,m + lambda * min(L_H,m, c) + beta * KL_m
 //
 // each term a token-mean over that micro batch's samples of its kind; the stem runs once per
-// row, the head once for g and once for g'.
+// row, the head once for g and once for g'. PPO (options.ppo) takes the original term with GAE
+// advantages from its critic instead of the group's, and adds value_coef * the value loss.
 #pragma once
 
 #include <torch/nn/module.h>
@@ -17,6 +18,7 @@
 #include "common/config.hpp"
 #include "learner/batch.hpp"
 #include "learner/loss.hpp"
+#include "learner/value.hpp"
 #include "policy/network.hpp"
 
 namespace lfh::learner {
@@ -33,6 +35,8 @@ struct UpdateOptions {
   double grad_clip = 1.0;     // 0: off
   bool decoupled = false;     // learner.hindsight_ratio = decoupled (LearnerConfig says how)
   double weight_cap = 1.0;    // caps the decoupled off-policy weight
+  bool ppo = false;           // learner.algorithm = ppo (PpoConfig says how)
+  double gamma = 0.99, gae_lambda = 0.95, value_coef = 0.5;
 };
 
 struct UpdateStats {
@@ -50,15 +54,20 @@ struct UpdateStats {
   double grad_norm = 0;                                // mean pre-clip norm over optimizer steps
   double grad_norm_grpo = 0, grad_norm_hindsight = 0;  // of each term alone, first micro batch
   std::vector<double> hindsight_losses;                // uncapped, per micro batch with hindsight samples
+  // PPO only: the value loss (mean over micro batches) and how much of the returns' variance
+  // the critic explained before the update, 1 - Var(return - V) / Var(return).
+  double loss_value = 0, value_explained_variance = 0;
 };
 
 // The update's options from the learner config, with hindsight cap `cap` and weight `lambda`
 // (the configured ones, or the auto values in force).
 UpdateOptions update_options(const LearnerConfig& config, double cap, double lambda);
 
-// `reference` may be null (kl_beta must then be 0).
+// `reference` may be null (kl_beta must then be 0); `value` is PPO's critic (null otherwise),
+// its parameters in `optimizer` beside the policy's.
 UpdateStats update(policy::PolicyNet& net, torch::optim::Optimizer& optimizer, const StepBatch& batch,
-                   const UpdateOptions& options, std::mt19937_64& rng, policy::PolicyNet* reference);
+                   const UpdateOptions& options, std::mt19937_64& rng, policy::PolicyNet* reference,
+                   ValueHead* value = nullptr);
 
 // One sample's view for `lfh-learner loss --json`.
 struct SampleTerm {
@@ -72,7 +81,8 @@ struct LossReport {
   double clip_frac_grpo = 0, clip_frac_hindsight = 0;
   std::vector<SampleTerm> samples;
 };
-// Every loss term of the batch taken as one micro batch, without touching the network.
+// Every loss term of the batch taken as one micro batch, without touching the network. Not for
+// PPO (throws lfh::Error: the report has no value term).
 LossReport loss_report(policy::PolicyNet& net, const StepBatch& batch, const UpdateOptions& options,
                        policy::PolicyNet* reference);
 

@@ -32,7 +32,7 @@ void write_file(const fs::path& p, const void* data, size_t size) {
 }  // namespace
 
 std::string save_checkpoint(const std::string& dir, const CheckpointMeta& meta, PolicyNet& net,
-                            torch::optim::Optimizer* optimizer) {
+                            torch::optim::Optimizer* optimizer, const torch::nn::Module* value_head) {
   char name[32];
   std::snprintf(name, sizeof name, "step_%06lld", static_cast<long long>(meta.step));
   const fs::path final_dir = fs::path(dir) / name;
@@ -58,6 +58,10 @@ std::string save_checkpoint(const std::string& dir, const CheckpointMeta& meta, 
   const auto params = encode_parameters(*net);
   write_file(tmp / "policy.lfhw", params.data(), params.size());
   if (optimizer) torch::save(*optimizer, (tmp / "optimizer.pt").string());
+  if (value_head) {
+    const auto value = encode_parameters(*value_head);
+    write_file(tmp / "value.lfhw", value.data(), value.size());
+  }
   write_file(tmp / "meta.json", text.data(), text.size());  // last: its presence marks a whole checkpoint
   fs::remove_all(final_dir);
   fs::rename(tmp, final_dir);
@@ -108,7 +112,7 @@ CheckpointMeta read_checkpoint_meta(const std::string& path) {
 }
 
 CheckpointMeta load_checkpoint(const std::string& path, PolicyNet& net, torch::optim::Optimizer* optimizer,
-                               const std::string& config_hash) {
+                               const std::string& config_hash, torch::nn::Module* value_head) {
   CheckpointMeta m = read_checkpoint_meta(path);
   const std::string theirs = Architecture::from_json(m.architecture).hash();
   const std::string mine = net->architecture().hash();
@@ -123,6 +127,11 @@ CheckpointMeta load_checkpoint(const std::string& path, PolicyNet& net, torch::o
     if (!fs::exists(fs::path(path) / "optimizer.pt"))
       throw Error("checkpoint " + path + ": has no optimizer state (an SFT checkpoint cannot be resumed as RL)");
     torch::load(*optimizer, (fs::path(path) / "optimizer.pt").string());
+  }
+  if (value_head) {
+    if (!fs::exists(fs::path(path) / "value.lfhw"))
+      throw Error("checkpoint " + path + ": has no value head (value.lfhw): it was not written by a PPO run");
+    decode_parameters(read_bytes(fs::path(path) / "value.lfhw"), *value_head);
   }
   return m;
 }

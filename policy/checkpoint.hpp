@@ -1,6 +1,7 @@
 // Learner checkpoints: one directory per step under <dir>/step_NNNNNN/ holding meta.json
 // (version, step, architecture, config hash, RNG state, counters), policy.lfhw (the parameter
-// codec's bytes) and optimizer.pt (torch's archive of the optimizer state). Written into a
+// codec's bytes), optimizer.pt (torch's archive of the optimizer state) and, for PPO, value.lfhw
+// (its value head, in the same codec). Written into a
 // temporary directory and renamed, so a crash never leaves a half checkpoint as the newest.
 #pragma once
 
@@ -30,9 +31,9 @@ struct CheckpointMeta {
   std::string kind = "rl";  // "sft", "init" (untrained, lfh-learner init) or "rl"
 };
 
-// Returns the checkpoint's directory.
+// Returns the checkpoint's directory. `value_head` may be null (every algorithm but PPO).
 std::string save_checkpoint(const std::string& dir, const CheckpointMeta& meta, PolicyNet& net,
-                            torch::optim::Optimizer* optimizer);
+                            torch::optim::Optimizer* optimizer, const torch::nn::Module* value_head = nullptr);
 
 // The newest step_* directory under `dir` that has a meta.json, if any.
 std::optional<std::string> newest_checkpoint(const std::string& dir);
@@ -43,10 +44,11 @@ std::string resolve_checkpoint(const std::string& path);
 CheckpointMeta read_checkpoint_meta(const std::string& path);
 
 // Loads into `net` (which must have the checkpoint's architecture) and, if given, the
-// optimizer. Throws lfh::Error naming the checkpoint for another architecture, or for another
-// config when `config_hash` is non-empty.
+// optimizer and the value head. Throws lfh::Error naming the checkpoint for another
+// architecture, for another config when `config_hash` is non-empty, and for a value head asked
+// of a checkpoint without one.
 CheckpointMeta load_checkpoint(const std::string& path, PolicyNet& net, torch::optim::Optimizer* optimizer,
-                               const std::string& config_hash = "");
+                               const std::string& config_hash = "", torch::nn::Module* value_head = nullptr);
 
 // A network built from the checkpoint's own architecture, with its weights.
 PolicyNet load_policy(const std::string& path, CheckpointMeta* meta = nullptr);

@@ -209,6 +209,11 @@ torch::Tensor PolicyNetImpl::encode_instruction(const torch::Tensor& tokens) {
 
 torch::Tensor PolicyNetImpl::head(const torch::Tensor& features, const torch::Tensor& lang,
                                   const torch::Tensor& proprio) {
+  return action_mean(trunk(features, lang, proprio));
+}
+
+torch::Tensor PolicyNetImpl::trunk(const torch::Tensor& features, const torch::Tensor& lang,
+                                   const torch::Tensor& proprio) {
   auto x = features;
   for (size_t b = 0; b < film_convs_->size(); ++b) {
     const auto gb = film_params_[b]->as<torch::nn::Linear>()->forward(lang).chunk(2, 1);
@@ -219,9 +224,10 @@ torch::Tensor PolicyNetImpl::head(const torch::Tensor& features, const torch::Te
   const auto v = torch::relu(visual_fc_->forward(x.flatten(1)));
   const auto in = arch_.encoder == "gru" ? torch::cat({v, proprio * proprio_scale_, lang}, 1)
                                          : torch::cat({v, proprio * proprio_scale_}, 1);
-  const auto h = torch::relu(fuse_fc_->forward(in));
-  return mean_fc_->forward(h);
+  return torch::relu(fuse_fc_->forward(in));
 }
+
+torch::Tensor PolicyNetImpl::action_mean(const torch::Tensor& trunk) { return mean_fc_->forward(trunk); }
 
 torch::Tensor PolicyNetImpl::mean(const torch::Tensor& frames, const torch::Tensor& tokens,
                                   const torch::Tensor& proprio) {

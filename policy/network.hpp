@@ -56,6 +56,10 @@ class PolicyNetImpl : public torch::nn::Module {
   torch::Tensor encode_instruction(const torch::Tensor& tokens);
   // Stem features, instruction encoding and proprio [B, proprio_dim] -> action mean [B, A].
   torch::Tensor head(const torch::Tensor& features, const torch::Tensor& lang, const torch::Tensor& proprio);
+  // head() in its two parts: the trunk [B, hidden] (what PPO's value head reads too) and the
+  // action mean computed from it.
+  torch::Tensor trunk(const torch::Tensor& features, const torch::Tensor& lang, const torch::Tensor& proprio);
+  torch::Tensor action_mean(const torch::Tensor& trunk);
   torch::Tensor mean(const torch::Tensor& frames, const torch::Tensor& tokens, const torch::Tensor& proprio);
   // The floored log-std [A].
   torch::Tensor log_std() const;

@@ -1,22 +1,33 @@
 # Tests mirror the source tree. One Catch2 main object; ctest labels: quick (in-process, a few
 # seconds) and slow (several processes over DDS, or long loops).
-add_library(lfh_catch_main OBJECT support/catch_main.cpp)
-target_link_libraries(lfh_catch_main PUBLIC Catch2::Catch2)
+# Test code is compiled at -O1: it is glue around the libraries (which keep -O2), and its
+# units compile ~25 % faster (docs/PERFORMANCE.md, Build). Tests spell goals and options as
+# aggregates with their leading fields only, so -Wextra's missing-initializer warning is off.
+function(lfh_test_code target)
+  target_compile_options(${target} PRIVATE -O1 -Wno-missing-field-initializers)
+endfunction()
 
 add_library(lfh_test_support STATIC support/process.cpp support/samples.cpp)
 target_link_libraries(lfh_test_support PUBLIC lfh_common Catch2::Catch2)
 target_compile_definitions(lfh_test_support PUBLIC
   LFH_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
   LFH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+lfh_test_code(lfh_test_support)
+
+add_library(lfh_catch_main OBJECT support/catch_main.cpp)
+target_link_libraries(lfh_catch_main PUBLIC lfh_test_support)
+lfh_test_code(lfh_catch_main)
 
 add_executable(lfh-test-peer support/peer.cpp)
 target_link_libraries(lfh-test-peer PRIVATE lfh_test_support)
+lfh_test_code(lfh-test-peer)
 
 # lfh_add_test(NAME LABEL SOURCES... [DEPENDS targets...])
 function(lfh_add_test name label)
   cmake_parse_arguments(T "" "" "SOURCES;DEPENDS" ${ARGN})
   add_executable(${name} ${T_SOURCES} $<TARGET_OBJECTS:lfh_catch_main>)
   target_link_libraries(${name} PRIVATE lfh_test_support Catch2::Catch2)
+  lfh_test_code(${name})
   if(T_DEPENDS)
     add_dependencies(${name} ${T_DEPENDS})
   endif()
@@ -35,12 +46,6 @@ lfh_add_test(test_transport slow SOURCES common/test_transport.cpp DEPENDS lfh-t
 lfh_add_test(test_record_replay slow SOURCES tools/test_record_replay.cpp
   DEPENDS lfh-record lfh-replay lfh-status)
 
-# Tests that include torch headers reuse the one precompiled torch header (policy/).
-function(lfh_add_torch_test name label)
-  lfh_add_test(${name} ${label} ${ARGN})
-  target_link_libraries(${name} PRIVATE lfh_policy)
-  lfh_use_torch_pch(${name})
-endfunction()
 
 lfh_add_test(test_grammar quick SOURCES tasks/test_grammar.cpp)
 target_link_libraries(test_grammar PRIVATE lfh_tasks)
@@ -49,12 +54,6 @@ target_link_libraries(test_suites PRIVATE lfh_tasks)
 lfh_add_test(test_compare quick SOURCES tools/test_compare.cpp)
 target_link_libraries(test_compare PRIVATE lfh_compare)
 
-lfh_add_torch_test(test_weights_codec quick SOURCES policy/test_weights_codec.cpp)
-lfh_add_torch_test(test_policy quick SOURCES policy/test_policy.cpp)
-lfh_add_torch_test(test_loss quick SOURCES learner/test_loss.cpp)
-target_link_libraries(test_loss PRIVATE lfh_learner)
-lfh_add_torch_test(test_update quick SOURCES learner/test_update.cpp)
-target_link_libraries(test_update PRIVATE lfh_learner)
 # The Inbox includes no torch header: a plain test against lfh_learner.
 lfh_add_test(test_inbox quick SOURCES learner/test_inbox.cpp)
 target_link_libraries(test_inbox PRIVATE lfh_learner)
@@ -63,17 +62,11 @@ lfh_add_test(test_sim quick SOURCES actor/test_sim.cpp)
 target_link_libraries(test_sim PRIVATE lfh_sim)
 lfh_add_test(test_expert slow SOURCES actor/test_expert.cpp)
 target_link_libraries(test_expert PRIVATE lfh_actor)
-lfh_add_torch_test(test_actor slow SOURCES actor/test_actor.cpp DEPENDS lfh-actor)
-target_link_libraries(test_actor PRIVATE lfh_learner)
 
 lfh_add_test(test_rules quick SOURCES relabeler/test_rules.cpp)
 target_link_libraries(test_rules PRIVATE lfh_relabel)
 
-lfh_add_torch_test(test_e2e slow SOURCES system/test_e2e.cpp DEPENDS lfh-actor lfh-learner lfh-relabeler lfh-record)
-target_link_libraries(test_e2e PRIVATE lfh_learner nlohmann_json::nlohmann_json)
 
-lfh_add_torch_test(test_sft slow SOURCES learner/test_sft.cpp)
-target_link_libraries(test_sft PRIVATE lfh_learner lfh_actor)
 
 lfh_add_test(test_openai slow SOURCES relabeler/test_openai.cpp DEPENDS lfh-vlm-stub)
 target_link_libraries(test_openai PRIVATE lfh_relabel lfh_video ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
@@ -81,8 +74,33 @@ target_link_libraries(test_openai PRIVATE lfh_relabel lfh_video ${OpenCV_LIBS} n
 lfh_add_test(test_fixture slow SOURCES relabeler/test_fixture.cpp DEPENDS lfh-relabeler)
 target_link_libraries(test_fixture PRIVATE lfh_relabel)
 
-lfh_add_torch_test(test_cold_start slow SOURCES system/test_cold_start.cpp)
-target_link_libraries(test_cold_start PRIVATE lfh_learner lfh_actor lfh_relabel)
+
+# The tests that include torch are one executable, test_torch, compiled in two unity batches:
+# every torch translation unit pays the header's ~8 s before its first line
+# (policy/CMakeLists.txt), and eight executables paid it eight times. ctest keeps one entry per
+# file, named for it and selected by Catch2's filename tag (-#: "[#test_policy]").
+set(LFH_TORCH_UNIT_TESTS policy/test_weights_codec.cpp policy/test_policy.cpp learner/test_loss.cpp
+  learner/test_update.cpp learner/test_ppo.cpp)
+set(LFH_TORCH_SYSTEM_TESTS actor/test_actor.cpp learner/test_sft.cpp system/test_e2e.cpp
+  system/test_cold_start.cpp)
+add_executable(test_torch ${LFH_TORCH_UNIT_TESTS} ${LFH_TORCH_SYSTEM_TESTS} $<TARGET_OBJECTS:lfh_catch_main>)
+target_link_libraries(test_torch PRIVATE lfh_test_support lfh_learner lfh_actor lfh_relabel
+  nlohmann_json::nlohmann_json Catch2::Catch2)
+lfh_use_torch_pch(test_torch)
+lfh_test_code(test_torch)
+set_target_properties(test_torch PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+set_source_files_properties(${LFH_TORCH_UNIT_TESTS} PROPERTIES UNITY_GROUP unit)
+set_source_files_properties(${LFH_TORCH_SYSTEM_TESTS} PROPERTIES UNITY_GROUP system)
+add_dependencies(test_torch lfh-actor lfh-learner lfh-relabeler lfh-record)
+foreach(src ${LFH_TORCH_UNIT_TESTS} ${LFH_TORCH_SYSTEM_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  set(label slow)
+  if(src IN_LIST LFH_TORCH_UNIT_TESTS)
+    set(label quick)
+  endif()
+  add_test(NAME ${name} COMMAND test_torch "-#" "[#${name}]" --warn NoTests --reporter compact)
+  set_tests_properties(${name} PROPERTIES LABELS ${label} TIMEOUT 600)
+endforeach()
 
 # The launchers' shell library: locks shared by two launchers on one experiment folder.
 add_test(NAME test_launch_lib COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/test_launch_lib.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin)

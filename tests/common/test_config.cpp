@@ -147,7 +147,7 @@ actor:
   CHECK(c.learner.epochs == 2);  // default
   CHECK(c.actor.k == 4);
   CHECK(c.actor.suite == "heldout_task");
-  CHECK_THROWS_WITH(parse_config("learner:\n  algorithm: ppo\n", "bad.yaml"), Contains("learner.algorithm"));
+  CHECK_THROWS_WITH(parse_config("learner:\n  algorithm: trpo\n", "bad.yaml"), Contains("learner.algorithm"));
   CHECK_THROWS_WITH(parse_config("learner:\n  dual_clip: 0.5\n", "bad.yaml"), Contains("dual_clip"));
   CHECK_THROWS_WITH(parse_config("policy:\n  image_size: 30\n", "bad.yaml"), Contains("multiple of 8"));
   CHECK_THROWS_WITH(parse_config("policy:\n  stem_channels: [8, x]\n", "bad.yaml"), Contains("policy.stem_channels"));

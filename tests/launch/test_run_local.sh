@@ -3,7 +3,8 @@
 # stage of run_local.sh — demonstrations, SFT, its evaluations, GRPO and LfH over DDS, frozen
 # evaluations of every checkpoint, the report — with the binaries of this build. Checks the
 # run folder a user looks at, the terminal's progress (counts and step lines, no log flood),
-# that nothing it started is left running, and that a second run resumes instead of redoing.
+# that nothing it started is left running, that a second run resumes instead of redoing, and that
+# a PPO run interrupted mid-training resumes with its value head.
 # Usage: test_run_local.sh BIN_DIR SOURCE_DIR
 set -euo pipefail
 bin="$(cd "$1" && pwd)" src="$2"
@@ -55,10 +56,10 @@ for m in grpo lfh; do
 done
 # Interrupted during training (SIGTERM, as Ctrl-C reaches a foreground job as SIGINT): every
 # process stops, the learner leaves a checkpoint, and the next run resumes from it to the end
-# with one metrics line per step.
+# with one metrics line per step. PPO here: its value head goes through the checkpoint too.
 sed 's/^  steps: 2/  steps: 6/' "$src/tests/launch/tiny_local.yaml" > "$dir/six.yaml"
 LFH_SKIP_INSTALL=1 LFH_BIN="$bin" LFH_RUNS="$dir/runs" LFH_DOMAIN=57 LFH_DEMO_GROUPS=12 LFH_EVAL_EPISODES=1 \
-  LFH_METHODS=grpo "$src/launch_scripts/run_local.sh" u "$dir/six.yaml" > "$dir/out3.txt" 2>&1 &
+  LFH_METHODS=ppo "$src/launch_scripts/run_local.sh" u "$dir/six.yaml" > "$dir/out3.txt" 2>&1 &
 launcher=$!
 for _ in $(seq 600); do grep -q " step 2/6 " "$dir/out3.txt" && break; sleep 0.2; done
 grep -q " step 2/6 " "$dir/out3.txt" || fail "no second step to interrupt after: $(tail -5 "$dir/out3.txt")"
@@ -67,15 +68,18 @@ rc=0; wait "$launcher" || rc=$?
 [ "$rc" -eq 130 ] || fail "interrupted launcher exited $rc: $(tail -5 "$dir/out3.txt")"
 grep -q "interrupted, stopping every process" "$dir/out3.txt" || fail "no interruption message"
 ! pgrep -f -- "--domain 57" > /dev/null || fail "processes left after the interrupt: $(pgrep -af -- '--domain 57')"
-ls "$dir/runs/u/grpo/checkpoints" | grep -q step_ || fail "no checkpoint after the interrupt"
-had=$(wc -l < "$dir/runs/u/grpo/metrics.jsonl")
+ls "$dir/runs/u/ppo/checkpoints" | grep -q step_ || fail "no checkpoint after the interrupt"
+ls "$dir"/runs/u/ppo/checkpoints/step_*/value.lfhw > /dev/null 2>&1 || fail "a PPO checkpoint without its value head"
+had=$(wc -l < "$dir/runs/u/ppo/metrics.jsonl")
 [ "$had" -ge 2 ] && [ "$had" -lt 6 ] || fail "$had steps when interrupted"
 LFH_SKIP_INSTALL=1 LFH_BIN="$bin" LFH_RUNS="$dir/runs" LFH_DOMAIN=57 LFH_DEMO_GROUPS=12 LFH_EVAL_EPISODES=1 \
-  LFH_METHODS=grpo "$src/launch_scripts/run_local.sh" u "$dir/six.yaml" > "$dir/out4.txt" 2>&1 ||
+  LFH_METHODS=ppo "$src/launch_scripts/run_local.sh" u "$dir/six.yaml" > "$dir/out4.txt" 2>&1 ||
   fail "the resumed run failed: $(tail -n 20 "$dir/out4.txt")"
 grep -q "resumed" "$dir/out4.txt" || fail "the second run did not resume: $(grep -m5 'step\|train' "$dir/out4.txt")"
-[ "$(jq -s -c 'map(.step)' "$dir/runs/u/grpo/metrics.jsonl")" = "[1,2,3,4,5,6]" ] ||
-  fail "steps after the resume: $(jq -s -c 'map(.step)' "$dir/runs/u/grpo/metrics.jsonl")"
+[ "$(jq -s -c 'map(.step)' "$dir/runs/u/ppo/metrics.jsonl")" = "[1,2,3,4,5,6]" ] ||
+  fail "steps after the resume: $(jq -s -c 'map(.step)' "$dir/runs/u/ppo/metrics.jsonl")"
+[ "$(jq -s -c 'map(.algorithm == "ppo" and (.loss_value | type) == "number") | all' "$dir/runs/u/ppo/metrics.jsonl")" = true ] ||
+  fail "PPO metrics without loss_value: $(head -c 400 "$dir/runs/u/ppo/metrics.jsonl")"
 
 # A hung process (SIGSTOP: alive to kill -0, silent on the heartbeats) stops the run within
 # LFH_STALE_S, named, and the launcher leaves nothing behind (the stopped actor included).

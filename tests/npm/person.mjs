@@ -18,11 +18,14 @@ const groups = Number(option("--groups", "0"));
 const flipFirst = rest.includes("--flip-first");
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
+// Chromium's profile is a fresh folder per run, removed when the person exits however it ends.
+const profile = fs.mkdtempSync("/tmp/lfh-chromium-");
+process.on("exit", () => fs.rmSync(profile, { recursive: true, force: true }));
 const browser = await puppeteer.launch({
   executablePath: "/usr/bin/chromium",
   headless: true,
   args: ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run", "--disable-background-networking",
-         "--disable-component-update", "--disable-sync", "--user-data-dir=" + fs.mkdtempSync("/tmp/lfh-chromium-")],
+         "--disable-component-update", "--disable-sync", "--user-data-dir=" + profile],
 });
 const page = await browser.newPage();
 

@@ -2,19 +2,39 @@
 
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 
 namespace lfh::test {
 
 std::string bin(const std::string& name) { return std::string(LFH_BIN_DIR) + "/" + name; }
 
+namespace {
+std::string& scratch_path() {
+  static std::string path;
+  return path;
+}
+}  // namespace
+
 std::string scratch_dir() {
-  static const std::string dir = [] {
-    auto d = std::filesystem::temp_directory_path() / ("lfh-test-" + std::to_string(getpid()));
+  std::string& path = scratch_path();
+  if (path.empty()) {
+    const auto d = std::filesystem::temp_directory_path() / ("lfh-test-" + std::to_string(getpid()));
     std::filesystem::create_directories(d);
-    return d.string();
-  }();
-  return dir;
+    path = d.string();
+  }
+  return path;
+}
+
+void end_scratch(bool passed) {
+  const std::string& path = scratch_path();
+  if (path.empty()) return;
+  if (!passed) {
+    std::fprintf(stderr, "test files kept in %s\n", path.c_str());
+    return;
+  }
+  std::error_code ec;  // a folder that cannot be removed is not a test failure
+  std::filesystem::remove_all(path, ec);
 }
 
 TransportConfig on_domain(uint32_t id) {

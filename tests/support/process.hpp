@@ -12,8 +12,10 @@ namespace lfh::test {
 
 // Path of a binary in build/bin.
 std::string bin(const std::string& name);
-// A fresh scratch directory for this test process.
+// A fresh scratch directory for this test process, made on first use.
 std::string scratch_dir();
+// At the end of the test process: removes the scratch directory if `passed`, else prints its path.
+void end_scratch(bool passed);
 
 // A child process whose output lands in scratch_dir().
 class Process : public Subprocess {

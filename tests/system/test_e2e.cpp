@@ -164,7 +164,7 @@ TEST_CASE("learner, relabeler and actor train over DDS and stop cleanly", "[e2e]
     // (random-reward mode keeps g' = g).
     const auto& named = lines[i]["hindsight"];
     REQUIRE(named.is_array());
-    CHECK(named.size() == lines[i]["relabel"].value("RELABELED", 0));
+    CHECK(static_cast<int>(named.size()) == lines[i]["relabel"].value("RELABELED", 0));
     for (const auto& n : named) {
       CHECK_FALSE(n["instruction"].get<std::string>().empty());
       CHECK(n["hindsight"].get<std::string>() == n["instruction"].get<std::string>());
