@@ -45,6 +45,14 @@ endif()
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Winvalid-pch)
 
+# The command-line front ends (a main: parse the options, wire the libraries, run their loop)
+# compile at -O1: their work runs in the libraries, which keep -O2, and CLI11's option code is
+# most of such a unit's compile time, spent in the optimiser (docs/PERFORMANCE.md, Build).
+# lfh-bench keeps -O2: it measures.
+function(lfh_front_end target)
+  target_compile_options(${target} PRIVATE -O1)
+endfunction()
+
 find_package(CycloneDDS REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(spdlog REQUIRED)

@@ -9,5 +9,6 @@ lfh_torch_unity(lfh_learner 4)
 lfh_torch_free(eval_book.cpp work_planner.cpp)
 
 add_executable(lfh-learner main.cpp)
+lfh_front_end(lfh-learner)
 target_link_libraries(lfh-learner PRIVATE lfh_learner nlohmann_json::nlohmann_json)
 lfh_use_torch_pch(lfh-learner)

@@ -8,4 +8,5 @@ target_link_libraries(lfh_relabel PUBLIC lfh_common lfh_tasks nlohmann_json::nlo
 target_compile_definitions(lfh_relabel PUBLIC LFH_PROMPTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/prompts")
 
 add_executable(lfh-relabeler main.cpp)
+lfh_front_end(lfh-relabeler)
 target_link_libraries(lfh-relabeler PRIVATE lfh_relabel lfh_video)

@@ -2,6 +2,7 @@
 # schema (upgrade) and the config (lfh-config).
 foreach(tool record replay status config upgrade)
   add_executable(lfh-${tool} ${tool}.cpp)
+  lfh_front_end(lfh-${tool})
   target_link_libraries(lfh-${tool} PRIVATE lfh_common)
 endforeach()
 
@@ -15,4 +16,5 @@ target_link_libraries(lfh-vlm-stub PRIVATE lfh_common PkgConfig::HTTPLIB nlohman
 add_library(lfh_compare STATIC compare_stats.cpp)
 target_include_directories(lfh_compare PUBLIC ${PROJECT_SOURCE_DIR})
 add_executable(lfh-compare compare.cpp)
+lfh_front_end(lfh-compare)
 target_link_libraries(lfh-compare PRIVATE lfh_compare lfh_common lfh_tasks nlohmann_json::nlohmann_json)

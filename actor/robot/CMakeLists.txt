@@ -27,4 +27,5 @@ if(Franka_FOUND AND Eigen3_FOUND)
 endif()
 
 add_executable(lfh-robot-actor main.cpp)
+lfh_front_end(lfh-robot-actor)
 target_link_libraries(lfh-robot-actor PRIVATE lfh_robot)
