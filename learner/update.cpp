@@ -71,6 +71,24 @@ double variance(const std::vector<double>& x) {
   return ss / static_cast<double>(x.size() - 1);
 }
 
+// Zero mean and unit standard deviation over the step's samples, as PPO does: the scale of the
+// returns is the critic's business, not the policy step's.
+void normalise(std::vector<float>& x) {
+  const std::vector<double> d(x.begin(), x.end());
+  double mean = 0;
+  for (double v : d) mean += v / static_cast<double>(d.size());
+  const double sd = std::sqrt(variance(d));
+  for (auto& v : x) v = static_cast<float>((v - mean) / (sd + 1e-8));
+}
+
+// 1 - Var(return - V) / Var(return): the share of the returns' variance the critic explains.
+double explained_variance(const std::vector<float>& returns, const std::vector<float>& values) {
+  std::vector<double> r(returns.begin(), returns.end()), err(returns.size());
+  for (size_t k = 0; k < r.size(); ++k) err[k] = r[k] - values[k];
+  const double var_r = variance(r);
+  return var_r > 0 ? 1.0 - variance(err) / var_r : 0.0;
+}
+
 OriginalBase original_base(policy::PolicyNet& net, ValueHead* value, const StepBatch& b, const UpdateOptions& o) {
   if (!o.ppo) return {b.orig_adv, {}, 0};
   if (!value) throw Error("learner update: ppo needs a value head");
@@ -84,16 +102,9 @@ OriginalBase original_base(policy::PolicyNet& net, ValueHead* value, const StepB
     std::copy(g.advantages.begin(), g.advantages.end(), adv.begin() + begin);
     std::copy(g.returns.begin(), g.returns.end(), ret.begin() + begin);
   }
-  // Normalised over the step's samples, as PPO does: the scale of the returns is the critic's.
-  std::vector<double> a(adv.begin(), adv.end()), err(b.rows), r(ret.begin(), ret.end());
-  double mean = 0;
-  for (double x : a) mean += x / static_cast<double>(a.size());
-  const double sd = std::sqrt(variance(a));
-  for (auto& x : adv) x = static_cast<float>((x - mean) / (sd + 1e-8));
-  for (int64_t k = 0; k < b.rows; ++k) err[k] = r[k] - v[k];
+  normalise(adv);
   OriginalBase ob;
-  const double var_r = variance(r);
-  ob.explained_variance = var_r > 0 ? 1.0 - variance(err) / var_r : 0.0;
+  ob.explained_variance = explained_variance(ret, v);
   ob.adv = torch::tensor(adv).to(b.frames.device());
   ob.returns = torch::tensor(ret).to(b.frames.device());
   return ob;
