@@ -82,6 +82,9 @@ struct Model {
   std::optional<ValueHead> value;
   std::unique_ptr<torch::optim::AdamW> optimizer;
   RunState state;
+
+  // The value head as the checkpoint code takes it: null unless PPO.
+  torch::nn::Module* value_module() { return value ? value->get() : nullptr; }
 };
 
 // AdamW's moments follow the parameters to the device (a checkpoint loads them on the CPU).
@@ -140,7 +143,7 @@ Model open_model(const LearnerConfig& lc, const TrainOptions& opt, const Paths& 
                                                                   .weight_decay(lc.weight_decay));
   if (resume_from) {
     m.state = RunState::restored(
-        policy::load_checkpoint(*resume_from, m.net, m.optimizer.get(), chash, m.value ? m.value->get() : nullptr), lc);
+        policy::load_checkpoint(*resume_from, m.net, m.optimizer.get(), chash, m.value_module()), lc);
     m.net->to(m.device);
     if (m.value) (*m.value)->to(m.device);
     move_optimizer_state(*m.optimizer, m.device);
@@ -389,18 +392,18 @@ int train(const Config& config, const TrainOptions& opt) {
     heartbeat.set_counter("version", static_cast<double>(st.version));
   };
   int64_t last_checkpoint_step = st.step;
+  const auto save_to = [&](const std::string& dir) {
+    return policy::save_checkpoint(dir, st.meta(net->architecture(), chash), net, model.optimizer.get(),
+                                   model.value_module());
+  };
   const auto checkpoint = [&] {
-    const std::string where =
-        policy::save_checkpoint(paths.checkpoints, st.meta(net->architecture(), chash), net, model.optimizer.get(),
-                                model.value ? model.value->get() : nullptr);
+    const std::string where = save_to(paths.checkpoints);
     last_checkpoint_step = st.step;
     std::filesystem::remove_all(resume_dir(paths));  // older than this one now
     spdlog::info("checkpoint {}", where);
   };
   const auto resume_point = [&] {
-    const std::string where =
-        policy::save_checkpoint(resume_dir(paths), st.meta(net->architecture(), chash), net, model.optimizer.get(),
-                                model.value ? model.value->get() : nullptr);
+    const std::string where = save_to(resume_dir(paths));
     for (const auto& e : std::filesystem::directory_iterator(resume_dir(paths)))
       if (e.path().filename() != std::filesystem::path(where).filename()) std::filesystem::remove_all(e.path());
     spdlog::debug("resume point {}", where);

@@ -46,7 +46,6 @@ lfh_add_test(test_transport slow SOURCES common/test_transport.cpp DEPENDS lfh-t
 lfh_add_test(test_record_replay slow SOURCES tools/test_record_replay.cpp
   DEPENDS lfh-record lfh-replay lfh-status)
 
-
 lfh_add_test(test_grammar quick SOURCES tasks/test_grammar.cpp)
 target_link_libraries(test_grammar PRIVATE lfh_tasks)
 lfh_add_test(test_suites quick SOURCES tasks/test_suites.cpp)
@@ -66,19 +65,16 @@ target_link_libraries(test_expert PRIVATE lfh_actor)
 lfh_add_test(test_rules quick SOURCES relabeler/test_rules.cpp)
 target_link_libraries(test_rules PRIVATE lfh_relabel)
 
-
-
 lfh_add_test(test_openai slow SOURCES relabeler/test_openai.cpp DEPENDS lfh-vlm-stub)
 target_link_libraries(test_openai PRIVATE lfh_relabel lfh_video ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 
 lfh_add_test(test_fixture slow SOURCES relabeler/test_fixture.cpp DEPENDS lfh-relabeler)
 target_link_libraries(test_fixture PRIVATE lfh_relabel)
 
-
 # The tests that include torch are one executable, test_torch, compiled in two unity batches:
 # every torch translation unit pays the header's ~8 s before its first line
-# (policy/CMakeLists.txt), and eight executables paid it eight times. ctest keeps one entry per
-# file, named for it and selected by Catch2's filename tag (-#: "[#test_policy]").
+# (policy/CMakeLists.txt), and an executable per file paid it once per file. ctest keeps one
+# entry per file, named for it and selected by Catch2's filename tag (-#: "[#test_policy]").
 set(LFH_TORCH_UNIT_TESTS policy/test_weights_codec.cpp policy/test_policy.cpp learner/test_loss.cpp
   learner/test_update.cpp learner/test_ppo.cpp)
 set(LFH_TORCH_SYSTEM_TESTS actor/test_actor.cpp learner/test_sft.cpp system/test_e2e.cpp
