@@ -136,7 +136,7 @@ void check_device(const config::Node& n, const std::string& key, const std::stri
 
 LearnerConfig parse_learner(config::Node n) {
   LearnerConfig l;
-  l.algorithm = n.get_enum("algorithm", l.algorithm, {"grpo", "lfh", "ppo"});
+  l.algorithm = n.get_enum("algorithm", l.algorithm, {"grpo", "lfh", "ppo", "lfh-ppo"});
   l.groups_per_step = static_cast<int>(n.get_int("groups_per_step", l.groups_per_step, 1, 4096));
   l.max_version_lag = static_cast<int>(n.get_int("max_version_lag", l.max_version_lag, 0, 1000));
   l.hindsight_timeout_s = n.get_double("hindsight_timeout_s", l.hindsight_timeout_s, 0.1, 86400);
@@ -322,6 +322,9 @@ Config parse(config::Node root) {
 }
 
 }  // namespace
+
+bool uses_hindsight(const LearnerConfig& c) { return c.algorithm == "lfh" || c.algorithm == "lfh-ppo"; }
+bool uses_critic(const LearnerConfig& c) { return c.algorithm == "ppo" || c.algorithm == "lfh-ppo"; }
 
 Config load_config(const std::string& path, const std::vector<std::string>& sets) {
   config::Node root = config::Node::load_file(path);

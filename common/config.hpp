@@ -74,7 +74,7 @@ struct SftConfig {
   int augment_shift = 0;      // random image shift of up to this many pixels per sample (0 = off)
 };
 
-// PPO's critic and advantages (learner.algorithm = ppo): a value head on the policy's trunk,
+// PPO's critic and advantages (learner.algorithm = ppo or lfh-ppo): a value head on the policy's trunk,
 // GAE(gamma, gae_lambda) over each trajectory with its terminal reward, advantages normalised
 // over the step's samples; loss = L_clip + value_coef * 0.5 * (V - return)^2.
 struct PpoConfig {
@@ -85,7 +85,9 @@ struct PpoConfig {
 
 // The RL update (lfh-learner train); docs/ARCHITECTURE.md states its rules.
 struct LearnerConfig {
-  std::string algorithm = "lfh";     // grpo | lfh | ppo
+  // grpo | lfh (GRPO + hindsight GRPO) | ppo | lfh-ppo (PPO's critic on the original groups,
+  // hindsight GRPO on the relabeled ones: LfH whose original term never drops a group)
+  std::string algorithm = "lfh";
   int groups_per_step = 4;           // B: groups of the current policy version per update
   int max_version_lag = 0;           // accept groups this many versions old
   double hindsight_timeout_s = 120;  // wait for the relabeler's answer to each group
@@ -265,6 +267,11 @@ struct Config {
 
 // Loads and validates `path` with the command line's `--set key.path=value` assignments applied
 // on top (errors about a set key name the --set); throws config::ConfigError.
+// What learner.algorithm implies: a relabeler's answers are trained on (lfh, lfh-ppo); the
+// original samples take GAE advantages from a value head (ppo, lfh-ppo).
+bool uses_hindsight(const LearnerConfig& c);
+bool uses_critic(const LearnerConfig& c);
+
 Config load_config(const std::string& path, const std::vector<std::string>& sets = {});
 // Validates YAML text (`name` stands for the file in messages).
 Config parse_config(const std::string& text, const std::string& name, const std::vector<std::string>& sets = {});

@@ -55,12 +55,14 @@ lfh_need_config() {
 # takes; each reads its own section) and RELABELER (1: the method runs a relabeler). LfH
 # variants chain options: lfh-lamX (hindsight_lambda), lfh-autocap, -etaX / -all / -random[X]
 # (selection; X the random fraction), -fade (lambda times the share of uninformative original
-# groups, each step), -dec (the decoupled hindsight ratio) with -wcapX (its
-# weight cap), -klX (KL to the initial policy, beta X, on hindsight samples too), the prompt
-# ablations -noobjects / -nonothing / -nounsure; every method takes -dualX (dual_clip, on
-# every term), -stdX (exploration noise std X from the initial checkpoint on) and -epN (N update
-# epochs per step); grpo-dense is GRPO on the dense progress reward (actor.reward = progress);
-# ppo is PPO with a value head (it takes -dense too).
+# groups, each step), -dec (the decoupled hindsight ratio) with -wcapX (its weight cap), -klX
+# (KL to the initial policy, beta X, on hindsight samples too), -ppo (LfH on PPO's critic: its
+# advantages on the original groups, hindsight GRPO on the relabeled ones), the prompt
+# ablations -noobjects / -nonothing / -nounsure; every method takes -dualX (dual_clip, on every
+# term), -stdX (exploration noise std X from the initial checkpoint on), -epN (N update epochs
+# per step) and -lrX (learning rate X written out, lr0.0001: the learning-rate sweep);
+# grpo-dense is GRPO on the dense progress reward (actor.reward = progress); ppo is PPO with a
+# value head (it takes -dense too).
 lfh_method() {
   METHOD_SETS=(--set learner.algorithm=lfh)
   RELABELER=1
@@ -77,16 +79,16 @@ lfh_method() {
   local opts opt
   IFS=- read -ra opts <<< "${1#"$base"}"
   for opt in "${opts[@]}"; do
-    if [[ "$opt" =~ ^(eta|lam|dual|std|wcap|kl) ]] && ! [[ "$opt" =~ ^(eta|lam|dual|std|wcap|kl)[0-9]+(\.[0-9]+)?$ ]]; then
-      echo "$(basename "$0" .sh): '$opt' in method '$1' needs a number (e.g. lam0.5)" >&2
+    if [[ "$opt" =~ ^(eta|lam|dual|std|wcap|kl|lr) ]] && ! [[ "$opt" =~ ^(eta|lam|dual|std|wcap|kl|lr)[0-9]+(\.[0-9]+)?$ ]]; then
+      echo "$(basename "$0" .sh): '$opt' in method '$1' needs a number (e.g. lam0.5, lr0.0001)" >&2
       exit 2
     fi
     if [[ "$opt" =~ ^ep ]] && ! [[ "$opt" =~ ^ep[1-9][0-9]*$ ]]; then
       echo "$(basename "$0" .sh): '$opt' in method '$1' needs a whole number of epochs (e.g. ep4)" >&2
       exit 2
     fi
-    if [[ "$base" =~ ^(grpo|ppo)$ ]] && [ -n "$opt" ] && [[ ! "$opt" =~ ^(std|dual|ep|dense$) ]]; then
-      echo "$(basename "$0" .sh): '$opt' in method '$1' is an LfH option ($base takes only stdX, dualX, epN and dense)" >&2
+    if [[ "$base" =~ ^(grpo|ppo)$ ]] && [ -n "$opt" ] && [[ ! "$opt" =~ ^(std|dual|ep|lr|dense$) ]]; then
+      echo "$(basename "$0" .sh): '$opt' in method '$1' is an LfH option ($base takes only stdX, dualX, epN, lrX and dense)" >&2
       exit 2
     fi
     case "$opt" in
@@ -96,6 +98,7 @@ lfh_method() {
       random[0-9]*)
         [[ "$opt" =~ ^random(0?\.[0-9]+|1(\.0+)?)$ ]] || { echo "$(basename "$0" .sh): '$opt' in method '$1': the random fraction is a number in [0, 1] (e.g. random0.7)" >&2; exit 2; }
         METHOD_SETS+=(--set relabeler.selection=random --set "relabeler.fraction=${opt#random}") ;;
+      ppo) METHOD_SETS[1]=learner.algorithm=lfh-ppo ;;
       dec) METHOD_SETS+=(--set learner.hindsight_ratio=decoupled) ;;
       fade) METHOD_SETS+=(--set learner.hindsight_fade=true) ;;
       wcap[0-9]*) METHOD_SETS+=(--set "learner.hindsight_weight_cap=${opt#wcap}") ;;
@@ -109,6 +112,7 @@ lfh_method() {
       autocap) METHOD_SETS+=(--set learner.auto_cap=true) ;;
       std[0-9]*) METHOD_SETS+=(--set "learner.exploration_std=${opt#std}") ;;
       ep[0-9]*) METHOD_SETS+=(--set "learner.epochs=${opt#ep}") ;;
+      lr[0-9]*) METHOD_SETS+=(--set "learner.lr=${opt#lr}") ;;
       *) echo "$(basename "$0" .sh): unknown option '$opt' in method '$1'" >&2; exit 2 ;;
     esac
   done
@@ -189,9 +193,11 @@ lfh_count_demos() {
   if [ "$c" -ge "$3" ] && [ "$demos_shown" -lt "$3" ]; then echo "$(basename "$0" .sh):   demonstrations $3/$3"; fi
   demos_shown=$c
 }
-lfh_metrics_progress() {  # lfh_metrics_progress STEPS: a terminal line per metrics.jsonl line
-  jq --unbuffered -r --arg me "$(basename "$0" .sh)" --arg n "$1" \
-    '"\($me):   step \(.step)/\($n) | rollouts \(.rollouts) | success \(.train_success * 100 | round / 100) | kept \(.groups_kept * 100 | round / 100) | loss \(.loss * 10000 | round / 10000)"'
+# lfh_metrics_progress STEPS [LABEL]: a terminal line per metrics.jsonl line (LABEL before the
+# step: runs side by side share the terminal).
+lfh_metrics_progress() {
+  jq --unbuffered -r --arg me "$(basename "$0" .sh)" --arg n "$1" --arg run "${2:+$2 }" \
+    '"\($me):   \($run)step \(.step)/\($n) | rollouts \(.rollouts) | success \(.train_success * 100 | round / 100) | kept \(.groups_kept * 100 | round / 100) | loss \(.loss * 10000 | round / 10000)"'
 }
 
 # lfh_sft DEMOS OUT: behaviour cloning into the checkpoint OUT, unless it exists.
@@ -427,7 +433,7 @@ lfh_train_run_unlocked() {
   lfh_start actor "$logs/actor.log" "$bin/lfh-actor" "${run[@]}" --video-every 10 --video-dir "$rdir/videos"
   local llog="$logs/learner.log"
   touch "$llog"  # a resumed run appends: its earlier log stays
-  lfh_follow "$rdir/metrics.jsonl" lfh_metrics_progress "$steps"
+  lfh_follow "$rdir/metrics.jsonl" lfh_metrics_progress "$steps" "${LFH_WORKER:+$label}"
   lfh_start_learner "$rdir" "$init" "$llog" "${run[@]}"
   # Liveness from the heartbeats: a process that stops sending them (hung, stopped, killed
   # without a word) stops the run within LFH_STALE_S seconds, named (LFH_RESTART=1: restarts it).

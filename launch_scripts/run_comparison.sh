@@ -22,6 +22,9 @@
 #   LFH_SUITES   (default "heldout_push heldout_position"; heldout_task is the harder third)
 #   LFH_INIT     sft (demonstrations + behaviour cloning, cached), scratch (lfh-learner init), or
 #                a checkpoint directory every run starts from (e.g. pretrain.sh's base policy)
+#   LFH_PARALLEL (1) runs side by side: that many workers (this script again, with LFH_WORKER),
+#                each taking every LFH_PARALLEL-th run, while this launcher evaluates the initial
+#                policy; it waits for them and writes the reports
 #   LFH_EVAL_EPISODES (8 per task), LFH_DEMO_GROUPS (600), LFH_DOMAIN (0), LFH_SKIP_INSTALL=1,
 #   LFH_BIN (prebuilt binaries; nothing built), LFH_RUNS (the folder of run folders, runs/)
 # The whole body is one compound command, read before it runs: editing this file during an
@@ -39,6 +42,12 @@ init_kind="${LFH_INIT:-sft}"
 eval_episodes="${LFH_EVAL_EPISODES:-8}"
 demo_groups="${LFH_DEMO_GROUPS:-600}"
 domain="${LFH_DOMAIN:-0}"
+parallel="${LFH_PARALLEL:-1}"
+worker="${LFH_WORKER:-}"  # set in a worker: its index, 0 .. parallel - 1
+if ! [[ "$parallel" =~ ^[1-9][0-9]*$ ]]; then
+  echo "run_comparison: LFH_PARALLEL='$parallel' is not a whole number of workers (1, 2, ...)" >&2
+  exit 2
+fi
 
 source launch_scripts/lib.sh
 # Every method name checked before anything is installed, built or run; the config's contents
@@ -75,17 +84,61 @@ init_for() {
   fi
 }
 
+# eval_init SEED SUITE: the initial policy's evaluation on SUITE (once for every seed but from scratch).
+eval_init() {
+  local out="$run_dir/$2/eval/init_seed$1.json"
+  [ "$init_kind" != scratch ] && out="$run_dir/$2/eval/init.json"
+  lfh_eval "$init" "$2" "$eval_episodes" "$out" "$run_dir/logs/eval-init.log"
+}
+
 total=0
 for suite in $suites; do for seed in $seeds; do for m in $methods; do total=$((total + 1)); done; done; done
+
+# Side by side: the initial checkpoints made here first (the workers share them), then the
+# workers, each in its own process group so that a signal passed on (SIGTERM: a background
+# script ignores SIGINT) reaches everything it runs, as Ctrl-C does; worker 0 evaluates the
+# initial policy while the others train.
+if [ -z "$worker" ] && [ "$parallel" -gt 1 ] && [ "$total" -gt 1 ]; then
+  [ "$parallel" -le "$total" ] || parallel=$total
+  for seed in $seeds; do init_for "$seed"; done
+  kids=()
+  stop_workers() {
+    echo "run_comparison: interrupted, stopping every process (the learners checkpoint)"
+    local k
+    for k in "${kids[@]}"; do kill -TERM -- "-$k" 2>/dev/null || true; done
+    wait "${kids[@]}" 2>/dev/null || true
+    exit 130
+  }
+  trap stop_workers INT TERM
+  echo "run_comparison: $total run(s), $parallel side by side"
+  # Two learners on two cores: one torch thread each unless set.
+  export LFH_TORCH_THREADS="${LFH_TORCH_THREADS:-1}"
+  for ((w = 0; w < parallel; w++)); do
+    LFH_WORKER=$w LFH_PARALLEL=$parallel LFH_SKIP_INSTALL=1 LFH_BIN="$bin" \
+      setsid bash "$here/launch_scripts/run_comparison.sh" "$experiment" "$config" &
+    kids+=($!)
+  done
+  failed=()
+  for w in "${!kids[@]}"; do wait "${kids[$w]}" || failed+=("worker $w (code $?)"); done
+  trap lfh_interrupted INT TERM
+  for suite in $suites; do launch_scripts/report_comparison.sh "$run_dir" "$suite" $methods; done
+  if [ "${#failed[@]}" -gt 0 ]; then
+    echo "run_comparison: ${failed[*]} failed (their runs resume when this is started again); see $run_dir/<suite>/summary.md for the rest" >&2
+    exit 1
+  fi
+  echo "run_comparison: done; see $run_dir/<suite>/summary.md"
+  exit 0
+fi
+
 n=0
 for seed in $seeds; do
   init_for "$seed"
   for suite in $suites; do
-    out="$run_dir/$suite/eval/init_seed$seed.json"
-    [ "$init_kind" != scratch ] && out="$run_dir/$suite/eval/init.json"
-    lfh_eval "$init" "$suite" "$eval_episodes" "$out" "$run_dir/logs/eval-init.log"
+    [ "${worker:-0}" != 0 ] || eval_init "$seed" "$suite"
     for m in $methods; do
       n=$((n + 1))
+      # A worker takes every parallel-th run.
+      [ -z "$worker" ] || [ $(((n - 1) % parallel)) -eq "$worker" ] || continue
       rdir="$run_dir/$suite/$m/seed$seed"
       echo "run_comparison: [$n/$total] $suite / $m / seed $seed"
       lfh_method "$m"
@@ -93,9 +146,10 @@ for seed in $seeds; do
       lfh_train_run "$suite/$m/seed$seed" "$rdir" "$experiment.$suite.$m.s$seed" "$init" "$steps" "$rdir/logs"
       lfh_eval_checkpoints "$rdir" "$suite" "$eval_episodes" "$rdir/eval" "" "$rdir/logs/eval.log"
     done
-    launch_scripts/report_comparison.sh "$run_dir" "$suite" $methods > /dev/null
+    [ -n "$worker" ] || launch_scripts/report_comparison.sh "$run_dir" "$suite" $methods > /dev/null
   done
 done
+[ -z "$worker" ] || exit 0  # the launcher that started the workers reports
 for suite in $suites; do launch_scripts/report_comparison.sh "$run_dir" "$suite" $methods; done
 echo "run_comparison: done; see $run_dir/<suite>/summary.md"
 exit 0

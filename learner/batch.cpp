@@ -27,7 +27,7 @@ int StepBatch::groups_kept() const {
 
 double StepBatch::uninformative_share() const {
   if (groups.empty()) return 1.0;
-  const auto mixed = std::count_if(groups.begin(), groups.end(), [](const GroupUse& u) { return u.grpo; });
+  const auto mixed = std::count_if(groups.begin(), groups.end(), [](const GroupUse& u) { return u.mixed; });
   return 1.0 - static_cast<double>(mixed) / static_cast<double>(groups.size());
 }
 
@@ -49,7 +49,8 @@ StepBatch build_batch(const std::vector<TrajectoryGroup>& given, const std::map<
     u.group_id = g.group_id;
     const auto r = rewards_of(g);
     for (float x : r) u.mean_reward += x / std::max<size_t>(1, r.size());
-    u.grpo = every_group ? !r.empty() : has_variance(r);
+    u.mixed = has_variance(r);
+    u.grpo = every_group ? !r.empty() : u.mixed;
     if (u.grpo) {
       plans[gi].adv = every_group ? std::vector<float>(r.size(), 0.f) : group_advantages(r);
       plans[gi].tokens = tokenizer.encode(g.instruction);

@@ -20,6 +20,7 @@ namespace lfh::learner {
 struct GroupUse {
   std::string group_id;
   bool grpo = false;                                      // enters the GRPO term
+  bool mixed = false;                                     // its rewards have a spread
   bool hindsight = false;                                 // enters the hindsight term
   HindsightStatus status = HindsightStatus::NotSelected;  // the relabeler's answer (NotSelected: none)
   std::string skipped;  // why a RELABELED group gave no hindsight samples, if it did not

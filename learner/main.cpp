@@ -114,7 +114,7 @@ int run_loss(const Config& config, const std::string& batch_path, const std::str
   if (r.problem) spdlog::warn("{}: {}; using the messages before it", batch_path, *r.problem);
   if (r.groups.empty()) throw Error(batch_path + ": no TRAIN TrajectoryGroups: no loss to report");
   std::map<std::string, HindsightGroup> answers;
-  if (config.learner.algorithm == "lfh")
+  if (uses_hindsight(config.learner))
     for (auto& h : r.hindsight) answers[h.group_id] = h;
   const policy::Tokenizer tok(net->architecture());
   const learner::StepBatch b = learner::build_batch(r.groups, answers, tok, net->architecture());
@@ -170,7 +170,7 @@ int body(int argc, char** argv) {
   train->add_flag("--resume", to.resume, "continue from the newest checkpoint and republish its weights");
   add_config_flag(*train, po, "--exploration-std", "learner.exploration_std",
                   "exploration noise std per action component (0: the initial checkpoint's)");
-  add_config_flag(*train, po, "--algorithm", "learner.algorithm", "grpo or lfh");
+  add_config_flag(*train, po, "--algorithm", "learner.algorithm", "grpo, lfh, ppo or lfh-ppo");
   add_config_flag(*train, po, "--steps", "learner.steps", "learner steps to run (0: until interrupted)");
   std::string demos, out, batch, ckpt;
   bool json = false;

@@ -124,7 +124,7 @@ nlohmann::ordered_json StepRecord::to_json() const {
   j["loss_hindsight"] = us.loss_hindsight;
   j["loss_hindsight_capped"] = us.loss_hindsight_capped;
   j["kl"] = us.kl;
-  if (algorithm == "ppo") {
+  if (critic) {
     j["loss_value"] = us.loss_value;
     j["value_explained_variance"] = us.value_explained_variance;
   }

@@ -19,6 +19,7 @@ struct StepRecord {
   int64_t step = 0;
   uint64_t version = 0;
   std::string algorithm;
+  bool critic = false;   // the algorithm has a value head (its loss and explained variance are recorded)
   int64_t rollouts = 0;  // trajectories consumed so far, this step's included
   size_t groups = 0;
   int trajectories = 0, successes = 0;

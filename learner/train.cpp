@@ -132,7 +132,7 @@ Model open_model(const LearnerConfig& lc, const TrainOptions& opt, const Paths& 
   std::vector<torch::Tensor> params;
   for (const auto& p : m.net->parameters())
     if (p.requires_grad()) params.push_back(p);
-  if (lc.algorithm == "ppo") {
+  if (uses_critic(lc)) {
     m.value.emplace(ValueHead(m.net->architecture().hidden));
     (*m.value)->to(m.device);
     for (const auto& p : (*m.value)->parameters()) params.push_back(p);
@@ -334,7 +334,7 @@ std::string config_hash(const Config& config) {
   if (c.auto_lambda) j["auto_lambda"] = true;
   if (c.hindsight_ratio != "paper") j["hindsight_ratio"] = {c.hindsight_ratio, c.hindsight_weight_cap};
   if (c.kl_hindsight) j["kl_hindsight"] = true;
-  if (c.algorithm == "ppo") j["ppo"] = {c.ppo.gamma, c.ppo.gae_lambda, c.ppo.value_coef};
+  if (uses_critic(c)) j["ppo"] = {c.ppo.gamma, c.ppo.gae_lambda, c.ppo.value_coef};
   j["seed"] = c.seed;
   return fnv1a64_hex(j.dump());
 }
@@ -343,7 +343,7 @@ int train(const Config& config, const TrainOptions& opt) {
   const LearnerConfig& lc = config.learner;
   const Paths paths = paths_for(config, opt);
   const std::string chash = config_hash(config);
-  const bool use_hindsight = lc.algorithm == "lfh";
+  const bool use_hindsight = uses_hindsight(lc);
   Model model = open_model(lc, opt, paths, chash);
   policy::PolicyNet& net = model.net;
   RunState& st = model.state;
@@ -434,7 +434,7 @@ int train(const Config& config, const TrainOptions& opt) {
     // 3. Build the batch; 4. update.
     const auto t_compute = Clock::now();
     const StepBatch batch =
-        build_batch(groups, answers, tokenizer, net->architecture(), lc.algorithm == "ppo").to(model.device);
+        build_batch(groups, answers, tokenizer, net->architecture(), uses_critic(lc)).to(model.device);
     // learner.hindsight_fade: hindsight weighs as much as the original groups are uninformative.
     const double lambda = lc.hindsight_fade ? st.lambda * batch.uninformative_share() : st.lambda;
     const UpdateStats us = update(net, *model.optimizer, batch, update_options(lc, st.cap, lambda), st.rng,
@@ -455,6 +455,7 @@ int train(const Config& config, const TrainOptions& opt) {
     rec.step = st.step;
     rec.version = st.version;
     rec.algorithm = lc.algorithm;
+    rec.critic = uses_critic(lc);
     rec.rollouts = st.rollouts;
     rec.dropped_stale = inbox.dropped_stale();
     rec.refused = inbox.refused();

@@ -230,7 +230,7 @@ UpdateOptions update_options(const LearnerConfig& c, double cap, double lambda) 
   o.grad_clip = c.grad_clip;
   o.decoupled = c.hindsight_ratio == "decoupled";
   o.weight_cap = c.hindsight_weight_cap;
-  o.ppo = c.algorithm == "ppo";
+  o.ppo = uses_critic(c);
   o.gamma = c.ppo.gamma;
   o.gae_lambda = c.ppo.gae_lambda;
   o.value_coef = c.ppo.value_coef;
@@ -341,7 +341,8 @@ UpdateStats update(policy::PolicyNet& net, torch::optim::Optimizer& optimizer, c
 LossReport loss_report(policy::PolicyNet& net, const StepBatch& b, const UpdateOptions& o,
                        policy::PolicyNet* reference) {
   LossReport rep;
-  if (o.ppo) throw Error("lfh-learner loss: algorithm ppo has no loss report (its value term needs the critic)");
+  if (o.ppo)
+    throw Error("lfh-learner loss: algorithm ppo / lfh-ppo has no loss report (its value term needs the critic)");
   if (b.rows == 0) return rep;
   torch::NoGradGuard ng;
   net->eval();

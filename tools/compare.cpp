@@ -158,6 +158,10 @@ int body(int argc, char** argv) {
   app.add_option("--reference", reference, "the method differences and ratios are taken against");
   app.add_option("--last", last, "evaluations averaged into a run's final success")->check(CLI::Range(1, 100));
   app.add_option("--resamples", resamples, "bootstrap resamples of the seeds")->check(CLI::Range(0, 100000));
+  bool seeds_only = false;
+  app.add_flag("--seeds-only", seeds_only,
+               "bootstrap the seeds only (default: each resample also redraws every evaluation's per-task "
+               "successes, the evaluation's noise)");
   app.add_option("--curves", curves, "write METHOD.se.tsv (step mean lo hi n) into this folder");
   CLI11_PARSE(app, argc, argv);
 
@@ -194,9 +198,12 @@ int body(int argc, char** argv) {
       "Pooled: the successes of every seed's last evaluation, with the Wilson 95 %% interval. Paired: "
       "per-seed differences to %s (the methods share actor seeds), mean ± SE and the 95 %% t interval. "
       "Ratio: t_%s / t (the first step each seed-mean curve reaches %s's final success), with the "
-      "5–95 %% range of a paired bootstrap over seeds (%d resamples; a resample where the method never "
+      "5–95 %% range of a paired bootstrap over seeds (%d resamples%s; a resample where the method never "
       "reaches it counts 0).\n\n",
-      last, reference.c_str(), reference.c_str(), reference.c_str(), resamples);
+      last, reference.c_str(), reference.c_str(), reference.c_str(), resamples,
+      seeds_only ? ""
+                 : ", each also redrawing every evaluation's per-task successes from a binomial at the measured "
+                   "rate: with one seed this is the evaluation's noise alone, not the spread over seeds");
   if (in_progress > 0)
     std::printf("Runs evaluated at step %d only; %d run(s) still in progress are left out of this table.\n\n",
                 last_step, in_progress);
@@ -222,7 +229,7 @@ int body(int argc, char** argv) {
         for (size_t i = 0; i < p.seeds.size(); ++i)
           per_seed += fmt::format("{}s{}: {:+.3f}", i ? ", " : "", p.seeds[i], p.diffs[i]);
       }
-      const Efficiency e = efficiency(runs, done[reference], last, resamples);
+      const Efficiency e = efficiency(runs, done[reference], last, resamples, 1, !seeds_only);
       if (e.t_ref > 0)
         ratio = (e.reached ? fmt::format("{:.2f} ({} / {})", e.ratio, e.t_ref, e.t_method)
                            : fmt::format("never reaches {:.3f}", e.target)) +

@@ -124,8 +124,28 @@ Paired paired_difference(const std::vector<SeedRun>& method, const std::vector<S
   return p;
 }
 
+SeedRun redrawn(const SeedRun& r, std::mt19937_64& rng) {
+  SeedRun out = r;
+  for (auto& [step, e] : out.evals) {
+    if (step == 0) continue;  // the shared initial policy is not part of either method's noise
+    const auto draw = [&rng](int k, int n) {
+      return n > 0 ? std::binomial_distribution<int>(n, double(k) / n)(rng) : 0;
+    };
+    if (e.tasks.empty()) {
+      e.successes = draw(e.successes, e.episodes);
+      continue;
+    }
+    e.successes = 0;
+    for (auto& [task, kn] : e.tasks) {
+      kn.first = draw(kn.first, kn.second);
+      e.successes += kn.first;
+    }
+  }
+  return out;
+}
+
 Efficiency efficiency(const std::vector<SeedRun>& method, const std::vector<SeedRun>& reference, int last,
-                      int resamples, uint64_t seed) {
+                      int resamples, uint64_t seed, bool redraw_episodes) {
   Efficiency e;
   e.ratio = ratio_of(method, reference, last, &e);
   // Paired resampling: the seeds both methods ran.
@@ -142,8 +162,8 @@ Efficiency efficiency(const std::vector<SeedRun>& method, const std::vector<Seed
     std::vector<SeedRun> m, r;
     for (size_t i = 0; i < shared.size(); ++i) {
       const int s = shared[pick(rng)];
-      m.push_back(*mine.at(s));
-      r.push_back(*ref.at(s));
+      m.push_back(redraw_episodes ? redrawn(*mine.at(s), rng) : *mine.at(s));
+      r.push_back(redraw_episodes ? redrawn(*ref.at(s), rng) : *ref.at(s));
       m.back().seed = r.back().seed = static_cast<int>(i);  // a seed drawn twice counts twice
     }
     Efficiency one;

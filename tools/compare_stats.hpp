@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <map>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -66,7 +67,9 @@ Paired paired_difference(const std::vector<SeedRun>& method, const std::vector<S
 // (s* = 0, or the method never reaches s*: then reached = false). The bootstrap resamples the
 // shared seeds with replacement (paired) `resamples` times from a fixed seed and reports the 5th,
 // 50th and 95th percentiles of the ratio, counting a resample where the method never reaches s*
-// as ratio 0 (its share is `never_frac`).
+// as ratio 0 (its share is `never_frac`). With `redraw_episodes` each resampled run's evaluations
+// after step 0 are also drawn again, per task, from a binomial at their measured rate: the
+// evaluation's own noise, which is all the uncertainty a single seed shows.
 struct Efficiency {
   double target = 0;
   int t_ref = -1, t_method = -1;
@@ -76,7 +79,9 @@ struct Efficiency {
   int resamples = 0;
 };
 Efficiency efficiency(const std::vector<SeedRun>& method, const std::vector<SeedRun>& reference, int last = 3,
-                      int resamples = 2000, uint64_t seed = 1);
+                      int resamples = 2000, uint64_t seed = 1, bool redraw_episodes = false);
+// `r` with every evaluation after step 0 drawn again per task from Binomial(n, k / n).
+SeedRun redrawn(const SeedRun& r, std::mt19937_64& rng);
 
 // Content words of an instruction: lower case, without articles and "up".
 std::vector<std::string> content_words(const std::string& instruction);

@@ -110,6 +110,10 @@ TEST_CASE("the configs shipped in launch_scripts/configs load", "[config]") {
   const Config local = load_config(dir + "local.yaml");
   CHECK(local.experiment == "local");
   CHECK(local.transport.interface == "127.0.0.1");
+  CHECK(local.actor.suite == "heldout_compose_hard");  // the main job's setting: the paper's step and budget
+  CHECK(local.learner.groups_per_step == 8);
+  CHECK(local.actor.groups_per_version == local.learner.groups_per_step);
+  CHECK(local.learner.steps == 40);
   const Config cluster = load_config(dir + "cluster.example.yaml");
   CHECK(cluster.transport.peers.size() == 3);
   CHECK(cluster.transport.domain_id == 7);

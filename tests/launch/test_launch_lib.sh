@@ -138,19 +138,25 @@ lfh_method lfh-dec-fade
 lfh_method ppo-ep4-dense
 [ "${METHOD_SETS[*]}" = "--set learner.algorithm=ppo --set learner.epochs=4 --set actor.reward=progress" ] && [ "$RELABELER" = 0 ] ||
   fail "ppo-ep4-dense: ${METHOD_SETS[*]}"
+lfh_method lfh-ppo-dec-fade
+[ "${METHOD_SETS[*]}" = "--set learner.algorithm=lfh-ppo --set relabeler.mode=lfh --set learner.hindsight_ratio=decoupled --set learner.hindsight_fade=true" ] && [ "$RELABELER" = 1 ] ||
+  fail "lfh-ppo-dec-fade: ${METHOD_SETS[*]}"
+lfh_method grpo-lr0.0001
+[ "${METHOD_SETS[*]}" = "--set learner.algorithm=grpo --set learner.lr=0.0001" ] || fail "grpo-lr0.0001: ${METHOD_SETS[*]}"
 lfh_method grpo-ep8
 [ "${METHOD_SETS[*]}" = "--set learner.algorithm=grpo --set learner.epochs=8" ] || fail "grpo-ep8: ${METHOD_SETS[*]}"
 # Every method's pairs are settings the config code accepts (the real lfh-config).
 for m in grpo grpo-std0.5-dual3 grpo-dense lfh lfh-lam0.5-dual3-eta0.5 lfh-std0.5-all-autocap lfh-random lfh-random0.7 \
-         lfh-dec-wcap2 lfh-dec-fade ppo ppo-ep8 grpo-ep1 lfh-ep4 lfh-kl0.001 lfh-noobjects lfh-nonothing lfh-nounsure rephrase-only reward-only random-reward; do
+         lfh-dec-wcap2 lfh-dec-fade lfh-ppo-dec-fade lfh-dec-fade-lr0.001 ppo ppo-ep8 grpo-ep1 lfh-ep4 lfh-kl0.001 lfh-noobjects lfh-nonothing lfh-nounsure rephrase-only reward-only random-reward; do
   lfh_method "$m"
   "$real_bin/lfh-config" "${METHOD_SETS[@]}" check || fail "method $m: its --set pairs are refused"
 done
 lfh_method lfh-lam0.5-dual3
 [ "$("$real_bin/lfh-config" "${METHOD_SETS[@]}" get learner.dual_clip)" = 3 ] || fail "dual clip not applied"
 for bad in "ppox:unknown method 'ppox'" "ppo-fade:'fade' in method 'ppo-fade' is an LfH option" \
+           "grpo-ppo:'ppo' in method 'grpo-ppo' is an LfH option" \
            "grpo-ep0:'ep0' in method 'grpo-ep0' needs a whole number of epochs" "lfh-ep2.5:'ep2.5' in method 'lfh-ep2.5' needs a whole number" \
-           "lfh-lamx:'lamx' in method 'lfh-lamx' needs a number" \
+           "lfh-lamx:'lamx' in method 'lfh-lamx' needs a number" "grpo-lr1e:'lr1e' in method 'grpo-lr1e' needs a number" \
            "lfh-eta:'eta' in method 'lfh-eta' needs a number" "lfh-fast:unknown option 'fast' in method 'lfh-fast'" \
            "grpo-lam0.5:'lam0.5' in method 'grpo-lam0.5' is an LfH option" "grpo-std:'std' in method 'grpo-std' needs a number" \
            "grpo-autocap:'autocap' in method 'grpo-autocap' is an LfH option" \
@@ -183,8 +189,11 @@ refused "unknown option 'fast' in method 'lfh-fast'" 1 LFH_METHODS="grpo lfh-fas
   "$src/launch_scripts/run_comparison.sh" x "$src/ok.yaml"
 refused "unknown method 'trpo'" 1 LFH_METHODS="trpo" "$src/launch_scripts/run_local.sh" x "$src/ok.yaml"
 refused "config '$src/missing.yaml' is not a readable file" 1 "$src/launch_scripts/run_local.sh" x "$src/missing.yaml"
-refused "actor.suite is 'train'" 0 LFH_BIN="$real_bin" "$src/launch_scripts/run_local.sh" x "$src/nosuite.yaml"
+refused "LFH_INIT='$src/nowhere' is neither 'sft' nor a checkpoint directory" 1 LFH_INIT="$src/nowhere" \
+  "$src/launch_scripts/run_local.sh" x "$src/ok.yaml"
+refused "LFH_PARALLEL='two' is not a whole number" 1 LFH_PARALLEL=two "$src/launch_scripts/run_comparison.sh" x "$src/ok.yaml"
+refused "actor.suite is 'train'" 0 LFH_BIN="$real_bin" LFH_INIT=sft "$src/launch_scripts/run_local.sh" x "$src/nosuite.yaml"
 refused "learner.steps is 0" 0 LFH_BIN="$real_bin" "$src/launch_scripts/run_comparison.sh" x "$src/nosteps.yaml"
-refused "unknown key 'learner.stepz'" 0 LFH_BIN="$real_bin" "$src/launch_scripts/run_local.sh" x "$src/typo.yaml"
+refused "unknown key 'learner.stepz'" 0 LFH_BIN="$real_bin" LFH_INIT=sft "$src/launch_scripts/run_local.sh" x "$src/typo.yaml"
 
 echo "test_launch_lib: passed"

@@ -1,6 +1,7 @@
-# The main job's config shrunk for test_run_local: tiny network, a few demonstrations and
-# epochs, two learner steps of two groups of K = 4 short episodes. Same keys as
-# launch_scripts/configs/local.yaml; only the sizes differ.
+# The main job's config shrunk for test_run_local (which starts it from SFT): tiny network, a
+# few demonstrations and epochs, two learner steps of two groups of K = 4 short episodes on
+# heldout_push (the SFT policy's training scene), threshold selection so that every failed
+# group is relabeled.
 experiment: tiny
 transport:
   interface: 127.0.0.1

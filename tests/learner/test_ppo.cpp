@@ -1,5 +1,5 @@
 // PPO (learner.algorithm = ppo): GAE by hand, groups without a reward spread train, the critic
-// learns their returns, and its head goes through a checkpoint.
+// learns their returns, and its head goes through a checkpoint; LfH on that critic (lfh-ppo).
 #include <catch2/catch.hpp>
 #include <torch/torch.h>
 
@@ -85,6 +85,60 @@ TEST_CASE("PPO trains on groups without a reward spread, and its critic learns t
 
   CHECK_THROWS_WITH(update(net, opt, b, ppo_options(), rng, nullptr, nullptr), Contains("value head"));
   CHECK_THROWS_WITH(loss_report(net, b, ppo_options(), nullptr), Contains("ppo"));
+}
+
+TEST_CASE("LfH on a critic: PPO's original samples and the hindsight term in one update", "[ppo][lfh-ppo]") {
+  using namespace lfh::learner;
+  torch::manual_seed(25);
+  lfh::policy::PolicyNet net(lfh::test::tiny_architecture());
+  const lfh::policy::Tokenizer tok(net->architecture());
+  const auto failed = lfh::test::sampled_group(net, "f", "pick up the red cube", {0, 0, 0, 0}, 5, 1);
+  const auto mixed = lfh::test::sampled_group(net, "m", "push the green cube left", {1, 0, 0, 1}, 5, 2);
+  const std::map<std::string, lfh::HindsightGroup> answers{
+      {"f", lfh::test::relabeled(failed, "push the red cube left", {1, 0, 1, 0})}};
+  const StepBatch b = build_batch({failed, mixed}, answers, tok, net->architecture(), /*every_group=*/true);
+  CHECK(b.orig_samples == 40);  // every group's rows: the critic is the baseline
+  CHECK(b.hind_samples == 20);  // the relabeled group's rows again, under g'
+  // The fade counts the groups without a spread in their own rewards, not the groups PPO keeps
+  // (all of them): here one of two.
+  CHECK(b.uninformative_share() == 0.5);
+  CHECK(build_batch({failed, mixed}, answers, tok, net->architecture()).uninformative_share() == 0.5);
+
+  const auto trained = [&](double lambda) {
+    torch::manual_seed(26);
+    lfh::policy::PolicyNet copy(lfh::test::tiny_architecture());
+    {
+      torch::NoGradGuard ng;
+      for (size_t i = 0; i < net->parameters().size(); ++i) copy->parameters()[i].copy_(net->parameters()[i]);
+    }
+    ValueHead value(copy->architecture().hidden);
+    std::vector<torch::Tensor> params = copy->parameters();
+    for (const auto& p : value->parameters()) params.push_back(p);
+    torch::optim::AdamW opt(params, torch::optim::AdamWOptions(3e-3));
+    std::mt19937_64 rng(4);
+    UpdateOptions o = ppo_options();
+    o.lambda = lambda;
+    const UpdateStats st = update(copy, opt, b, o, rng, nullptr, &value);
+    for (const auto& p : copy->named_parameters())
+      if (p.key() == "mean_fc.weight") return std::make_pair(st, p.value().detach().clone());
+    FAIL("no mean_fc.weight");
+    return std::make_pair(st, torch::Tensor());
+  };
+  const auto [with, w_with] = trained(1.0);
+  const auto [without, w_without] = trained(0.0);
+  CHECK(with.loss_value > 0);                    // R = 1 rows against a critic at 0
+  CHECK(with.loss_hindsight != 0);               // the hindsight term is computed ...
+  CHECK(with.loss_hindsight_capped != 0);        // ... and weighs in at lambda 1 ...
+  CHECK(without.loss_hindsight_capped == 0);     // ... and not at 0,
+  CHECK_FALSE(torch::equal(w_with, w_without));  // so the policy steps differ.
+
+  const auto algo = [](const std::string& a) {
+    return lfh::parse_config("learner: {algorithm: " + a + "}", "a.yaml").learner;
+  };
+  CHECK((lfh::uses_critic(algo("lfh-ppo")) && lfh::uses_hindsight(algo("lfh-ppo"))));
+  CHECK((lfh::uses_critic(algo("ppo")) && !lfh::uses_hindsight(algo("ppo"))));
+  CHECK((!lfh::uses_critic(algo("lfh")) && lfh::uses_hindsight(algo("lfh"))));
+  CHECK((!lfh::uses_critic(algo("grpo")) && !lfh::uses_hindsight(algo("grpo"))));
 }
 
 TEST_CASE("a PPO checkpoint keeps its value head; one without a head is refused by name", "[ppo][checkpoint]") {

@@ -94,6 +94,31 @@ TEST_CASE("the sample-efficiency ratio: steps for the reference's final success,
   CHECK(x.q95 > x.q05);
 }
 
+TEST_CASE("redrawing the evaluations: one seed's ratio gets the evaluation's noise", "[compare]") {
+  const std::vector<SeedRun> ref = {run(1, {0.0, 0.1, 0.2, 0.3, 0.4, 0.5})};
+  const std::vector<SeedRun> m = {run(1, {0.0, 0.2, 0.38, 0.4, 0.45, 0.5})};
+  const Efficiency fixed = efficiency(m, ref, 3, 400, 1);
+  // The reference's final 0.4 is reached at step 40 by it, at step 30 by the method (0.38 at
+  // step 20 is just short): 4 / 3, and within the evaluation's noise of 2.
+  CHECK(fixed.ratio == Approx(40.0 / 30.0));
+  CHECK(fixed.q05 == fixed.q95);  // one seed: resampling seeds alone shows no spread
+  const Efficiency noisy = efficiency(m, ref, 3, 400, 1, /*redraw_episodes=*/true);
+  CHECK(noisy.ratio == Approx(fixed.ratio));  // the point estimate is the measured one
+  CHECK(noisy.q05 < noisy.q95);
+  CHECK(noisy.q05 <= fixed.ratio);
+  CHECK(noisy.q95 >= fixed.ratio);
+  // A redraw keeps the episode counts and stays near the measured rate over many draws.
+  std::mt19937_64 rng(3);
+  double sum = 0;
+  for (int i = 0; i < 500; ++i) {
+    const SeedRun d = redrawn(m[0], rng);
+    CHECK(d.evals.at(10).episodes == 100);
+    CHECK(d.evals.at(0).successes == 0);  // step 0 kept as measured
+    sum += d.evals.at(20).rate();
+  }
+  CHECK(sum / 500 == Approx(0.38).margin(0.01));
+}
+
 TEST_CASE("content words drop articles and 'up'", "[compare]") {
   CHECK(content_words("Pick up the blue cube.") == std::vector<std::string>{"pick", "blue", "cube"});
   CHECK(content_words("put the red cube in the bowl") == std::vector<std::string>{"put", "red", "cube", "in", "bowl"});
