@@ -18,6 +18,9 @@
 #                -etaX / -all / -random, e.g. lfh-lam0.5-dual3, lfh-dec-fade. grpo-stdX / lfh-stdX: exploration
 #                noise std X instead of the initial checkpoint's (the noise-level ablation);
 #                grpo-dualX: GRPO with the same dual clip (like for like with lfh-dualX).
+#                ppo, lfh-ppo[-options] (LfH on PPO's critic), grpo-dense; -epN and -lrX
+#                (lr0.0001) on any method: the epochs and learning-rate sweeps (lib.sh,
+#                lfh_method, has every option).
 #   LFH_SEEDS    (default "1 2 3") actor and learner seed; with LFH_INIT=scratch also the init's
 #   LFH_SUITES   (default "heldout_push heldout_position"; heldout_task is the harder third)
 #   LFH_INIT     sft (demonstrations + behaviour cloning, cached), scratch (lfh-learner init), or
