@@ -265,13 +265,13 @@ struct Config {
   std::string source;  // the file it came from, or "<defaults>"
 };
 
-// Loads and validates `path` with the command line's `--set key.path=value` assignments applied
-// on top (errors about a set key name the --set); throws config::ConfigError.
 // What learner.algorithm implies: a relabeler's answers are trained on (lfh, lfh-ppo); the
 // original samples take GAE advantages from a value head (ppo, lfh-ppo).
 bool uses_hindsight(const LearnerConfig& c);
 bool uses_critic(const LearnerConfig& c);
 
+// Loads and validates `path` with the command line's `--set key.path=value` assignments applied
+// on top (errors about a set key name the --set); throws config::ConfigError.
 Config load_config(const std::string& path, const std::vector<std::string>& sets = {});
 // Validates YAML text (`name` stands for the file in messages).
 Config parse_config(const std::string& text, const std::string& name, const std::vector<std::string>& sets = {});

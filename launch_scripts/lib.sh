@@ -98,7 +98,7 @@ lfh_method() {
       random[0-9]*)
         [[ "$opt" =~ ^random(0?\.[0-9]+|1(\.0+)?)$ ]] || { echo "$(basename "$0" .sh): '$opt' in method '$1': the random fraction is a number in [0, 1] (e.g. random0.7)" >&2; exit 2; }
         METHOD_SETS+=(--set relabeler.selection=random --set "relabeler.fraction=${opt#random}") ;;
-      ppo) METHOD_SETS[1]=learner.algorithm=lfh-ppo ;;
+      ppo) METHOD_SETS[1]=learner.algorithm=lfh-ppo ;;  # in place of the first pair's lfh
       dec) METHOD_SETS+=(--set learner.hindsight_ratio=decoupled) ;;
       fade) METHOD_SETS+=(--set learner.hindsight_fade=true) ;;
       wcap[0-9]*) METHOD_SETS+=(--set "learner.hindsight_weight_cap=${opt#wcap}") ;;

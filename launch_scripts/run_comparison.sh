@@ -26,8 +26,8 @@
 #   LFH_INIT     sft (demonstrations + behaviour cloning, cached), scratch (lfh-learner init), or
 #                a checkpoint directory every run starts from (e.g. pretrain.sh's base policy)
 #   LFH_PARALLEL (1) runs side by side: that many workers (this script again, with LFH_WORKER),
-#                each taking every LFH_PARALLEL-th run, while this launcher evaluates the initial
-#                policy; it waits for them and writes the reports
+#                each taking every LFH_PARALLEL-th run, worker 0 evaluating the initial policy
+#                first; this launcher waits for them and writes the reports
 #   LFH_EVAL_EPISODES (8 per task), LFH_DEMO_GROUPS (600), LFH_DOMAIN (0), LFH_SKIP_INSTALL=1,
 #   LFH_BIN (prebuilt binaries; nothing built), LFH_RUNS (the folder of run folders, runs/)
 # The whole body is one compound command, read before it runs: editing this file during an
@@ -97,11 +97,11 @@ eval_init() {
 total=0
 for suite in $suites; do for seed in $seeds; do for m in $methods; do total=$((total + 1)); done; done; done
 
-# Side by side: the initial checkpoints made here first (the workers share them), then the
+# run_side_by_side: the initial checkpoints made here first (the workers share them), then the
 # workers, each in its own process group so that a signal passed on (SIGTERM: a background
 # script ignores SIGINT) reaches everything it runs, as Ctrl-C does; worker 0 evaluates the
-# initial policy while the others train.
-if [ -z "$worker" ] && [ "$parallel" -gt 1 ] && [ "$total" -gt 1 ]; then
+# initial policy while the others train. A worker that failed is named in `failed`.
+run_side_by_side() {
   [ "$parallel" -le "$total" ] || parallel=$total
   for seed in $seeds; do init_for "$seed"; done
   kids=()
@@ -116,44 +116,51 @@ if [ -z "$worker" ] && [ "$parallel" -gt 1 ] && [ "$total" -gt 1 ]; then
   echo "run_comparison: $total run(s), $parallel side by side"
   # Two learners on two cores: one torch thread each unless set.
   export LFH_TORCH_THREADS="${LFH_TORCH_THREADS:-1}"
+  local w
   for ((w = 0; w < parallel; w++)); do
     LFH_WORKER=$w LFH_PARALLEL=$parallel LFH_SKIP_INSTALL=1 LFH_BIN="$bin" \
       setsid bash "$here/launch_scripts/run_comparison.sh" "$experiment" "$config" &
     kids+=($!)
   done
-  failed=()
   for w in "${!kids[@]}"; do wait "${kids[$w]}" || failed+=("worker $w (code $?)"); done
   trap lfh_interrupted INT TERM
-  for suite in $suites; do launch_scripts/report_comparison.sh "$run_dir" "$suite" $methods; done
-  if [ "${#failed[@]}" -gt 0 ]; then
-    echo "run_comparison: ${failed[*]} failed (their runs resume when this is started again); see $run_dir/<suite>/summary.md for the rest" >&2
-    exit 1
-  fi
-  echo "run_comparison: done; see $run_dir/<suite>/summary.md"
-  exit 0
-fi
+}
 
-n=0
-for seed in $seeds; do
-  init_for "$seed"
-  for suite in $suites; do
-    [ "${worker:-0}" != 0 ] || eval_init "$seed" "$suite"
-    for m in $methods; do
-      n=$((n + 1))
-      # A worker takes every parallel-th run.
-      [ -z "$worker" ] || [ $(((n - 1) % parallel)) -eq "$worker" ] || continue
-      rdir="$run_dir/$suite/$m/seed$seed"
-      echo "run_comparison: [$n/$total] $suite / $m / seed $seed"
-      lfh_method "$m"
-      RUN_SETS=(--set "actor.suite=$suite" --set "actor.seed=$seed" --set "learner.seed=$seed")
-      lfh_train_run "$suite/$m/seed$seed" "$rdir" "$experiment.$suite.$m.s$seed" "$init" "$steps" "$rdir/logs"
-      lfh_eval_checkpoints "$rdir" "$suite" "$eval_episodes" "$rdir/eval" "" "$rdir/logs/eval.log"
+# run_in_turn: every run one after the other (in a worker: every parallel-th of them), each
+# suite's report refreshed as its runs finish.
+run_in_turn() {
+  local n=0 seed suite m rdir
+  for seed in $seeds; do
+    init_for "$seed"
+    for suite in $suites; do
+      [ "${worker:-0}" != 0 ] || eval_init "$seed" "$suite"
+      for m in $methods; do
+        n=$((n + 1))
+        [ -z "$worker" ] || [ $(((n - 1) % parallel)) -eq "$worker" ] || continue
+        rdir="$run_dir/$suite/$m/seed$seed"
+        echo "run_comparison: [$n/$total] $suite / $m / seed $seed"
+        lfh_method "$m"
+        RUN_SETS=(--set "actor.suite=$suite" --set "actor.seed=$seed" --set "learner.seed=$seed")
+        lfh_train_run "$suite/$m/seed$seed" "$rdir" "$experiment.$suite.$m.s$seed" "$init" "$steps" "$rdir/logs"
+        lfh_eval_checkpoints "$rdir" "$suite" "$eval_episodes" "$rdir/eval" "" "$rdir/logs/eval.log"
+      done
+      [ -n "$worker" ] || launch_scripts/report_comparison.sh "$run_dir" "$suite" $methods > /dev/null
     done
-    [ -n "$worker" ] || launch_scripts/report_comparison.sh "$run_dir" "$suite" $methods > /dev/null
   done
-done
+}
+
+failed=()
+if [ -z "$worker" ] && [ "$parallel" -gt 1 ] && [ "$total" -gt 1 ]; then
+  run_side_by_side
+else
+  run_in_turn
+fi
 [ -z "$worker" ] || exit 0  # the launcher that started the workers reports
 for suite in $suites; do launch_scripts/report_comparison.sh "$run_dir" "$suite" $methods; done
+if [ "${#failed[@]}" -gt 0 ]; then
+  echo "run_comparison: ${failed[*]} failed (their runs resume when this is started again); see $run_dir/<suite>/summary.md for the rest" >&2
+  exit 1
+fi
 echo "run_comparison: done; see $run_dir/<suite>/summary.md"
 exit 0
 }

@@ -29,6 +29,7 @@ experiment="${1:-local}"
 config="${2:-launch_scripts/configs/local.yaml}"
 domain="${LFH_DOMAIN:-0}"
 demo_groups="${LFH_DEMO_GROUPS:-600}"
+eval_episodes="${LFH_EVAL_EPISODES:-24}"
 init_kind="${LFH_INIT:-data/base_policy}"
 methods="${LFH_METHODS:-grpo lfh-dec-fade}"
 
@@ -57,14 +58,14 @@ if [ "$init_kind" = sft ]; then
   lfh_record_demos "$run_dir/demos.mcap" train "$demo_groups" --video-every 100 --video-dir "$run_dir/videos/demos"
   init="$run_dir/sft"
   lfh_sft "$run_dir/demos.mcap" "$init"
-  lfh_eval "$init" train "${LFH_EVAL_EPISODES:-24}" "$run_dir/eval/sft_train.json" "$run_dir/logs/eval-sft-train.log" \
+  lfh_eval "$init" train "$eval_episodes" "$run_dir/eval/sft_train.json" "$run_dir/logs/eval-sft-train.log" \
     --video-dir "$run_dir/videos/sft_train"
 fi
 
 # ---------------------------------------------------------------- 2-4. RL side by side, evaluations, report
 echo "run_local: $methods from $init on '$heldout' (run_comparison.sh, side by side)"
 LFH_INIT="$init" LFH_SUITES="$heldout" LFH_METHODS="$methods" LFH_SEEDS="${LFH_SEEDS:-1}" \
-  LFH_PARALLEL="${LFH_PARALLEL:-2}" LFH_EVAL_EPISODES="${LFH_EVAL_EPISODES:-24}" LFH_SKIP_INSTALL=1 LFH_BIN="$bin" \
+  LFH_PARALLEL="${LFH_PARALLEL:-2}" LFH_EVAL_EPISODES="$eval_episodes" LFH_SKIP_INSTALL=1 LFH_BIN="$bin" \
   LFH_DOMAIN="$domain" setsid bash launch_scripts/run_comparison.sh "$experiment" "$config" &
 comparison=$!
 # The comparison has its own process group: a signal to this launcher (Ctrl-C included) is

@@ -83,7 +83,7 @@ struct Model {
   std::unique_ptr<torch::optim::AdamW> optimizer;
   RunState state;
 
-  // The value head as the checkpoint code takes it: null unless PPO.
+  // The value head as the checkpoint code takes it: null unless the algorithm has a critic.
   torch::nn::Module* value_module() { return value ? value->get() : nullptr; }
 };
 

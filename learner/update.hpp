@@ -35,7 +35,7 @@ struct UpdateOptions {
   double grad_clip = 1.0;     // 0: off
   bool decoupled = false;     // learner.hindsight_ratio = decoupled (LearnerConfig says how)
   double weight_cap = 1.0;    // caps the decoupled off-policy weight
-  bool ppo = false;           // learner.algorithm = ppo (PpoConfig says how)
+  bool ppo = false;           // the critic's advantages: uses_critic (ppo, lfh-ppo; PpoConfig says how)
   double gamma = 0.99, gae_lambda = 0.95, value_coef = 0.5;
 };
 

@@ -1,4 +1,4 @@
-// PPO's critic (learner.algorithm = ppo): a value head on the policy's trunk and the GAE
+// PPO's critic (learner.algorithm = ppo or lfh-ppo): a value head on the policy's trunk and the GAE
 // advantages it gives. The head lives in the learner only — actors never need it, so
 // PolicyWeights and the policy checkpoint format stay as they are; it is saved beside the
 // policy in each checkpoint (value.lfhw).
