@@ -111,6 +111,10 @@ struct LearnerConfig {
   // first micro batch's, before lambda), so the two terms pull about equally (appendix B's
   // rule); hindsight_lambda is used until then.
   bool auto_lambda = false;
+  // The auto lambda's aim: hindsight's pull as a fraction of the original term's (1: equal, the
+  // paper's rule). Below 1 hindsight is a bounded auxiliary, for a learner whose original term
+  // has signal from the first step (PPO's critic) and competes with it under the gradient clip.
+  double hindsight_pull = 1.0;
   // Hindsight that fades as the original groups become informative: each step's lambda is the
   // lambda in force times the share of its original groups without a reward spread (GRPO learns
   // nothing from those). 1 while every group fails alike; 0 once every group is mixed.

@@ -53,33 +53,37 @@ lfh_need_config() {
 # lfh_method METHOD: what a comparison method name means, or an exit (2) naming what is wrong
 # with it. Sets METHOD_SETS (--set KEY=VALUE pairs that every process of the method's runs
 # takes; each reads its own section) and RELABELER (1: the method runs a relabeler). LfH
-# variants chain options: lfh-lamX (hindsight_lambda), lfh-autocap, -etaX / -all / -random[X]
+# variants chain options: lfh-lamX (hindsight_lambda), -pullX (the auto lambda, aimed at X times
+# the original term's pull rather than equal to it), lfh-autocap, -etaX / -all / -random[X]
 # (selection; X the random fraction), -fade (lambda times the share of uninformative original
 # groups, each step), -dec (the decoupled hindsight ratio) with -wcapX (its weight cap), -klX
 # (KL to the initial policy, beta X, on hindsight samples too), -ppo (LfH on PPO's critic: its
 # advantages on the original groups, hindsight GRPO on the relabeled ones), the prompt
 # ablations -noobjects / -nonothing / -nounsure; every method takes -dualX (dual_clip, on every
 # term), -stdX (exploration noise std X from the initial checkpoint on), -epN (N update epochs
-# per step) and -lrX (learning rate X written out, lr0.0001: the learning-rate sweep);
+# per step) and -lrX (learning rate X written out, lr0.0001: the learning-rate sweep).
+# The data ablations rephrase-only, reward-only and random-reward take the LfH options too (e.g.
+# rephrase-only-dec-fade, to set beside lfh-dec-fade).
 # grpo-dense is GRPO on the dense progress reward (actor.reward = progress); ppo is PPO with a
 # value head (it takes -dense too).
 lfh_method() {
   METHOD_SETS=(--set learner.algorithm=lfh)
   RELABELER=1
   local base="${1%%-*}"
+  [[ "$1" =~ ^(rephrase-only|reward-only|random-reward)(-.*)?$ ]] && base="${BASH_REMATCH[1]}"
   case "$1" in
-    rephrase-only | reward-only | random-reward)
-      METHOD_SETS+=(--set "relabeler.mode=$1"); return 0 ;;
+    rephrase-only | rephrase-only-* | reward-only | reward-only-* | random-reward | random-reward-*)
+      METHOD_SETS+=(--set "relabeler.mode=$base") ;;
     grpo | grpo-*) METHOD_SETS=(--set learner.algorithm=grpo); RELABELER=0 ;;
     ppo | ppo-*) METHOD_SETS=(--set learner.algorithm=ppo); RELABELER=0 ;;
     lfh | lfh-*) METHOD_SETS+=(--set relabeler.mode=lfh) ;;
-    *) echo "$(basename "$0" .sh): unknown method '$1' (grpo[-options], ppo[-options], lfh[-options], rephrase-only, reward-only, random-reward)" >&2
+    *) echo "$(basename "$0" .sh): unknown method '$1' (grpo[-options], ppo[-options], lfh[-options], rephrase-only[-options], reward-only[-options], random-reward[-options])" >&2
        exit 2 ;;
   esac
   local opts opt
   IFS=- read -ra opts <<< "${1#"$base"}"
   for opt in "${opts[@]}"; do
-    if [[ "$opt" =~ ^(eta|lam|dual|std|wcap|kl|lr) ]] && ! [[ "$opt" =~ ^(eta|lam|dual|std|wcap|kl|lr)[0-9]+(\.[0-9]+)?$ ]]; then
+    if [[ "$opt" =~ ^(eta|lam|pull|dual|std|wcap|kl|lr) ]] && ! [[ "$opt" =~ ^(eta|lam|pull|dual|std|wcap|kl|lr)[0-9]+(\.[0-9]+)?$ ]]; then
       echo "$(basename "$0" .sh): '$opt' in method '$1' needs a number (e.g. lam0.5, lr0.0001)" >&2
       exit 2
     fi
@@ -108,6 +112,7 @@ lfh_method() {
       nounsure) METHOD_SETS+=(--set relabeler.prompt.unsure=false) ;;
       dense) METHOD_SETS+=(--set actor.reward=progress) ;;
       lam[0-9]*) METHOD_SETS+=(--set "learner.hindsight_lambda=${opt#lam}") ;;
+      pull[0-9]*) METHOD_SETS+=(--set learner.auto_lambda=true --set "learner.hindsight_pull=${opt#pull}") ;;
       dual[0-9]*) METHOD_SETS+=(--set "learner.dual_clip=${opt#dual}") ;;
       autocap) METHOD_SETS+=(--set learner.auto_cap=true) ;;
       std[0-9]*) METHOD_SETS+=(--set "learner.exploration_std=${opt#std}") ;;

@@ -61,10 +61,10 @@ void RunState::advance(const UpdateStats& us, const LearnerConfig& c) {
     if (us.grad_norm_grpo > 0 && us.grad_norm_hindsight > 0 && lambda > 0)
       early_grad_ratios.push_back(us.grad_norm_grpo / (us.grad_norm_hindsight / lambda));
     if (step >= c.auto_cap_steps && !early_grad_ratios.empty()) {
-      lambda = std::clamp(quantile(early_grad_ratios, 0.5), 0.01, 100.0);
+      lambda = std::clamp(c.hindsight_pull * quantile(early_grad_ratios, 0.5), 0.01, 100.0);
       lambda_fixed = true;
-      spdlog::info("auto lambda: lambda = {:.4f}, the median |grad L_GRPO| / |grad L_H| of {} steps", lambda,
-                   early_grad_ratios.size());
+      spdlog::info("auto lambda: lambda = {:.4f}, {} x the median |grad L_GRPO| / |grad L_H| of {} steps", lambda,
+                   c.hindsight_pull, early_grad_ratios.size());
     }
   }
   if (cap_fixed) return;

@@ -298,3 +298,26 @@ TEST_CASE("the auto lambda: the median gradient-norm ratio of the first steps, k
   CHECK_FALSE(t.lambda_fixed);
   CHECK(t.lambda == 0.5);
 }
+
+TEST_CASE("hindsight_pull aims the auto lambda at a fraction of the original term's pull", "[update][auto_lambda]") {
+  LearnerConfig c;
+  c.auto_lambda = true;
+  c.hindsight_lambda = 1.0;
+  c.auto_cap_steps = 2;
+  c.hindsight_pull = 0.25;
+  RunState s = RunState::fresh(c);
+  for (int k = 0; k < 2; ++k) {
+    UpdateStats us;
+    us.grad_norm_grpo = 4.0;
+    us.grad_norm_hindsight = 1.0;  // of lambda 1 * L_H: the ratio is 4
+    s.advance(us, c);
+  }
+  CHECK(s.lambda_fixed);
+  CHECK(s.lambda == Approx(1.0));  // 0.25 x 4: hindsight pulls a quarter as hard as the original term
+  // Without the auto lambda the pull has nothing to aim; a config that sets it alone is refused.
+  CHECK(parse_config("learner: {auto_lambda: true, hindsight_pull: 0.5}", "f.yaml").learner.hindsight_pull == 0.5);
+  CHECK_THROWS_WITH(parse_config("learner: {hindsight_pull: 0.5}", "f.yaml"),
+                    Catch::Contains("hindsight_pull") && Catch::Contains("auto_lambda"));
+  CHECK_THROWS_WITH(parse_config("learner: {auto_lambda: true, hindsight_pull: 0}", "f.yaml"),
+                    Catch::Contains("hindsight_pull"));
+}
