@@ -8,10 +8,9 @@
 
 #include <atomic>
 #include <cstdio>
-#include <fstream>
-#include <iterator>
 
 #include "common/error.hpp"
+#include "common/file_io.hpp"
 
 namespace lfh::video {
 
@@ -57,8 +56,8 @@ std::vector<uint8_t> encode_mp4(const std::vector<Image>& frames, int fps, const
       out.write(bgr);
     }
   }
-  std::ifstream in(path, std::ios::binary);
-  std::vector<uint8_t> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const std::string written = read_file(path, "video");
+  std::vector<uint8_t> bytes(written.begin(), written.end());
   if (bytes.empty()) throw Error("video: OpenCV wrote an empty mp4 to " + path);
   return bytes;
 }

@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 
 #include "common/error.hpp"
+#include "common/file_io.hpp"
 #include "policy/weights_codec.hpp"
 
 namespace fs = std::filesystem;
@@ -17,9 +17,8 @@ namespace lfh::policy {
 namespace {
 
 std::vector<uint8_t> read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw Error("checkpoint: cannot read " + p.string());
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const std::string bytes = read_file(p.string(), "checkpoint");
+  return {bytes.begin(), bytes.end()};
 }
 
 void write_file(const fs::path& p, const void* data, size_t size) {

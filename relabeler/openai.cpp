@@ -13,18 +13,13 @@
 
 #include "common/video.hpp"
 #include "common/error.hpp"
+#include "common/file_io.hpp"
 #include "relabeler/rules.hpp"
 #include "relabeler/vlm_answer.hpp"
 #include "tasks/grammar.hpp"
 
 namespace lfh::relabeler {
 namespace {
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error("openai backend: cannot read prompt file " + path);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 
 std::string fill(std::string t, const std::map<std::string, std::string>& v) {
   for (const auto& [k, s] : v)
@@ -90,8 +85,8 @@ OpenAiBackend::OpenAiBackend(OpenAiConfig c, PromptParts parts) : config_(std::m
   const std::string score = config_.score_prompt.empty() ? dir + "/score.txt" : config_.score_prompt;
   const std::map<std::string, bool> keep{
       {"objects", parts.objects}, {"nothing", parts.nothing}, {"unsure", parts.unsure}};
-  propose_template_ = prompt_sections(read_text(propose), keep, propose);
-  score_template_ = prompt_sections(read_text(score), keep, score);
+  propose_template_ = prompt_sections(read_file(propose, "openai backend: prompt file"), keep, propose);
+  score_template_ = prompt_sections(read_file(score, "openai backend: prompt file"), keep, score);
   if (const char* k = std::getenv(config_.api_key_env.c_str())) api_key_ = k;
   if (config_.cassette == "replay") {
     std::ifstream in(config_.cassette_path);
