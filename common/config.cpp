@@ -248,6 +248,11 @@ RelabelerConfig parse_relabeler(config::Node n) {
   if (a.cassette != "off" && a.cassette_path.empty())
     throw config::ConfigError(n.file() + ": 'relabeler.openai.cassette' is " + a.cassette +
                               " but 'relabeler.openai.cassette_path' is empty");
+  // A run that names this ablation would otherwise be plain LfH under another name.
+  if (!r.prompt.objects && r.backend == "oracle")
+    throw config::ConfigError(n.file() + ": 'relabeler.prompt.objects: false' has no meaning for the oracle backend" +
+                              " (it names goals from the task grammar, not from an object list); it ablates the" +
+                              " VLM's prompt ('relabeler.backend: openai')");
   return r;
 }
 

@@ -227,6 +227,14 @@ TEST_CASE("a relabel may not be longer than the policy's instructions", "[config
             .relabeler.openai.max_words == 20);
 }
 
+TEST_CASE("the object-list ablation is refused with the oracle, which has no object list", "[config]") {
+  CHECK_THROWS_WITH(parse_config("relabeler: {prompt: {objects: false}}\n", "o.yaml"),
+                    Contains("o.yaml") && Contains("'relabeler.prompt.objects: false'") && Contains("oracle"));
+  CHECK_FALSE(
+      parse_config("relabeler: {backend: openai, prompt: {objects: false}}\n", "o.yaml").relabeler.prompt.objects);
+  CHECK_FALSE(parse_config("relabeler: {prompt: {nothing: false, unsure: false}}\n", "o.yaml").relabeler.prompt.unsure);
+}
+
 TEST_CASE("a key given twice, an empty file and a directory are refused by name", "[config]") {
   CHECK_THROWS_WITH(parse_config("learner:\n  steps: 3\n  steps: 4\n", "dup.yaml"),
                     Contains("dup.yaml:3:") && Contains("'learner.steps' is given twice (first at line 2)"));

@@ -155,12 +155,17 @@ lfh_method grpo-ep8
 [ "${METHOD_SETS[*]}" = "--set learner.algorithm=grpo --set learner.epochs=8" ] || fail "grpo-ep8: ${METHOD_SETS[*]}"
 # Every method's pairs are settings the config code accepts (the real lfh-config).
 for m in grpo grpo-std0.5-dual3 grpo-dense lfh lfh-lam0.5-dual3-eta0.5 lfh-std0.5-all-autocap lfh-random lfh-random0.7 \
-         lfh-dec-wcap2 lfh-dec-fade lfh-ppo-dec-fade lfh-ppo-dec-fade-pull0.25 lfh-dec-fade-lr0.001 ppo ppo-ep8 grpo-ep1 lfh-ep4 lfh-kl0.001 lfh-noobjects lfh-nonothing lfh-nounsure rephrase-only reward-only random-reward reward-only-dec-fade random-reward-all; do
+         lfh-dec-wcap2 lfh-dec-fade lfh-ppo-dec-fade lfh-ppo-dec-fade-pull0.25 lfh-dec-fade-lr0.001 ppo ppo-ep8 grpo-ep1 lfh-ep4 lfh-kl0.001 lfh-nonothing lfh-nounsure rephrase-only reward-only random-reward reward-only-dec-fade random-reward-all; do
   lfh_method "$m"
   "$real_bin/lfh-config" "${METHOD_SETS[@]}" check || fail "method $m: its --set pairs are refused"
 done
 lfh_method lfh-lam0.5-dual3
 [ "$("$real_bin/lfh-config" "${METHOD_SETS[@]}" get learner.dual_clip)" = 3 ] || fail "dual clip not applied"
+# The object-list ablation is one of the VLM's prompt: with the oracle it would be plain LfH, so refused.
+lfh_method lfh-noobjects
+"$real_bin/lfh-config" "${METHOD_SETS[@]}" --set relabeler.backend=openai check || fail "lfh-noobjects refused with the VLM backend"
+said="$("$real_bin/lfh-config" "${METHOD_SETS[@]}" check 2>&1)" && fail "lfh-noobjects accepted with the oracle"
+[[ "$said" == *"no meaning for the oracle backend"* ]] || fail "unclear refusal of lfh-noobjects with the oracle: '$said'"
 for bad in "ppox:unknown method 'ppox'" "ppo-fade:'fade' in method 'ppo-fade' is an LfH option" \
            "grpo-ppo:'ppo' in method 'grpo-ppo' is an LfH option" \
            "grpo-ep0:'ep0' in method 'grpo-ep0' needs a whole number of epochs" "lfh-ep2.5:'ep2.5' in method 'lfh-ep2.5' needs a whole number" \
