@@ -63,7 +63,7 @@ void RunState::advance(const UpdateStats& us, const LearnerConfig& c) {
     if (step >= c.auto_cap_steps && !early_grad_ratios.empty()) {
       lambda = std::clamp(c.hindsight_pull * quantile(early_grad_ratios, 0.5), 0.01, 100.0);
       lambda_fixed = true;
-      spdlog::info("auto lambda: lambda = {:.4f}, {} x the median |grad L_GRPO| / |grad L_H| of {} steps", lambda,
+      spdlog::info("auto lambda: lambda = {:.4f}, {} x the median |grad L_original| / |grad L_H| of {} steps", lambda,
                    c.hindsight_pull, early_grad_ratios.size());
     }
   }
