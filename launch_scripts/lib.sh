@@ -69,21 +69,21 @@ lfh_need_config() {
 lfh_method() {
   METHOD_SETS=(--set learner.algorithm=lfh)
   RELABELER=1
+  # The base is the name up to its first '-', or a data ablation's hyphenated name.
   local base="${1%%-*}"
   [[ "$1" =~ ^(rephrase-only|reward-only|random-reward)(-.*)?$ ]] && base="${BASH_REMATCH[1]}"
-  case "$1" in
-    rephrase-only | rephrase-only-* | reward-only | reward-only-* | random-reward | random-reward-*)
-      METHOD_SETS+=(--set "relabeler.mode=$base") ;;
-    grpo | grpo-*) METHOD_SETS=(--set learner.algorithm=grpo); RELABELER=0 ;;
-    ppo | ppo-*) METHOD_SETS=(--set learner.algorithm=ppo); RELABELER=0 ;;
-    lfh | lfh-*) METHOD_SETS+=(--set relabeler.mode=lfh) ;;
+  case "$base" in
+    rephrase-only | reward-only | random-reward) METHOD_SETS+=(--set "relabeler.mode=$base") ;;
+    grpo) METHOD_SETS=(--set learner.algorithm=grpo); RELABELER=0 ;;
+    ppo) METHOD_SETS=(--set learner.algorithm=ppo); RELABELER=0 ;;
+    lfh) METHOD_SETS+=(--set relabeler.mode=lfh) ;;
     *) echo "$(basename "$0" .sh): unknown method '$1' (grpo[-options], ppo[-options], lfh[-options], rephrase-only[-options], reward-only[-options], random-reward[-options])" >&2
        exit 2 ;;
   esac
-  local opts opt
+  local opts opt numbered='eta|lam|pull|dual|std|wcap|kl|lr'  # the options that end in a number
   IFS=- read -ra opts <<< "${1#"$base"}"
   for opt in "${opts[@]}"; do
-    if [[ "$opt" =~ ^(eta|lam|pull|dual|std|wcap|kl|lr) ]] && ! [[ "$opt" =~ ^(eta|lam|pull|dual|std|wcap|kl|lr)[0-9]+(\.[0-9]+)?$ ]]; then
+    if [[ "$opt" =~ ^($numbered) ]] && ! [[ "$opt" =~ ^($numbered)[0-9]+(\.[0-9]+)?$ ]]; then
       echo "$(basename "$0" .sh): '$opt' in method '$1' needs a number (e.g. lam0.5, lr0.0001)" >&2
       exit 2
     fi
