@@ -223,6 +223,7 @@ RelabelerConfig parse_relabeler(config::Node n) {
   r.oracle.unsure_band = o.get_double("unsure_band", r.oracle.unsure_band, 0, 1);
   r.oracle.wrong_rate = o.get_double("wrong_rate", r.oracle.wrong_rate, 0, 1);
   r.oracle.flip_rate = o.get_double("flip_rate", r.oracle.flip_rate, 0, 1);
+  r.oracle.error_scale = o.get_double("error_scale", r.oracle.error_scale, 0, 1);
   o.finish();
   config::Node v = n.section("openai");
   auto& a = r.openai;
@@ -437,8 +438,8 @@ void dump(YAML::Emitter& e, const RelabelerConfig& r) {
   o("mode", r.mode)("selection", r.selection)("eta", r.eta)("fraction", r.fraction)("backend", r.backend)(
       "seed", r.seed)("concurrency", r.concurrency)("queue", r.queue);
   Out{o.key("prompt")}("objects", r.prompt.objects)("nothing", r.prompt.nothing)("unsure", r.prompt.unsure);
-  Out{o.key("oracle")}("unsure_band", r.oracle.unsure_band)("wrong_rate", r.oracle.wrong_rate)("flip_rate",
-                                                                                               r.oracle.flip_rate);
+  Out{o.key("oracle")}("unsure_band", r.oracle.unsure_band)("wrong_rate", r.oracle.wrong_rate)(
+      "flip_rate", r.oracle.flip_rate)("error_scale", r.oracle.error_scale);
   const auto& a = r.openai;
   Out{o.key("openai")}("base_url", a.base_url)("model", a.model)("api_key_env", a.api_key_env)(
       "temperature", a.temperature)("max_tokens", a.max_tokens)("timeout_s", a.timeout_s)("retries", a.retries)(

@@ -168,6 +168,10 @@ struct OracleConfig {
   double unsure_band = 0.0;  // |margin| below this scores 0.5 ("unsure"), in the predicate's unit
   double wrong_rate = 0.0;   // probability of describing a predicate the anchor did not achieve
   double flip_rate = 0.0;    // probability of flipping each 1/0 reward
+  // A VLM-like judge: each 1/0 reward it answers is wrong with probability
+  // 0.5 * exp(-|margin| / error_scale) — at chance on the threshold, reliable far from it (the
+  // predicate's unit; 0: off). The unsure band, where on, abstains before this error applies.
+  double error_scale = 0.0;
 };
 
 // The OpenAI-compatible VLM backend (vLLM, SGLang, llama.cpp's server).

@@ -59,7 +59,8 @@ lfh_need_config() {
 # groups, each step), -dec (the decoupled hindsight ratio) with -wcapX (its weight cap), -klX
 # (KL to the initial policy, beta X, on hindsight samples too), -ppo (LfH on PPO's critic: its
 # advantages on the original groups, hindsight GRPO on the relabeled ones), the prompt
-# ablations -noobjects / -nonothing / -nounsure; every method takes -dualX (dual_clip, on every
+# ablations -noobjects / -nonothing / -nounsure, -errX (the oracle judges like a VLM: its 1/0
+# rewards wrong with probability 0.5 exp(-|margin| / X), X in metres); every method takes -dualX (dual_clip, on every
 # term), -stdX (exploration noise std X from the initial checkpoint on), -epN (N update epochs
 # per step) and -lrX (learning rate X written out, lr0.0001: the learning-rate sweep).
 # The data ablations rephrase-only, reward-only and random-reward take the LfH options too (e.g.
@@ -80,7 +81,7 @@ lfh_method() {
     *) echo "$(basename "$0" .sh): unknown method '$1' (grpo[-options], ppo[-options], lfh[-options], rephrase-only[-options], reward-only[-options], random-reward[-options])" >&2
        exit 2 ;;
   esac
-  local opts opt numbered='eta|lam|pull|dual|std|wcap|kl|lr'  # the options that end in a number
+  local opts opt numbered='eta|lam|pull|dual|std|wcap|kl|lr|err'  # the options that end in a number
   IFS=- read -ra opts <<< "${1#"$base"}"
   for opt in "${opts[@]}"; do
     if [[ "$opt" =~ ^($numbered) ]] && ! [[ "$opt" =~ ^($numbered)[0-9]+(\.[0-9]+)?$ ]]; then
@@ -110,6 +111,7 @@ lfh_method() {
       noobjects) METHOD_SETS+=(--set relabeler.prompt.objects=false) ;;
       nonothing) METHOD_SETS+=(--set relabeler.prompt.nothing=false) ;;
       nounsure) METHOD_SETS+=(--set relabeler.prompt.unsure=false) ;;
+      err[0-9]*) METHOD_SETS+=(--set "relabeler.oracle.error_scale=${opt#err}") ;;
       dense) METHOD_SETS+=(--set actor.reward=progress) ;;
       lam[0-9]*) METHOD_SETS+=(--set "learner.hindsight_lambda=${opt#lam}") ;;
       pull[0-9]*) METHOD_SETS+=(--set learner.auto_lambda=true --set "learner.hindsight_pull=${opt#pull}") ;;

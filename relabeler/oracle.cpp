@@ -182,11 +182,14 @@ Scores OracleBackend::score(const TrajectoryGroup& g, const std::string& instruc
     float r = j.holds ? 1.f : 0.f;
     if (parts_.unsure && config_.unsure_band > 0 && std::abs(j.margin) < config_.unsure_band) r = 0.5f;
     if (r != 0.5f && config_.flip_rate > 0 && u(rng) < config_.flip_rate) r = 1.f - r;
+    if (r != 0.5f && config_.error_scale > 0 && u(rng) < judge_error(j.margin, config_.error_scale)) r = 1.f - r;
     s.rewards.push_back(r);
     ++s.queries;
   }
   return s;
 }
+
+double judge_error(double margin, double scale) { return scale > 0 ? 0.5 * std::exp(-std::abs(margin) / scale) : 0.0; }
 
 Proposal OracleBackend::rephrase(const TrajectoryGroup& g) { return grammar_rephrase(g); }
 

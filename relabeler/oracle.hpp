@@ -1,8 +1,8 @@
 // The oracle backend (sim only): names what the anchor achieved from its privileged state, in
 // the task grammar's words, and scores by judging that goal on each trajectory's final state.
 // "Nothing" when the gripper touched no object and no fixture changed state. Optional seeded noise (a rate of wrong
-// descriptions, a rate of flipped rewards, an unsure band near thresholds) stands in for an
-// imperfect VLM.
+// descriptions, a rate of flipped rewards, a judge whose errors grow near thresholds, an unsure
+// band there) stands in for an imperfect VLM.
 #pragma once
 
 #include "common/config.hpp"
@@ -27,6 +27,11 @@ class OracleBackend : public Backend {
   PromptParts parts_;
   Proposal guess(const TrajectoryGroup& group, const std::string& why);
 };
+
+// The VLM-like judge's chance of answering a 1/0 reward wrongly at this margin from the
+// threshold: 0.5 * exp(-|margin| / scale), 0 with scale 0. A judge that sees the final frame
+// cannot tell an outcome a few pixels from the threshold from one just across it.
+double judge_error(double margin, double scale);
 
 // Every goal the grammar can state about the scene's objects that the trajectory achieved
 // (judged on its final state) and that did not already hold at its start, most salient first:

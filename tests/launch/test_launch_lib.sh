@@ -151,11 +151,14 @@ lfh_method reward-only
 [ "${METHOD_SETS[*]}" = "--set learner.algorithm=lfh --set relabeler.mode=reward-only" ] || fail "reward-only: ${METHOD_SETS[*]}"
 lfh_method grpo-lr0.0001
 [ "${METHOD_SETS[*]}" = "--set learner.algorithm=grpo --set learner.lr=0.0001" ] || fail "grpo-lr0.0001: ${METHOD_SETS[*]}"
+lfh_method lfh-dec-fade-err0.005-nounsure
+[ "${METHOD_SETS[*]}" = "--set learner.algorithm=lfh --set relabeler.mode=lfh --set learner.hindsight_ratio=decoupled --set learner.hindsight_fade=true --set relabeler.oracle.error_scale=0.005 --set relabeler.prompt.unsure=false" ] ||
+  fail "lfh-dec-fade-err0.005-nounsure: ${METHOD_SETS[*]}"
 lfh_method grpo-ep8
 [ "${METHOD_SETS[*]}" = "--set learner.algorithm=grpo --set learner.epochs=8" ] || fail "grpo-ep8: ${METHOD_SETS[*]}"
 # Every method's pairs are settings the config code accepts (the real lfh-config).
 for m in grpo grpo-std0.5-dual3 grpo-dense lfh lfh-lam0.5-dual3-eta0.5 lfh-std0.5-all-autocap lfh-random lfh-random0.7 \
-         lfh-dec-wcap2 lfh-dec-fade lfh-ppo-dec-fade lfh-ppo-dec-fade-pull0.25 lfh-dec-fade-lr0.001 ppo ppo-ep8 grpo-ep1 lfh-ep4 lfh-kl0.001 lfh-nonothing lfh-nounsure rephrase-only reward-only random-reward reward-only-dec-fade random-reward-all; do
+         lfh-dec-wcap2 lfh-dec-fade lfh-ppo-dec-fade lfh-ppo-dec-fade-pull0.25 lfh-dec-fade-lr0.001 ppo ppo-ep8 grpo-ep1 lfh-ep4 lfh-kl0.001 lfh-nonothing lfh-nounsure lfh-dec-fade-err0.005 rephrase-only reward-only random-reward reward-only-dec-fade random-reward-all; do
   lfh_method "$m"
   "$real_bin/lfh-config" "${METHOD_SETS[@]}" check || fail "method $m: its --set pairs are refused"
 done
@@ -176,7 +179,8 @@ for bad in "ppox:unknown method 'ppox'" "ppo-fade:'fade' in method 'ppo-fade' is
            "grpox:unknown method 'grpox'" "lfh-random2:the random fraction is a number in [0, 1]" \
            "grpo-dec:'dec' in method 'grpo-dec' is an LfH option" "lfh-wcap:'wcap' in method 'lfh-wcap' needs a number" \
            "lfh-pull:'pull' in method 'lfh-pull' needs a number" "rephrase-onlyx:unknown method 'rephrase-onlyx'" \
-           "reward-only-fast:unknown option 'fast' in method 'reward-only-fast'" "ppo-pull0.5:'pull0.5' in method 'ppo-pull0.5' is an LfH option"; do
+           "reward-only-fast:unknown option 'fast' in method 'reward-only-fast'" "ppo-pull0.5:'pull0.5' in method 'ppo-pull0.5' is an LfH option" \
+           "lfh-err:'err' in method 'lfh-err' needs a number" "grpo-err0.005:'err0.005' in method 'grpo-err0.005' is an LfH option"; do
   said="$( (lfh_method "${bad%%:*}") 2>&1)" && fail "method ${bad%%:*} accepted"
   [[ "$said" == *"${bad#*:}"* ]] || fail "unclear refusal of ${bad%%:*}: '$said'"
 done

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <atomic>
+#include <cmath>
 #include <set>
 #include <thread>
 
@@ -173,6 +174,37 @@ TEST_CASE("the unsure band maps near-threshold outcomes to 0.5", "[relabeler]") 
   CHECK(s.rewards == std::vector<float>{1, 0.5f, 0});
 }
 
+TEST_CASE("the VLM-like judge errs near a threshold, not far from it, and abstains there with unsure", "[relabeler]") {
+  CHECK(judge_error(0, 0.005) == 0.5);
+  CHECK(judge_error(-0.005, 0.005) == Catch::Detail::Approx(0.5 * std::exp(-1.0)));
+  CHECK(judge_error(0.002, 0.005) > judge_error(0.004, 0.005));
+  CHECK(judge_error(0.0, 0.0) == 0.0);  // off
+  OracleConfig c;
+  c.error_scale = 0.005;
+  PromptParts no_unsure;
+  no_unsure.unsure = false;
+  OracleBackend judge(thresholds(), c, 1, no_unsure);
+  // Lifted 0.5 mm past its threshold (wrong 45 % of the time), 5 cm past (never, in practice),
+  // and an untouched cube 5 cm short of it.
+  const auto g = [](int i) {
+    return group("j" + std::to_string(i), "pick up the green cube", {"lift_red_barely", "lift_red", "idle"}, {0, 0, 0});
+  };
+  int near_wrong = 0, far_wrong = 0;
+  const int n = 300;
+  for (int i = 0; i < n; ++i) {
+    const Scores s = judge.score(g(i), "pick up the red cube");
+    near_wrong += s.rewards[0] == 0.f;
+    far_wrong += (s.rewards[1] == 0.f) + (s.rewards[2] == 1.f);
+  }
+  CHECK(near_wrong > n * 0.35);  // expected 0.45 n
+  CHECK(near_wrong < n * 0.55);
+  CHECK(far_wrong == 0);
+  CHECK(judge.score(g(7), "pick up the red cube").rewards == judge.score(g(7), "pick up the red cube").rewards);
+  c.unsure_band = 0.002;  // with unsure, the judge abstains where it would be unreliable
+  OracleBackend abstaining(thresholds(), c, 1);
+  for (int i = 0; i < 50; ++i) CHECK(abstaining.score(g(i), "pick up the red cube").rewards[0] == 0.5f);
+}
+
 TEST_CASE("prompt ablations on the oracle: no Nothing option guesses a goal, no unsure scores 1 or 0", "[relabeler]") {
   OracleConfig c;
   c.unsure_band = 0.002;
@@ -273,7 +305,12 @@ TEST_CASE("the service answers every group once, also on queue overflow and shut
     for (int i = 0; i < 10; ++i)
       s.submit(group("q" + std::to_string(i), "pick up the red cube", {"idle", "idle"}, {0, 0}));
     // 2 in flight at most, 3 waiting: at least 5 of the 10 were dropped from the full queue.
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    // Stop once a worker is inside the backend (a fixed sleep lost that race on a loaded machine,
+    // and then nothing was relabeled).
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (b.proposes == 0 && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    REQUIRE(b.proposes > 0);
     s.stop();
     const auto st = s.stats();
     CHECK(st.submitted == 10);
