@@ -254,6 +254,12 @@ RelabelerConfig parse_relabeler(config::Node n) {
     throw config::ConfigError(n.file() + ": 'relabeler.prompt.objects: false' has no meaning for the oracle backend" +
                               " (it names goals from the task grammar, not from an object list); it ablates the" +
                               " VLM's prompt ('relabeler.backend: openai')");
+  // The emulated judge's errors stand in for a VLM's; a run on the VLM that sets them would
+  // believe it had added noise it never gets.
+  if (r.oracle.error_scale > 0 && r.backend != "oracle")
+    throw config::ConfigError(n.file() + ": 'relabeler.oracle.error_scale' emulates a VLM's judging errors on the" +
+                              " oracle backend; with 'relabeler.backend: " + r.backend +
+                              "' the VLM's own errors apply (leave it 0)");
   return r;
 }
 

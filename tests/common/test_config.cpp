@@ -235,6 +235,13 @@ TEST_CASE("the object-list ablation is refused with the oracle, which has no obj
   CHECK_FALSE(parse_config("relabeler: {prompt: {nothing: false, unsure: false}}\n", "o.yaml").relabeler.prompt.unsure);
 }
 
+TEST_CASE("the emulated judge's errors belong to the oracle: refused on the VLM backend, range-checked", "[config]") {
+  CHECK(parse_config("relabeler: {oracle: {error_scale: 0.005}}\n", "j.yaml").relabeler.oracle.error_scale == 0.005);
+  CHECK_THROWS_WITH(parse_config("relabeler: {backend: openai, oracle: {error_scale: 0.005}}\n", "j.yaml"),
+                    Contains("j.yaml") && Contains("'relabeler.oracle.error_scale'") && Contains("openai"));
+  CHECK_THROWS_WITH(parse_config("relabeler: {oracle: {error_scale: -0.01}}\n", "j.yaml"), Contains("error_scale"));
+}
+
 TEST_CASE("a key given twice, an empty file and a directory are refused by name", "[config]") {
   CHECK_THROWS_WITH(parse_config("learner:\n  steps: 3\n  steps: 4\n", "dup.yaml"),
                     Contains("dup.yaml:3:") && Contains("'learner.steps' is given twice (first at line 2)"));
