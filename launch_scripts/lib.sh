@@ -60,9 +60,10 @@ lfh_need_config() {
 # (KL to the initial policy, beta X, on hindsight samples too), -ppo (LfH on PPO's critic: its
 # advantages on the original groups, hindsight GRPO on the relabeled ones), the prompt
 # ablations -noobjects / -nonothing / -nounsure, -errX (the oracle judges like a VLM: its 1/0
-# rewards wrong with probability 0.5 exp(-|margin| / X), X in metres); every method takes -dualX (dual_clip, on every
-# term), -stdX (exploration noise std X from the initial checkpoint on), -epN (N update epochs
-# per step) and -lrX (learning rate X written out, lr0.0001: the learning-rate sweep).
+# rewards wrong with probability 0.5 exp(-|margin| / X), X in metres); every method takes
+# -dualX (dual_clip, on every term), -stdX (exploration noise std X from the initial checkpoint
+# on), -epN (N update epochs per step) and -lrX (learning rate X written out, lr0.0001: the
+# learning-rate sweep).
 # The data ablations rephrase-only, reward-only and random-reward take the LfH options too (e.g.
 # rephrase-only-dec-fade, to set beside lfh-dec-fade).
 # grpo-dense is GRPO on the dense progress reward (actor.reward = progress); ppo is PPO with a
