@@ -53,8 +53,9 @@ lfh_need_config() {
 # lfh_method METHOD: what a comparison method name means, or an exit (2) naming what is wrong
 # with it. Sets METHOD_SETS (--set KEY=VALUE pairs that every process of the method's runs
 # takes; each reads its own section) and RELABELER (1: the method runs a relabeler). LfH
-# variants chain options: lfh-lamX (hindsight_lambda), -pullX (the auto lambda, aimed at X times
-# the original term's pull rather than equal to it), lfh-autocap, -etaX / -all / -random[X]
+# variants chain options: lfh-lamX (a fixed hindsight_lambda X: the auto lambda off, which a
+# config such as compose.yaml turns on), -pullX (the auto lambda, aimed at X times the original
+# term's pull rather than equal to it; not with lamX), lfh-autocap, -etaX / -all / -random[X]
 # (selection; X the random fraction), -fade (lambda times the share of uninformative original
 # groups, each step), -dec (the decoupled hindsight ratio) with -wcapX (its weight cap), -klX
 # (KL to the initial policy, beta X, on hindsight samples too), -ppo (LfH on PPO's critic: its
@@ -84,6 +85,10 @@ lfh_method() {
   esac
   local opts opt numbered='eta|lam|pull|dual|std|wcap|kl|lr|err'  # the options that end in a number
   IFS=- read -ra opts <<< "${1#"$base"}"
+  if [[ "-${1#"$base"}-" =~ -lam[0-9.]*- ]] && [[ "-${1#"$base"}-" =~ -pull[0-9.]*- ]]; then
+    echo "$(basename "$0" .sh): method '$1' has both lamX (a fixed lambda) and pullX (the auto lambda's aim): choose one" >&2
+    exit 2
+  fi
   for opt in "${opts[@]}"; do
     if [[ "$opt" =~ ^($numbered) ]] && ! [[ "$opt" =~ ^($numbered)[0-9]+(\.[0-9]+)?$ ]]; then
       echo "$(basename "$0" .sh): '$opt' in method '$1' needs a number (e.g. lam0.5, lr0.0001)" >&2
@@ -114,7 +119,8 @@ lfh_method() {
       nounsure) METHOD_SETS+=(--set relabeler.prompt.unsure=false) ;;
       err[0-9]*) METHOD_SETS+=(--set "relabeler.oracle.error_scale=${opt#err}") ;;
       dense) METHOD_SETS+=(--set actor.reward=progress) ;;
-      lam[0-9]*) METHOD_SETS+=(--set "learner.hindsight_lambda=${opt#lam}") ;;
+      # Without auto_lambda=false a config's auto lambda would replace X after its first steps.
+      lam[0-9]*) METHOD_SETS+=(--set "learner.hindsight_lambda=${opt#lam}" --set learner.auto_lambda=false) ;;
       pull[0-9]*) METHOD_SETS+=(--set learner.auto_lambda=true --set "learner.hindsight_pull=${opt#pull}") ;;
       dual[0-9]*) METHOD_SETS+=(--set "learner.dual_clip=${opt#dual}") ;;
       autocap) METHOD_SETS+=(--set learner.auto_cap=true) ;;

@@ -13,7 +13,7 @@
 #   LFH_METHODS  runs to make (default: grpo lfh rephrase-only reward-only random-reward
 #                lfh-eta0.5 lfh-all lfh-random). lfh-etaX: threshold selection at eta = X;
 #                lfh-all / lfh-random: those group selections. LfH variants chain options:
-#                lfh-lamX (hindsight_lambda X), lfh-dualX (dual_clip X), lfh-autocap, lfh-fade
+#                lfh-lamX (a fixed hindsight_lambda X), lfh-dualX (dual_clip X), lfh-autocap, lfh-fade
 #                (hindsight that fades as the original groups become informative), with
 #                -etaX / -all / -random, e.g. lfh-lam0.5-dual3, lfh-dec-fade. grpo-stdX / lfh-stdX: exploration
 #                noise std X instead of the initial checkpoint's (the noise-level ablation);

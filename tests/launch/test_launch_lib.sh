@@ -113,7 +113,7 @@ grep -q "experiment: x" "$dir/run/config.yaml" || fail "no config.yaml in the ru
 # Method names become --set pairs for every process; options chain; a bad name, a bad option
 # or an option without its number is refused with the reason.
 lfh_method lfh-lam0.5-dual3-eta0.5
-[ "${METHOD_SETS[*]}" = "--set learner.algorithm=lfh --set relabeler.mode=lfh --set learner.hindsight_lambda=0.5 --set learner.dual_clip=3 --set relabeler.selection=threshold --set relabeler.eta=0.5" ] &&
+[ "${METHOD_SETS[*]}" = "--set learner.algorithm=lfh --set relabeler.mode=lfh --set learner.hindsight_lambda=0.5 --set learner.auto_lambda=false --set learner.dual_clip=3 --set relabeler.selection=threshold --set relabeler.eta=0.5" ] &&
   [ "$RELABELER" = 1 ] || fail "lfh-lam0.5-dual3-eta0.5: ${METHOD_SETS[*]}"
 lfh_method reward-only
 [ "${METHOD_SETS[*]}" = "--set learner.algorithm=lfh --set relabeler.mode=reward-only" ] && [ "$RELABELER" = 1 ] ||
@@ -164,6 +164,10 @@ for m in grpo grpo-std0.5-dual3 grpo-dense lfh lfh-lam0.5-dual3-eta0.5 lfh-std0.
 done
 lfh_method lfh-lam0.5-dual3
 [ "$("$real_bin/lfh-config" "${METHOD_SETS[@]}" get learner.dual_clip)" = 3 ] || fail "dual clip not applied"
+# lamX fixes lambda even where the config turns the auto lambda on (it would replace X otherwise).
+printf 'learner:\n  auto_lambda: true\n' > "$dir/auto.yaml"
+[ "$("$real_bin/lfh-config" --config "$dir/auto.yaml" "${METHOD_SETS[@]}" get learner.auto_lambda)" = false ] ||
+  fail "lfh-lam0.5 left the config's auto lambda on"
 # The object-list ablation is one of the VLM's prompt: with the oracle it would be plain LfH, so refused.
 lfh_method lfh-noobjects
 "$real_bin/lfh-config" "${METHOD_SETS[@]}" --set relabeler.backend=openai check || fail "lfh-noobjects refused with the VLM backend"
@@ -180,7 +184,8 @@ for bad in "ppox:unknown method 'ppox'" "ppo-fade:'fade' in method 'ppo-fade' is
            "grpo-dec:'dec' in method 'grpo-dec' is an LfH option" "lfh-wcap:'wcap' in method 'lfh-wcap' needs a number" \
            "lfh-pull:'pull' in method 'lfh-pull' needs a number" "rephrase-onlyx:unknown method 'rephrase-onlyx'" \
            "reward-only-fast:unknown option 'fast' in method 'reward-only-fast'" "ppo-pull0.5:'pull0.5' in method 'ppo-pull0.5' is an LfH option" \
-           "lfh-err:'err' in method 'lfh-err' needs a number" "grpo-err0.005:'err0.005' in method 'grpo-err0.005' is an LfH option"; do
+           "lfh-err:'err' in method 'lfh-err' needs a number" \
+           "lfh-lam0.5-pull0.25:has both lamX (a fixed lambda) and pullX" "grpo-err0.005:'err0.005' in method 'grpo-err0.005' is an LfH option"; do
   said="$( (lfh_method "${bad%%:*}") 2>&1)" && fail "method ${bad%%:*} accepted"
   [[ "$said" == *"${bad#*:}"* ]] || fail "unclear refusal of ${bad%%:*}: '$said'"
 done
