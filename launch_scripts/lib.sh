@@ -84,11 +84,8 @@ lfh_method() {
        exit 2 ;;
   esac
   local opts opt numbered='eta|lam|pull|dual|std|wcap|kl|lr|err'  # the options that end in a number
+  local lam=0 pull=0  # lamX fixes lambda, pullX aims the auto lambda: not both
   IFS=- read -ra opts <<< "${1#"$base"}"
-  if [[ "-${1#"$base"}-" =~ -lam[0-9.]*- ]] && [[ "-${1#"$base"}-" =~ -pull[0-9.]*- ]]; then
-    echo "$(basename "$0" .sh): method '$1' has both lamX (a fixed lambda) and pullX (the auto lambda's aim): choose one" >&2
-    exit 2
-  fi
   for opt in "${opts[@]}"; do
     if [[ "$opt" =~ ^($numbered) ]] && ! [[ "$opt" =~ ^($numbered)[0-9]+(\.[0-9]+)?$ ]]; then
       echo "$(basename "$0" .sh): '$opt' in method '$1' needs a number (e.g. lam0.5, lr0.0001)" >&2
@@ -120,8 +117,8 @@ lfh_method() {
       err[0-9]*) METHOD_SETS+=(--set "relabeler.oracle.error_scale=${opt#err}") ;;
       dense) METHOD_SETS+=(--set actor.reward=progress) ;;
       # Without auto_lambda=false a config's auto lambda would replace X after its first steps.
-      lam[0-9]*) METHOD_SETS+=(--set "learner.hindsight_lambda=${opt#lam}" --set learner.auto_lambda=false) ;;
-      pull[0-9]*) METHOD_SETS+=(--set learner.auto_lambda=true --set "learner.hindsight_pull=${opt#pull}") ;;
+      lam[0-9]*) METHOD_SETS+=(--set "learner.hindsight_lambda=${opt#lam}" --set learner.auto_lambda=false); lam=1 ;;
+      pull[0-9]*) METHOD_SETS+=(--set learner.auto_lambda=true --set "learner.hindsight_pull=${opt#pull}"); pull=1 ;;
       dual[0-9]*) METHOD_SETS+=(--set "learner.dual_clip=${opt#dual}") ;;
       autocap) METHOD_SETS+=(--set learner.auto_cap=true) ;;
       std[0-9]*) METHOD_SETS+=(--set "learner.exploration_std=${opt#std}") ;;
@@ -130,6 +127,10 @@ lfh_method() {
       *) echo "$(basename "$0" .sh): unknown option '$opt' in method '$1'" >&2; exit 2 ;;
     esac
   done
+  if ((lam && pull)); then
+    echo "$(basename "$0" .sh): method '$1' has both lamX (a fixed lambda) and pullX (the auto lambda's aim): choose one" >&2
+    exit 2
+  fi
 }
 
 # lfh_config_get CONFIG KEY [--set K=V ...]: one setting of CONFIG as every process reads it
