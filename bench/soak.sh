@@ -11,6 +11,11 @@
 set -euo pipefail
 bin="$(cd "$1" && pwd)" src="$(cd "$2" && pwd)" out="$3" steps="${4:-300}"
 mkdir -p "$out"
+wrap=()  # what the actor runs under: nothing, or heaptrack (checked before anything starts)
+if [ "${LFH_SOAK_HEAPTRACK:-0}" = 1 ]; then
+  command -v heaptrack > /dev/null || { echo "soak: LFH_SOAK_HEAPTRACK=1 needs heaptrack (apt-get install heaptrack)" >&2; exit 2; }
+  wrap=(heaptrack -o "$out/actor")
+fi
 dir="$(mktemp -d)"
 pids=()
 trap 'for p in "${pids[@]}"; do kill -INT "$p" 2> /dev/null || true; done; sleep 2; rm -rf "$dir"' EXIT
@@ -30,11 +35,6 @@ pids+=($learner)
 "$bin/lfh-relabeler" --config "$dir/c.yaml" 2> "$dir/relabeler.log" &
 relabeler=$!
 pids+=($relabeler)
-wrap=()
-if [ "${LFH_SOAK_HEAPTRACK:-0}" = 1 ]; then
-  command -v heaptrack > /dev/null || { echo "soak: LFH_SOAK_HEAPTRACK=1 needs heaptrack (apt-get install heaptrack)" >&2; exit 2; }
-  wrap=(heaptrack -o "$out/actor")
-fi
 "${wrap[@]}" "$bin/lfh-actor" --config "$dir/c.yaml" 2> "$dir/actor.log" &
 actor=$!
 pids+=($actor)
