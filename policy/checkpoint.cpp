@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <span>
 
 #include "common/error.hpp"
 #include "common/file_io.hpp"
@@ -16,9 +17,10 @@ namespace fs = std::filesystem;
 namespace lfh::policy {
 namespace {
 
-std::vector<uint8_t> read_bytes(const fs::path& p) {
-  const std::string bytes = read_file(p.string(), "checkpoint");
-  return {bytes.begin(), bytes.end()};
+std::string read_bytes(const fs::path& p) { return read_file(p.string(), "checkpoint"); }
+
+std::span<const uint8_t> as_bytes(const std::string& s) {
+  return {reinterpret_cast<const uint8_t*>(s.data()), s.size()};
 }
 
 void write_file(const fs::path& p, const void* data, size_t size) {
@@ -121,7 +123,7 @@ CheckpointMeta load_checkpoint(const std::string& path, PolicyNet& net, torch::o
   if (!config_hash.empty() && m.config_hash != config_hash)
     throw Error("checkpoint " + path + ": written with learner config " + m.config_hash + ", this run has " +
                 config_hash + " (algorithm or update settings changed; start a new experiment or restore the config)");
-  decode_parameters(read_bytes(fs::path(path) / "policy.lfhw"), *net);
+  decode_parameters(as_bytes(read_bytes(fs::path(path) / "policy.lfhw")), *net);
   if (optimizer) {
     if (!fs::exists(fs::path(path) / "optimizer.pt"))
       throw Error("checkpoint " + path + ": has no optimizer state (an SFT checkpoint cannot be resumed as RL)");
@@ -130,7 +132,7 @@ CheckpointMeta load_checkpoint(const std::string& path, PolicyNet& net, torch::o
   if (value_head) {
     if (!fs::exists(fs::path(path) / "value.lfhw"))
       throw Error("checkpoint " + path + ": has no value head (value.lfhw): it was not written by a PPO run");
-    decode_parameters(read_bytes(fs::path(path) / "value.lfhw"), *value_head);
+    decode_parameters(as_bytes(read_bytes(fs::path(path) / "value.lfhw")), *value_head);
   }
   return m;
 }
@@ -139,7 +141,7 @@ PolicyNet load_policy(const std::string& path, CheckpointMeta* meta) {
   const std::string p = resolve_checkpoint(path);
   const CheckpointMeta m = read_checkpoint_meta(p);
   PolicyNet net(Architecture::from_json(m.architecture));
-  decode_parameters(read_bytes(fs::path(p) / "policy.lfhw"), *net);
+  decode_parameters(as_bytes(read_bytes(fs::path(p) / "policy.lfhw")), *net);
   if (meta) *meta = m;
   return net;
 }

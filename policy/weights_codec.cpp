@@ -4,6 +4,7 @@
 
 #include <cstring>
 #include <map>
+#include <span>
 #include <string>
 
 #include "common/error.hpp"
@@ -28,7 +29,7 @@ void put(std::vector<uint8_t>& out, T v) {
 }
 
 struct Cursor {
-  const std::vector<uint8_t>& b;
+  std::span<const uint8_t> b;
   size_t i = 0;
   template <class T>
   T get(const char* what) {
@@ -72,7 +73,7 @@ std::vector<uint8_t> encode_parameters(const torch::nn::Module& module) {
   return out;
 }
 
-void decode_parameters(const std::vector<uint8_t>& bytes, torch::nn::Module& module) {
+void decode_parameters(std::span<const uint8_t> bytes, torch::nn::Module& module) {
   Cursor c{bytes};
   const uint8_t* magic = c.take(4, "the magic");
   if (std::memcmp(magic, kMagic, 4) != 0)

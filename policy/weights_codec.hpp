@@ -9,6 +9,7 @@
 #include <torch/nn/module.h>
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace lfh::policy {
@@ -18,6 +19,7 @@ std::vector<uint8_t> encode_parameters(const torch::nn::Module& module);
 // Copies the encoded tensors into `module`. Throws lfh::Error naming the first missing, extra,
 // or differently shaped tensor, or the offset of a malformed record; on error `module` is
 // left unchanged.
-void decode_parameters(const std::vector<uint8_t>& bytes, torch::nn::Module& module);
+// A span: a checkpoint file's bytes decode where they were read, a sample's where they arrived.
+void decode_parameters(std::span<const uint8_t> bytes, torch::nn::Module& module);
 
 }  // namespace lfh::policy
