@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # launch_scripts/lib.sh: two launchers on one experiment folder take turns, an evaluation
 # another launcher finished while this one waited is not made twice, a dead process stops the
-# run, method names become --set pairs, and bad methods and configs are refused early.
+# run, method names become --set pairs, bad methods and configs are refused early, and the soak
+# refuses heaptrack it does not have before it starts anything.
 # Usage: test_launch_lib.sh SOURCE_DIR BIN_DIR (BIN_DIR: the built binaries, for lfh-config)
 set -euo pipefail
 source "$1/launch_scripts/lib.sh"
@@ -219,5 +220,20 @@ refused "LFH_PARALLEL='two' is not a whole number" 1 LFH_PARALLEL=two "$src/laun
 refused "actor.suite is 'train'" 0 LFH_BIN="$real_bin" LFH_INIT=sft "$src/launch_scripts/run_local.sh" x "$src/nosuite.yaml"
 refused "learner.steps is 0" 0 LFH_BIN="$real_bin" "$src/launch_scripts/run_comparison.sh" x "$src/nosteps.yaml"
 refused "unknown key 'learner.stepz'" 0 LFH_BIN="$real_bin" LFH_INIT=sft "$src/launch_scripts/run_local.sh" x "$src/typo.yaml"
+
+# The soak under heaptrack on a machine without heaptrack: exit 2, says what to install, and has
+# started no process (the check comes before the learner, relabeler and actor are launched).
+mkdir -p "$dir/soakbin" "$dir/nopath"
+for b in lfh-learner lfh-relabeler lfh-actor; do
+  printf '#!/bin/sh\ntouch "%s/soak-started"\n' "$dir" > "$dir/soakbin/$b"
+  chmod +x "$dir/soakbin/$b"
+done
+ln -s "$(command -v mkdir)" "$dir/nopath/mkdir"
+rc=0
+said="$(LFH_SOAK_HEAPTRACK=1 PATH="$dir/nopath" "$BASH" "$1/bench/soak.sh" "$dir/soakbin" "$1" "$dir/soak" 2>&1)" || rc=$?
+[ "$rc" = 2 ] || fail "soak without heaptrack exited $rc, not 2: '$said'"
+[[ "$said" == *"LFH_SOAK_HEAPTRACK=1 needs heaptrack (apt-get install heaptrack)"* ]] || fail "unclear soak refusal: '$said'"
+[ ! -e "$dir/soak-started" ] || fail "soak started a process before refusing"
+[ ! -e "$dir/soak/soak.tsv" ] || fail "soak wrote soak.tsv before refusing"
 
 echo "test_launch_lib: passed"
