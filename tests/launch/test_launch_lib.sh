@@ -224,11 +224,12 @@ refused "unknown key 'learner.stepz'" 0 LFH_BIN="$real_bin" LFH_INIT=sft "$src/l
 # The soak under heaptrack on a machine without heaptrack: exit 2, says what to install, and has
 # started no process (the check comes before the learner, relabeler and actor are launched).
 mkdir -p "$dir/soakbin" "$dir/nopath"
-for b in lfh-learner lfh-relabeler lfh-actor; do
-  printf '#!/bin/sh\ntouch "%s/soak-started"\n' "$dir" > "$dir/soakbin/$b"
+for b in lfh-learner lfh-relabeler lfh-actor; do  # stand-ins that leave a mark; touch by path (PATH is bare)
+  printf '#!/bin/sh\n%s "%s/soak-started"\n' "$(command -v touch)" "$dir" > "$dir/soakbin/$b"
   chmod +x "$dir/soakbin/$b"
 done
-ln -s "$(command -v mkdir)" "$dir/nopath/mkdir"
+# What the soak runs before its launches, so that a check moved after them reaches the stand-ins.
+for t in mkdir mktemp cat; do ln -s "$(command -v $t)" "$dir/nopath/$t"; done
 rc=0
 said="$(LFH_SOAK_HEAPTRACK=1 PATH="$dir/nopath" "$BASH" "$1/bench/soak.sh" "$dir/soakbin" "$1" "$dir/soak" 2>&1)" || rc=$?
 [ "$rc" = 2 ] || fail "soak without heaptrack exited $rc, not 2: '$said'"
