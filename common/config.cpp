@@ -273,6 +273,8 @@ RobotConfig parse_robot(config::Node n) {
   r.reward = n.get_enum("reward", r.reward, {"web", "terminal"});
   r.page_bind = n.get_string("page_bind", r.page_bind);
   r.page_port = static_cast<int>(n.get_int("page_port", r.page_port, 0, 65535));
+  r.page_token_file = n.get_string("page_token_file", r.page_token_file);
+  r.view_fps = n.get_double("view_fps", r.view_fps, 0.5, 60);
   r.sim_speed = n.get_double("sim_speed", r.sim_speed, 0, 1000);
   r.dir = n.get_string("dir", r.dir);
   r.policy_camera = n.get_enum("policy_camera", r.policy_camera, {"third_person", "wrist"});
@@ -457,8 +459,8 @@ void dump(YAML::Emitter& e, const RelabelerConfig& r) {
 void dump(YAML::Emitter& e, const RobotConfig& r) {
   Out o(e);
   o("backend", r.backend)("task", r.task)("k", r.k)("episode_s", r.episode_s)("control_hz", r.control_hz)(
-      "reward", r.reward)("page_bind", r.page_bind)("page_port", r.page_port)("sim_speed", r.sim_speed)("dir", r.dir)(
-      "policy_camera", r.policy_camera)
+      "reward", r.reward)("page_bind", r.page_bind)("page_port", r.page_port)("page_token_file", r.page_token_file)(
+      "view_fps", r.view_fps)("sim_speed", r.sim_speed)("dir", r.dir)("policy_camera", r.policy_camera)
       .list("scene_objects", r.scene_objects)
       .list("fixtures", r.fixtures);
   Out{o.key("cameras")}("third_person", r.cameras.third_person)("wrist", r.cameras.wrist)("stale_s", r.cameras.stale_s);

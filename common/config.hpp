@@ -248,9 +248,14 @@ struct RobotConfig {
   int k = 4;                    // episodes per group, rolled one after another
   double episode_s = 30;
   double control_hz = 10;
-  std::string reward = "web";  // web (the page) | terminal
-  std::string page_bind = "127.0.0.1";
-  int page_port = 8090;  // 0: any free port (written to <dir>/page_port)
+  std::string reward = "web";           // web (the page) | terminal
+  std::string page_bind = "127.0.0.1";  // an IPv4 address, or the name of the lab network's interface
+  int page_port = 8090;                 // 0: any free port (written to <dir>/page_port)
+  // The page's token, required by every request but the emergency stop: "" draws a random one
+  // at start (printed in the page's URL and written to <dir>/page_url, owner-only); or a file
+  // holding one (at least 16 characters), so the URL stays the same across restarts.
+  std::string page_token_file;
+  double view_fps = 10;  // the page's live camera views, frames per second, in every phase
   double sim_speed = 1;  // sim backend: 1 real time, 2 twice as fast, 0 unpaced
   std::string dir;       // episodes on disk; "" : runs/<experiment>/robot
   std::string policy_camera = "third_person";

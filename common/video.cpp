@@ -13,11 +13,24 @@
 #include "common/file_io.hpp"
 
 namespace lfh::video {
+namespace {
+
+// H.264 (libx264 through OpenCV's FFmpeg backend, yuv420p): what every browser's <video> plays,
+// unlike MPEG-4 Part 2 ('mp4v'), which Chromium and Firefox refuse.
+void open_h264(cv::VideoWriter& out, const std::string& path, int fps, cv::Size size) {
+  if (size.width % 2 || size.height % 2)
+    throw Error("video: H.264 needs even dimensions, not " + std::to_string(size.width) + "x" +
+                std::to_string(size.height) + " (" + path + ")");
+  if (!out.open(path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), fps, size))
+    throw Error("video: cannot open '" + path + "' for H.264 writing (OpenCV's FFmpeg backend with libx264)");
+}
+
+}  // namespace
 
 void write_video(const std::string& path, const Trajectory& t, const std::vector<std::string>& captions, int fps,
                  int size) {
-  cv::VideoWriter out(path, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps, cv::Size(size, size));
-  if (!out.isOpened()) throw Error("video: cannot open '" + path + "' for writing (OpenCV FFmpeg backend)");
+  cv::VideoWriter out;
+  open_h264(out, path, fps, cv::Size(size, size));
   for (const auto& s : t.steps) {
     const Image& f = s.frame;
     if (f.encoding != ImageEncoding::RawRgb8 || f.data.size() != size_t{f.width} * f.height * 3u)
@@ -51,8 +64,7 @@ std::vector<uint8_t> encode_mp4(const std::vector<Image>& frames, int fps, const
     for (size_t i = 0; i < frames.size(); ++i) {
       const cv::Mat bgr = cv::imdecode(frames[i].data, cv::IMREAD_COLOR);
       if (bgr.empty()) throw Error("video: frame " + std::to_string(i) + " does not decode as an image");
-      if (!out.isOpened() && !out.open(path, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps, bgr.size()))
-        throw Error("video: cannot open '" + path + "' for writing (OpenCV FFmpeg backend)");
+      if (!out.isOpened()) open_h264(out, path, fps, bgr.size());
       out.write(bgr);
     }
   }

@@ -1,4 +1,5 @@
-// Rollout videos: mp4 through OpenCV's FFmpeg backend, frames scaled up and captioned.
+// Rollout videos: H.264 mp4 through OpenCV's FFmpeg backend (libx264), frames scaled up and
+// captioned; browsers play them.
 #pragma once
 
 #include <string>

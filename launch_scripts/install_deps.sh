@@ -2,7 +2,15 @@
 # Installs every Debian package the build, the tests and the main job need, and the npm
 # packages the tests use (pinned by tests/npm/package-lock.json). Idempotent: a second run
 # installs nothing new.
+#   --robot  only what the build needs, for a lab's real-time robot PC (run_lab.sh robot
+#            --install): no Slurm or munge, no browser, no npm packages.
 set -euo pipefail
+profile=all
+case "${1:-}" in
+  "") ;;
+  --robot) profile=robot ;;
+  *) echo "install_deps: unknown option '$1' (--robot)" >&2; exit 2 ;;
+esac
 
 PACKAGES=(
   build-essential cmake ninja-build ccache pkg-config git
@@ -28,6 +36,14 @@ PACKAGES=(
   chromium
 )
 
+# Tests, the cluster and the rehearsal only: never on a robot PC.
+NOT_ON_ROBOT=(slurm-wlm munge chromium clang-format)
+if [ "$profile" = robot ]; then
+  kept=()
+  for p in "${PACKAGES[@]}"; do [[ " ${NOT_ON_ROBOT[*]} " == *" $p "* ]] || kept+=("$p"); done
+  PACKAGES=("${kept[@]}")
+fi
+
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 
@@ -45,6 +61,8 @@ if [ "${#missing[@]}" -gt 0 ]; then
 else
   echo "install_deps: all Debian packages present"
 fi
+
+[ "$profile" = robot ] && exit 0
 
 # Node.js: the machine image ships one (with npm); install Debian's only where none is present.
 if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then

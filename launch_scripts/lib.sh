@@ -12,8 +12,9 @@ lfh_lock_fds=()
 learner_pid=""
 progress_pid=""
 
-# lfh_setup EXPERIMENT CONFIG DOMAIN: installs what is missing (unless LFH_SKIP_INSTALL=1),
-# builds, validates CONFIG (lfh-config check, then the launcher's own lfh_check_config CONFIG
+# lfh_setup EXPERIMENT CONFIG DOMAIN [ROLES]: installs what is missing (unless LFH_SKIP_INSTALL=1),
+# builds, validates CONFIG for the roles this host runs (lfh-config check --role ROLES, default
+# every role), then the launcher's own lfh_check_config CONFIG
 # when it defines one; a bad config exits 2 before any run folder exists) and makes
 # runs/EXPERIMENT/ with the config used in it. LFH_BIN=DIR runs the binaries in DIR
 # instead and builds nothing; LFH_RUNS=DIR puts the run folder in DIR instead of runs/.
@@ -30,7 +31,7 @@ lfh_setup() {
   # Held for the launcher's life (and its processes'): build.sh refuses to relink under it.
   exec {lfh_in_use}>>"$bin/../.in-use"
   flock -s "$lfh_in_use"
-  "$bin/lfh-config" --config "$2" check || exit 2
+  "$bin/lfh-config" --config "$2" check --role "${4:-learner,actor,relabeler,robot}" || exit 2
   if declare -F lfh_check_config > /dev/null; then lfh_check_config "$2"; fi
   run_dir="${LFH_RUNS:-runs}/$experiment"
   mkdir -p "$run_dir/logs"

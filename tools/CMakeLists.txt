@@ -5,6 +5,8 @@ foreach(tool record replay status config upgrade)
   lfh_front_end(lfh-${tool})
   target_link_libraries(lfh-${tool} PRIVATE lfh_common)
 endforeach()
+# lfh-config check refuses a franka config where lfh-robot-actor would (actor/robot/CMakeLists.txt).
+target_compile_definitions(lfh-config PRIVATE LFH_HAVE_FRANKA=$<BOOL:${LFH_HAVE_FRANKA}>)
 
 # The VLM stand-in for the openai backend's tests and lfh-bench relabeler.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)

@@ -4,11 +4,17 @@
 //
 //   lfh-config --config F [--set k=v ...] get learner.steps     prints one value
 //   lfh-config --config F [--set k=v ...] dump                  prints every setting as YAML
-//   lfh-config --config F [--set k=v ...] check                 validates, prints nothing
+//   lfh-config --config F [--set k=v ...] check [--role R,...]  validates, prints nothing
+//
+// check also refuses what a process of each role would refuse at start on this build (a
+// franka robot backend without libfranka); --role limits that to the roles this host runs
+// (learner, actor, relabeler, robot; default: all of them).
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
 #include "common/config_node.hpp"
+#include "common/error.hpp"
 #include "common/process.hpp"
 
 namespace {
@@ -22,7 +28,11 @@ int body(int argc, char** argv) {
   auto* get = app.add_subcommand("get", "print one setting (key path, e.g. learner.steps; a list as [a, b])");
   get->add_option("key", key, "the setting's key path")->required();
   auto* dump = app.add_subcommand("dump", "print every setting, defaults included, as YAML");
-  app.add_subcommand("check", "validate the config and the --set assignments; exit 0 when they are good");
+  auto* check = app.add_subcommand("check", "validate the config and the --set assignments; exit 0 when they are good");
+  std::vector<std::string> roles = {"learner", "actor", "relabeler", "robot"};
+  check->add_option("--role", roles, "the roles this host runs (learner, actor, relabeler, robot); default all")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"learner", "actor", "relabeler", "robot"}));
   CLI11_PARSE(app, argc, argv);
 
   lfh::Config c;
@@ -36,6 +46,11 @@ int body(int argc, char** argv) {
     if (po.domain_id >= 0) c.transport.domain_id = static_cast<uint32_t>(po.domain_id);
     if (get->parsed()) std::printf("%s\n", lfh::config_value(c, key).c_str());
     if (dump->parsed()) std::fputs(lfh::dump_config(c).c_str(), stdout);
+    const bool robot = std::find(roles.begin(), roles.end(), "robot") != roles.end();
+    if (check->parsed() && robot && c.robot.backend == "franka" && !LFH_HAVE_FRANKA)
+      throw lfh::Error(c.source + ": 'robot.backend: franka', but this build of lfh has no libfranka, so " +
+                       "lfh-robot-actor would refuse at start (docs/LAB.md: configure with -DFranka_DIR=...). " +
+                       "On a host that runs no robot actor: lfh-config check --role learner,relabeler");
   } catch (const lfh::Error& e) {
     std::cerr << "lfh-config: " << e.what() << "\n";
     return 2;

@@ -9,15 +9,17 @@ find_package(Eigen3 QUIET)
 pkg_check_modules(ROBOT_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 set(franka_source franka_missing.cpp)
+set(LFH_HAVE_FRANKA OFF PARENT_SCOPE)  # read by tools/ (lfh-config check)
 if(Franka_FOUND AND Eigen3_FOUND)
   set(franka_source franka_robot.cpp)
+  set(LFH_HAVE_FRANKA ON PARENT_SCOPE)
   message(STATUS "lfh: libfranka ${Franka_VERSION} found: the franka robot backend is built")
 else()
   message(STATUS "lfh: no libfranka (Franka_DIR): the franka robot backend is left out")
 endif()
 
 add_library(lfh_robot SHARED safety.cpp camera.cpp sim_robot.cpp episode_store.cpp desk.cpp page.cpp terminal.cpp
-                             episode.cpp ${franka_source})
+                             episode.cpp live_views.cpp ${franka_source})
 target_include_directories(lfh_robot PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(lfh_robot PRIVATE LFH_ROBOT_PAGE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/page")
 target_link_libraries(lfh_robot PUBLIC lfh_actor nlohmann_json::nlohmann_json ${OpenCV_LIBS}

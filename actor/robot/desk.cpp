@@ -8,6 +8,10 @@ const char* to_string(Phase p) {
       return "idle";
     case Phase::WaitingReset:
       return "waiting_reset";
+    case Phase::Homing:
+      return "homing";
+    case Phase::Recovering:
+      return "recovering";
     case Phase::Running:
       return "running";
     case Phase::WaitingReward:
@@ -41,21 +45,45 @@ void Desk::begin_group(const std::string& group_id, const std::string& instructi
   changed(lock);
 }
 
-bool Desk::wait_reset_done(int episode) {
+void Desk::set_arm(ArmStatus arm) {
+  std::unique_lock lock(mutex_);
+  arm_ = std::move(arm);
+  changed(lock);
+}
+
+SceneRequest Desk::wait_scene(int episode) {
   std::unique_lock lock(mutex_);
   phase_ = Phase::WaitingReset;
   episode_ = episode;
-  reset_done_ = false;
+  request_.reset();
   changed(lock);
-  cv_.wait(lock, [this] { return reset_done_ || stopping_; });
-  return !stopping_;
+  cv_.wait(lock, [this] { return request_ || stopping_; });
+  if (stopping_) return SceneRequest::Stop;
+  const SceneRequest r = *request_;
+  request_.reset();
+  return r;
 }
 
-void Desk::running(int episode) {
+void Desk::moving(Phase phase) {
+  std::unique_lock lock(mutex_);
+  phase_ = phase;
+  changed(lock);
+}
+
+void Desk::running(int episode, double episode_s) {
   std::unique_lock lock(mutex_);
   phase_ = Phase::Running;
   episode_ = episode;
+  episode_s_ = episode_s;
+  episode_start_ = std::chrono::steady_clock::now();
+  ended_early_ = false;
+  message_.clear();
   changed(lock);
+}
+
+bool Desk::ended_early() const {
+  std::lock_guard lock(mutex_);
+  return ended_early_;
 }
 
 std::optional<bool> Desk::wait_reward(int episode, const std::string& video_path) {
@@ -63,7 +91,7 @@ std::optional<bool> Desk::wait_reward(int episode, const std::string& video_path
   phase_ = Phase::WaitingReward;
   episode_ = episode;
   videos_[episode] = video_path;
-  if (episode < static_cast<int>(rewards_.size())) rewards_[episode] = -1;
+  if (episode < static_cast<int>(rewards_.size()) && !ended_early_) rewards_[episode] = -1;
   changed(lock);
   cv_.wait(lock, [&] { return stopping_ || rewards_.at(episode) >= 0; });
   if (stopping_) return std::nullopt;
@@ -96,7 +124,7 @@ void Desk::note(const std::string& message) {
 
 void Desk::set_view(const std::string& camera, std::vector<uint8_t> jpeg) {
   std::lock_guard lock(mutex_);
-  views_[camera] = std::move(jpeg);  // frames are not state changes: no listener call
+  views_[camera] = {++frames_, std::move(jpeg)};  // frames are not state changes: no listener call
 }
 
 bool Desk::estopped() const {
@@ -110,11 +138,40 @@ void Desk::stop() {
   changed(lock);
 }
 
+std::string Desk::motion_refusal(const char* what) const {
+  if (estop_) return std::string("the emergency stop is engaged: release it first (") + what + " refused)";
+  if (phase_ != Phase::WaitingReset)
+    return std::string(what) + " only while the actor waits for the scene (now " + to_string(phase_) + ")";
+  return "";
+}
+
 std::string Desk::press_reset_done() {
   std::unique_lock lock(mutex_);
-  if (estop_) return "the emergency stop is engaged: release it first";
-  if (phase_ != Phase::WaitingReset) return std::string("nothing to reset now (") + to_string(phase_) + ")";
-  reset_done_ = true;
+  if (std::string no = motion_refusal("Reset done"); !no.empty()) return no;
+  if (!arm_.fault.empty()) return "the arm reports a fault (" + arm_.fault + "): Recover first";
+  if (!arm_.at_home) return "the arm is not at its home pose: Move home first (it moves only when you ask)";
+  request_ = SceneRequest::ResetDone;
+  changed(lock);
+  return "";
+}
+
+std::string Desk::press_move_home(bool confirmed) {
+  std::unique_lock lock(mutex_);
+  if (std::string no = motion_refusal("Move home"); !no.empty()) return no;
+  if (!arm_.fault.empty()) return "the arm reports a fault (" + arm_.fault + "): Recover first";
+  if (arm_.at_home) return "the arm is already at its home pose";
+  if (!confirmed) return "Move home needs your confirmation that the area around the arm is clear";
+  request_ = SceneRequest::MoveHome;
+  changed(lock);
+  return "";
+}
+
+std::string Desk::press_recover(bool confirmed) {
+  std::unique_lock lock(mutex_);
+  if (std::string no = motion_refusal("Recover"); !no.empty()) return no;
+  if (arm_.fault.empty()) return "the arm has no fault to recover from";
+  if (!confirmed) return "Recover needs your confirmation that you checked the arm";
+  request_ = SceneRequest::Recover;
   changed(lock);
   return "";
 }
@@ -123,9 +180,17 @@ std::string Desk::press_reward(int episode, bool success) {
   std::unique_lock lock(mutex_);
   if (episode < 0 || episode >= static_cast<int>(rewards_.size()))
     return "no episode " + std::to_string(episode) + " in this group";
+  if (phase_ == Phase::Running && episode == episode_) {
+    if (!success) return "an episode can be ended early only as a success; Failure is judged when it is over";
+    if (estop_) return "the emergency stop is engaged: the episode is aborted, not judged";
+    ended_early_ = true;  // the episode loop ends it at its next period
+    rewards_[episode] = 1;
+    changed(lock);
+    return "";
+  }
   const bool current = phase_ == Phase::WaitingReward && episode == episode_;
   const bool correction = rewards_[episode] >= 0;  // given before, and the group not yet published
-  if (!current && !correction) return "episode " + std::to_string(episode) + " has no video to judge yet";
+  if (!current && !correction) return "episode " + std::to_string(episode + 1) + " has no video to judge yet";
   rewards_[episode] = success ? 1 : 0;
   changed(lock);
   return "";
@@ -150,8 +215,38 @@ void Desk::press_estop(const std::string& by) {
 std::string Desk::press_release() {
   std::unique_lock lock(mutex_);
   if (!estop_) return "the emergency stop is not engaged";
-  estop_ = false;
+  estop_ = false;  // nothing moves: the next motion is the person's Reset done or Move home
   changed(lock);
+  return "";
+}
+
+std::string Desk::prompt() const {
+  const std::string ep = "Episode " + std::to_string(episode_ + 1) + " of " + std::to_string(rewards_.size());
+  if (estop_)
+    return "EMERGENCY STOP engaged. The arm holds where it is. Release the stop when the area is safe; the arm "
+           "will not move until you press Reset done or Move home.";
+  switch (phase_) {
+    case Phase::Idle:
+      return message_.empty() ? "Waiting." : message_ + ".";
+    case Phase::WaitingReset:
+      if (!arm_.fault.empty())
+        return "The arm reports a fault: " + arm_.fault + ". Check the arm and its surroundings, then press Recover.";
+      if (!arm_.at_home)
+        return ep + ": the arm is away from its home pose. When the area around it is clear, press Move home; then " +
+               "arrange the scene and press Reset done.";
+      return ep + ": arrange the scene for \"" + instruction_ + "\", step back, then press Reset done.";
+    case Phase::Homing:
+      return "The arm is moving to its home pose. EMERGENCY STOP halts it.";
+    case Phase::Recovering:
+      return "Clearing the arm's fault (the arm does not move).";
+    case Phase::Running:
+      return ep + " is running: stay clear of the arm. Success ends it now; EMERGENCY STOP aborts it.";
+    case Phase::WaitingReward:
+      return ep + " is over: watch its video, then press Success or Failure.";
+    case Phase::WaitingPublish:
+      return "All " + std::to_string(rewards_.size()) +
+             " episodes are judged. Correct a reward with its flip button if needed, then press Publish group.";
+  }
   return "";
 }
 
@@ -159,7 +254,13 @@ nlohmann::json Desk::state() const {
   std::lock_guard lock(mutex_);
   nlohmann::json videos = nlohmann::json::array();
   for (const auto& [i, path] : videos_) videos.push_back(i);
+  nlohmann::json views = nlohmann::json::object();
+  for (const auto& [name, frame] : views_) views[name] = frame.first;
+  const double elapsed = phase_ == Phase::Running
+                             ? std::chrono::duration<double>(std::chrono::steady_clock::now() - episode_start_).count()
+                             : 0.0;
   return {{"phase", to_string(phase_)},
+          {"prompt", prompt()},
           {"group_id", group_id_},
           {"instruction", instruction_},
           {"episode", episode_},
@@ -167,12 +268,16 @@ nlohmann::json Desk::state() const {
           {"rewards", rewards_},
           {"estop", estop_},
           {"estop_by", estop_by_},
+          {"arm", {{"at_home", arm_.at_home}, {"fault", arm_.fault}}},
+          {"elapsed_s", elapsed},
+          {"episode_s", episode_s_},
           {"message", message_},
           {"videos", videos},
+          {"views", views},
           {"seq", seq_}};
 }
 
-std::optional<std::vector<uint8_t>> Desk::view(const std::string& camera) const {
+std::optional<std::pair<uint64_t, std::vector<uint8_t>>> Desk::view(const std::string& camera) const {
   std::lock_guard lock(mutex_);
   const auto it = views_.find(camera);
   if (it == views_.end()) return std::nullopt;

@@ -20,10 +20,10 @@ Image jpeg_image(const cv::Mat& bgr) {
 
 }  // namespace
 
-EpisodeResult run_episode(Robot& robot, std::map<std::string, View*> views, policy::Inference& policy,
-                          const std::string& instruction, const EpisodeSpec& spec, const SafetyLimits& limits,
-                          Watchdog& watchdog, Desk& desk, const std::function<bool()>& stop_requested) {
-  View* eye = views.at(spec.policy_camera);
+EpisodeResult run_episode(Robot& robot, View& eye_view, policy::Inference& policy, const std::string& instruction,
+                          const EpisodeSpec& spec, const SafetyLimits& limits, Watchdog& watchdog, Desk& desk,
+                          const std::function<bool()>& stop_requested) {
+  View* eye = &eye_view;
   EpisodeResult r;
   Trajectory& t = r.trajectory;
   std::mt19937_64 rng(spec.noise_seed);
@@ -38,14 +38,14 @@ EpisodeResult run_episode(Robot& robot, std::map<std::string, View*> views, poli
       break;
     }
     if (watchdog.tripped()) break;  // aborted below
+    if (desk.ended_early()) {
+      robot.hold();
+      r.why = "ended early: a success (the person)";
+      break;
+    }
     const RobotState state = robot.state();
     const cv::Mat frame = eye->square(spec.image_size);
-    // One render per camera per period serves the page and the person's video.
-    for (auto& [name, v] : views) {
-      const cv::Mat shown = v->square(spec.view_size);
-      desk.set_view(name, jpeg_bytes(shown, 80));
-      if (v == eye) r.video.push_back(raw_image(shown));
-    }
+    r.video.push_back(raw_image(eye->square(spec.view_size)));  // the person's video (live views: LiveViews)
     if (spec.relabel_every > 0 && step % spec.relabel_every == 0) {
       t.relabel_frames.push_back(jpeg_image(eye->square(spec.relabel_size)));
       t.relabel_frame_steps.push_back(static_cast<uint32_t>(step));
@@ -82,6 +82,7 @@ EpisodeResult run_episode(Robot& robot, std::map<std::string, View*> views, poli
     }
   }
   watchdog.disarm();
+  robot.hold();  // over, however it ended: the arm stays where it is until the person acts
   if (watchdog.tripped() && !r.aborted) {
     r.aborted = true;
     r.why = "watchdog: no command for " + std::to_string(limits.watchdog_s) + " s";
@@ -94,6 +95,49 @@ EpisodeResult run_episode(Robot& robot, std::map<std::string, View*> views, poli
   t.termination = r.why;
   if (spec.privileged) t.final_state = spec.privileged();
   return r;
+}
+
+ArmStatus arm_status(Robot& arm) { return {arm.at_home(), arm.fault()}; }
+
+bool prepare_scene(Robot& arm, Desk& desk, Watchdog& watchdog, int episode) {
+  for (;;) {
+    desk.set_arm(arm_status(arm));
+    switch (desk.wait_scene(episode)) {
+      case SceneRequest::Stop:
+        return false;
+      case SceneRequest::ResetDone: {
+        const std::string why = arm.begin_episode();
+        if (why.empty()) return true;
+        desk.note("Reset done refused: " + why);  // the desk checked before; the arm has the last word
+        spdlog::warn("Reset done refused by the arm: {}", why);
+        break;
+      }
+      case SceneRequest::MoveHome: {
+        desk.moving(Phase::Homing);
+        spdlog::info("moving the arm home (the person confirmed the area is clear)");
+        watchdog.arm();
+        const std::string why = arm.home([&] { watchdog.feed(); });
+        watchdog.disarm();
+        // Stopped short like an episode: the arm holds where it is, the person decides again.
+        const std::string stopped = desk.estopped()      ? "emergency stop"
+                                    : watchdog.tripped() ? "watchdog: the homing stalled"
+                                                         : why;
+        desk.note(why.empty() ? "the arm is home" : "moving home stopped (" + stopped + ")");
+        if (why.empty())
+          spdlog::info("the arm is home");
+        else
+          spdlog::warn("moving home stopped: {}", stopped);
+        break;
+      }
+      case SceneRequest::Recover: {
+        desk.moving(Phase::Recovering);
+        const std::string why = arm.recover();
+        desk.note(why.empty() ? "the arm's fault is cleared (it did not move)" : "recover failed: " + why);
+        spdlog::info("recover: {}", why.empty() ? "the fault is cleared" : why);
+        break;
+      }
+    }
+  }
 }
 
 }  // namespace lfh::robot

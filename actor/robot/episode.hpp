@@ -1,8 +1,8 @@
 // One lab episode: the policy at the control rate on a Robot, every command through the
-// Safety layer, the watchdog armed, the cameras read for the policy frame, the relabeler frames,
-// the page's live views and the person's video. Ends when its time is up, on a fault or safety
-// stop (a normal end: the person judges it), or aborted (emergency stop, watchdog: never
-// trained on).
+// Safety layer, the watchdog armed, the policy camera read for the policy frame, the relabeler
+// frames and the person's video. Ends when its time is up, when the person ends it early as a
+// success, on a fault or safety stop (a normal end: the person judges it), or aborted
+// (emergency stop, watchdog: never trained on).
 #pragma once
 
 #include <functional>
@@ -23,7 +23,7 @@ struct EpisodeSpec {
   int image_size = 64;     // policy frame
   int relabel_size = 128;  // relabeler frames (JPEG)
   int relabel_every = 5;   // control periods between relabeler frames; the last always added
-  int view_size = 256;     // the page's live views and the person's video
+  int view_size = 256;     // the person's video
   std::string policy_camera = "third_person";
   uint64_t noise_seed = 0;
   bool explore = true;
@@ -40,9 +40,19 @@ struct EpisodeResult {
   int safety_clips = 0;  // periods the Safety layer changed the command
 };
 
-// `views` must hold spec.policy_camera; every view is shown on the page.
-EpisodeResult run_episode(Robot& robot, std::map<std::string, View*> views, policy::Inference& policy,
-                          const std::string& instruction, const EpisodeSpec& spec, const SafetyLimits& limits,
-                          Watchdog& watchdog, Desk& desk, const std::function<bool()>& stop_requested);
+// Runs on an arm the caller started (Robot::begin_episode); `eye` is spec.policy_camera.
+// Leaves the arm held (Robot::hold) however the episode ends.
+EpisodeResult run_episode(Robot& robot, View& eye, policy::Inference& policy, const std::string& instruction,
+                          const EpisodeSpec& spec, const SafetyLimits& limits, Watchdog& watchdog, Desk& desk,
+                          const std::function<bool()>& stop_requested);
+
+// What the desk shows of the arm: at home, its fault.
+ArmStatus arm_status(Robot& arm);
+
+// Waits for the person's Reset done for `episode`, carrying out on this thread the motions
+// they ask for meanwhile (Move home, Recover: the watchdog armed while homing, a stop or a
+// reflex leaving the arm where it stopped); returns with the arm at home in the arranged
+// scene, its episode begun. False when the desk stops.
+bool prepare_scene(Robot& arm, Desk& desk, Watchdog& watchdog, int episode);
 
 }  // namespace lfh::robot

@@ -1,9 +1,11 @@
 // The FR3 through libfranka 0.13 (FCI). Two threads beside the actor's: the 1 kHz control loop
-// (a Cartesian impedance controller holding the grip point at a target that moves toward the
-// policy's command no faster than max_speed, orientation held at the reset pose), and the
-// gripper's (libfranka's gripper calls block for the whole motion). A reflex or a lost
-// connection ends the control loop with libfranka's message, which becomes the episode's
-// termination; reset() recovers (automaticErrorRecovery) and drives home in joint space.
+// during an episode (a Cartesian impedance controller holding the grip point at a target that
+// moves toward the policy's command no faster than max_speed, orientation held at the episode's
+// start), and the gripper's (libfranka's gripper calls block for the whole motion). A reflex or
+// a lost connection ends the control loop with libfranka's message, which becomes the episode's
+// termination and the arm's fault until recover() (automaticErrorRecovery, no motion). Only
+// home() drives the arm home, in joint space, when the person asks; stop() from any thread
+// brings that motion to rest in kStopS.
 #include "actor/robot/franka_robot.hpp"
 
 #include <franka/exception.h>
@@ -17,6 +19,7 @@
 #include <atomic>
 #include <cmath>
 #include <condition_variable>
+#include <functional>
 #include <mutex>
 #include <thread>
 
@@ -24,6 +27,9 @@
 
 namespace lfh::robot {
 namespace {
+
+constexpr double kHomeTolerance = 0.01;  // rad per joint: "at home"
+constexpr double kStopS = 0.3;           // a homing motion halted by stop() comes to rest in this long
 
 // The FR3's joint limits (rad), from Franka's datasheet for the Research 3.
 const JointLimits kFr3Limits = {{-2.7437, -1.7837, -2.9007, -3.0421, -2.8065, 0.5445, -3.0159},
@@ -39,7 +45,7 @@ class FrankaRobot : public Robot {
                                 {{20, 20, 18, 18, 16, 14, 12}}, {{20, 20, 18, 18, 16, 14, 12}},
                                 {{20, 20, 20, 25, 25, 25}}, {{20, 20, 20, 25, 25, 25}}, {{20, 20, 20, 25, 25, 25}},
                                 {{20, 20, 20, 25, 25, 25}});
-    if (!gripper_.homing()) throw Error("franka " + o_.host + ": the gripper did not home");
+    // The gripper homes (its fingers move) with the arm's first Move home, never at start.
     gripper_thread_ = std::thread([this] { gripper_loop(); });
   }
 
@@ -67,8 +73,27 @@ class FrankaRobot : public Robot {
     return s;
   }
 
+  std::string begin_episode() override {
+    if (const std::string f = fault(); !f.empty()) return "the arm has a fault (" + f + "): recover first";
+    if (!at_home()) return "the arm is not at its home pose: move it home first";
+    stop_control();
+    {
+      std::lock_guard lock(gripper_mutex_);
+      want_closed_ = false;
+    }
+    gripper_cv_.notify_all();
+    halted_ = false;
+    try {
+      start_control();  // holds the current pose: no motion until the first command
+    } catch (const franka::Exception& e) {
+      return std::string("franka: cannot start the controller: ") + e.what();
+    }
+    next_tick_ = std::chrono::steady_clock::now();
+    return "";
+  }
+
   std::string command(const Command& c) override {
-    if (!fault_.empty()) return fault_;
+    if (const std::string f = fault(); !f.empty()) return f;
     if (halted_) return "halted";
     {
       std::lock_guard lock(state_mutex_);
@@ -82,35 +107,76 @@ class FrankaRobot : public Robot {
     next_tick_ += std::chrono::duration_cast<std::chrono::steady_clock::duration>(
         std::chrono::duration<double>(1.0 / o_.control_hz));
     std::this_thread::sleep_until(next_tick_);
-    std::lock_guard lock(state_mutex_);
-    return fault_;
+    return fault();
   }
 
-  void stop() override {
-    // A software stop: the controller holds where the arm is now. The lab's hardware stop
-    // (the FR3's external activation device) stays the one that cuts power.
-    halted_ = true;
+  void hold() override {
+    // The impedance controller keeps running, its target where the arm is now.
     std::lock_guard lock(state_mutex_);
     for (int k = 0; k < 3; ++k) goal_[k] = target_[k] = last_.O_T_EE[12 + k];
   }
 
-  void reset() override {
+  void stop() override {
+    // A software stop: the controller holds where the arm is now, a homing motion comes to
+    // rest. The lab's hardware stop (the FR3's external activation device) stays the one that
+    // cuts power.
+    halted_ = true;
+    hold();
+  }
+
+  std::string fault() override {
+    std::lock_guard lock(state_mutex_);
+    return fault_;
+  }
+
+  std::string recover() override {
     stop_control();
     try {
-      robot_.automaticErrorRecovery();
-      move_home();
+      robot_.automaticErrorRecovery();  // clears the reflex; the brakes stay, nothing moves
     } catch (const franka::Exception& e) {
-      throw Error("franka " + o_.host + ": reset failed: " + e.what());
+      return std::string("franka: automaticErrorRecovery failed: ") + e.what();
+    }
+    std::lock_guard lock(state_mutex_);
+    fault_.clear();
+    last_ = robot_.readOnce();
+    return "";
+  }
+
+  std::string home(const std::function<void()>& tick) override {
+    if (const std::string f = fault(); !f.empty()) return "the arm has a fault (" + f + "): recover first";
+    stop_control();
+    halted_ = false;  // the person asked for this motion
+    try {
+      move_home(tick);
+    } catch (const franka::Exception& e) {
+      std::lock_guard lock(state_mutex_);
+      fault_ = std::string("franka: ") + e.what();  // a reflex while homing: recovered like one in an episode
+      spdlog::error("{}", fault_);
+      return fault_;
     }
     {
-      std::lock_guard lock(gripper_mutex_);
-      want_closed_ = false;
+      std::lock_guard lock(state_mutex_);
+      last_ = robot_.readOnce();
     }
-    gripper_cv_.notify_all();
-    fault_.clear();
-    halted_ = false;
-    start_control();
-    next_tick_ = std::chrono::steady_clock::now();
+    if (halted_) return "halted";
+    if (!gripper_homed_) {
+      std::lock_guard call(gripper_call_mutex_);
+      try {
+        if (!gripper_.homing()) return "franka " + o_.host + ": the gripper did not home";
+      } catch (const franka::Exception& e) {
+        return "franka " + o_.host + ": the gripper did not home: " + e.what();
+      }
+      gripper_homed_ = true;
+    }
+    return "";
+  }
+
+  bool at_home() override {
+    std::lock_guard lock(state_mutex_);
+    if (control_thread_.joinable() == false) last_ = robot_.readOnce();
+    for (int j = 0; j < 7; ++j)
+      if (std::abs(last_.q[j] - o_.home[j]) > kHomeTolerance) return false;
+    return true;
   }
 
  private:
@@ -123,19 +189,29 @@ class FrankaRobot : public Robot {
   }
 
   // Joint-space motion to `home` along a cosine profile no faster than ~0.5 rad/s per joint.
-  void move_home() {
+  // The profile's clock slows to rest within kStopS once halted_ is set (a stop() from any
+  // thread), so a stop never asks the arm for a jump in velocity. `tick` every control period.
+  void move_home(const std::function<void()>& tick) {
     const franka::RobotState s0 = robot_.readOnce();
     double longest = 0;
     for (int j = 0; j < 7; ++j) longest = std::max(longest, std::abs(o_.home[j] - s0.q[j]));
     const double T = std::max(1.0, longest / 0.5 * 1.57);
-    double t = 0;
+    const double tick_every = 1.0 / o_.control_hz;
+    double t = 0, rate = 1, since_tick = 0;
     robot_.control([&](const franka::RobotState&, franka::Duration dt) -> franka::JointPositions {
-      t += dt.toSec();
+      const double step = dt.toSec();
+      if (halted_) rate = std::max(0.0, rate - step / kStopS);
+      t += rate * step;
+      since_tick += step;
+      if (since_tick >= tick_every) {
+        since_tick = 0;
+        tick();
+      }
       const double a = t >= T ? 1.0 : 0.5 * (1 - std::cos(M_PI * t / T));
       std::array<double, 7> q;
       for (int j = 0; j < 7; ++j) q[j] = s0.q[j] + a * (o_.home[j] - s0.q[j]);
       franka::JointPositions out(q);
-      return t >= T ? franka::MotionFinished(out) : out;
+      return t >= T || (halted_ && rate == 0) ? franka::MotionFinished(out) : out;
     });
   }
 
@@ -209,6 +285,7 @@ class FrankaRobot : public Robot {
       const bool want = want_closed_;
       lock.unlock();
       try {
+        std::lock_guard call(gripper_call_mutex_);  // one gripper call at a time (home() homes it)
         if (want != closed) {
           // Closed: grasp whatever is between the fingers (any width up to fully open);
           // gripper calls block until the motion ends.
@@ -242,7 +319,8 @@ class FrankaRobot : public Robot {
   std::atomic<bool> halted_{false}, control_stopping_{false};
   std::thread control_thread_;
   std::chrono::steady_clock::time_point next_tick_;
-  std::mutex gripper_mutex_;
+  std::mutex gripper_mutex_, gripper_call_mutex_;
+  bool gripper_homed_ = false;
   std::condition_variable gripper_cv_;
   bool want_closed_ = false, gripper_stopping_ = false;
   std::thread gripper_thread_;

@@ -2,8 +2,11 @@
 // same interface) rolls K episodes of one instruction one after another with the learner's
 // newest weights, a person judges each episode on the page or the terminal, and the K episodes
 // are published as one TrajectoryGroup (no privileged state). Every episode and reward is on
-// disk as soon as it exists (robot.dir), so a restart resumes the group where it was.
+// disk as soon as it exists (robot.dir), so a restart resumes the group where it was. The arm
+// moves only when the person says so (robot.hpp): Reset done, or Move home / Recover.
 #include <spdlog/spdlog.h>
+
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
@@ -14,11 +17,13 @@
 #include "actor/robot/episode.hpp"
 #include "actor/robot/episode_store.hpp"
 #include "actor/robot/franka_robot.hpp"
+#include "actor/robot/live_views.hpp"
 #include "actor/robot/page.hpp"
 #include "actor/robot/sim_robot.hpp"
 #include "actor/robot/terminal.hpp"
 #include "common/dds.hpp"
 #include "common/error.hpp"
+#include "common/file_io.hpp"
 #include "common/heartbeat.hpp"
 #include "common/process.hpp"
 #include "common/shutdown.hpp"
@@ -29,6 +34,13 @@ namespace {
 
 using namespace lfh;
 using namespace std::chrono_literals;
+
+struct Options {
+  ProcessOptions process;
+  int groups = 0;
+  std::string checkpoint;
+  bool sim_privileged = false;
+};
 
 robot::SafetyLimits safety_limits(const RobotConfig& r, double max_delta) {
   robot::SafetyLimits l;
@@ -44,12 +56,25 @@ robot::SafetyLimits safety_limits(const RobotConfig& r, double max_delta) {
   return l;
 }
 
-// The arm and its cameras. A "sim" camera is the simulated one (sim backend only).
+// A camera both the episode loop and the live views read (robot::Camera is thread-safe).
+class SharedView : public robot::View {
+ public:
+  explicit SharedView(robot::View& v) : v_(v) {}
+  std::string name() const override { return v_.name(); }
+  cv::Mat square(int size) override { return v_.square(size); }
+
+ private:
+  robot::View& v_;
+};
+
+// The arm and its cameras: the policy camera for the episode loop, every camera for the live
+// views. A "sim" camera is the simulated one (sim backend only).
 struct Rig {
   std::unique_ptr<robot::Robot> arm;
   robot::SimRobot* sim = nullptr;
-  std::vector<std::unique_ptr<robot::View>> owned;
-  std::map<std::string, robot::View*> views;
+  std::vector<std::unique_ptr<robot::View>> cameras;
+  robot::View* eye = nullptr;
+  std::vector<std::unique_ptr<robot::View>> live;
   std::vector<std::string> scene_objects, fixture_joints;
 };
 
@@ -82,15 +107,49 @@ Rig make_rig(const Config& c, const tasks::Suite& suite, const tasks::Task& task
       if (!rig.sim)
         throw Error("robot.cameras." + name +
                     ": 'sim' is the simulated camera; the franka backend needs a device, URL or file");
-      rig.owned.push_back(rig.sim->view(name));
+      rig.cameras.push_back(rig.sim->view(name));
+      rig.live.push_back(rig.sim->live_view(name));
     } else {
-      rig.owned.push_back(std::make_unique<robot::Camera>(robot::CameraSpec{name, source, r.cameras.stale_s, 5.0}));
+      rig.cameras.push_back(std::make_unique<robot::Camera>(robot::CameraSpec{name, source, r.cameras.stale_s, 5.0}));
+      rig.live.push_back(std::make_unique<SharedView>(*rig.cameras.back()));
     }
-    rig.views[name] = rig.owned.back().get();
+    if (name == r.policy_camera) rig.eye = rig.cameras.back().get();
   }
-  if (!rig.views.count(r.policy_camera))
-    throw Error("robot.policy_camera is '" + r.policy_camera + "', which robot.cameras does not give");
+  if (!rig.eye) throw Error("robot.policy_camera is '" + r.policy_camera + "', which robot.cameras does not give");
   return rig;
+}
+
+// The person's front-end: the page (its token printed and written for a launcher) or the terminal.
+struct FrontEnd {
+  std::unique_ptr<robot::Page> page;
+  std::unique_ptr<robot::Terminal> terminal;
+};
+
+std::string page_token(const RobotConfig& rc) {
+  if (rc.page_token_file.empty()) return robot::make_page_token();
+  std::string t = read_file(rc.page_token_file, "robot.page_token_file");
+  while (!t.empty() && std::isspace(static_cast<unsigned char>(t.back()))) t.pop_back();
+  if (t.size() < 16)
+    throw Error("robot.page_token_file " + rc.page_token_file + ": the token needs at least 16 characters, not " +
+                std::to_string(t.size()));
+  return t;
+}
+
+FrontEnd start_front_end(robot::Desk& desk, const RobotConfig& rc, const std::string& dir) {
+  FrontEnd f;
+  if (rc.reward != "web") {
+    f.terminal = std::make_unique<robot::Terminal>(desk);
+    return f;
+  }
+  const std::string token = page_token(rc);
+  f.page = std::make_unique<robot::Page>(desk, rc.page_bind, rc.page_port, token);
+  const std::vector<std::string> urls = robot::page_urls(f.page->address(), f.page->port(), token);
+  for (const std::string& u : urls) spdlog::info("robot page: {}", u);
+  // For a launcher or a test (port 0 takes any free one); the URL holds the token: owner only.
+  std::ofstream(dir + "/page_port") << f.page->port() << "\n";
+  write_file_atomic(dir + "/page_url", urls.front() + "\n", "lfh-robot-actor");
+  ::chmod((dir + "/page_url").c_str(), 0600);
+  return f;
 }
 
 // The person's video of an episode: the policy camera's frames, captioned.
@@ -104,19 +163,17 @@ void write_episode_video(const std::string& path, const robot::EpisodeResult& e,
 
 int body(int argc, char** argv) {
   CLI::App app{"lfh-robot-actor: a lab arm's groups of K episodes, judged by a person, as TrajectoryGroups"};
-  ProcessOptions po;
+  Options opt;
+  ProcessOptions& po = opt.process;
   add_process_options(app, po);
   add_config_flag(app, po, "--backend", "robot.backend", "sim or franka");
   add_config_flag(app, po, "--reward", "robot.reward", "web (the page) or terminal (keys on stdin)");
   add_config_flag(app, po, "--port", "robot.page_port", "the page's port (0: any free one)");
-  int groups = 0;
-  std::string checkpoint;
-  bool sim_privileged = false;
-  app.add_flag("--sim-privileged", sim_privileged,
+  app.add_flag("--sim-privileged", opt.sim_privileged,
                "sim backend, rehearsals only: the groups carry the simulator's privileged state, so the oracle "
                "relabeler can stand in for the lab's VLM");
-  app.add_option("--groups", groups, "stop after this many groups (0: until SIGINT/SIGTERM)");
-  app.add_option("--checkpoint", checkpoint, "run this frozen checkpoint instead of the learner's weights");
+  app.add_option("--groups", opt.groups, "stop after this many groups (0: until SIGINT/SIGTERM)");
+  app.add_option("--checkpoint", opt.checkpoint, "run this frozen checkpoint instead of the learner's weights");
   CLI11_PARSE(app, argc, argv);
 
   const Config config = start_process("actor", po);
@@ -137,14 +194,8 @@ int body(int argc, char** argv) {
   robot::EpisodeStore store(dir);
 
   robot::Desk desk([&] { rig.arm->stop(); });
-  std::unique_ptr<robot::Page> page;
-  std::unique_ptr<robot::Terminal> terminal;
-  if (rc.reward == "web") {
-    page = std::make_unique<robot::Page>(desk, rc.page_bind, rc.page_port);
-    std::ofstream(dir + "/page_port") << page->port() << "\n";  // for a launcher or a test that took port 0
-  } else {
-    terminal = std::make_unique<robot::Terminal>(desk);
-  }
+  FrontEnd front = start_front_end(desk, rc, dir);
+  robot::LiveViews live(desk, std::move(rig.live), 256, rc.view_fps);
   // Every wait on the person ends when the process is asked to stop.
   std::atomic<bool> done{false};
   std::thread stopper([&] {
@@ -166,25 +217,28 @@ int body(int argc, char** argv) {
   Heartbeat heartbeat(participant, config.experiment, "actor", actor_id);
   heartbeat.set_counter("robot", 1);  // a lab actor, one arm
   Writer<TrajectoryGroup> writer(participant);
-  actor::PolicySource source(participant, heartbeat, actor::PolicySourceOptions{config.actor.device, checkpoint, 1, 0},
-                             config.experiment);
+  actor::PolicySource source(participant, heartbeat,
+                             actor::PolicySourceOptions{config.actor.device, opt.checkpoint, 1, 0}, config.experiment);
   robot::EpisodeSpec spec;
   spec.steps = episode_steps;
   spec.image_size = config.policy.image_size;
   spec.relabel_every = config.actor.relabel_every;
   spec.policy_camera = rc.policy_camera;
-  if (sim_privileged) {
+  if (opt.sim_privileged) {
     if (!rig.sim)
       throw Error("lfh-robot-actor: --sim-privileged is for the sim backend's rehearsals; a robot has none");
     spec.privileged = [&rig] { return rig.sim->privileged(); };
     spdlog::warn("--sim-privileged: groups carry the simulator's state (a rehearsal's oracle relabeler reads it)");
   }
+  // The first render of each size makes its renderer (a simulated camera's OSMesa context):
+  // now, not in the first period of the first episode, where it would trip a tight watchdog.
+  for (int size : {spec.image_size, spec.view_size, spec.relabel_size}) rig.eye->square(size);
   spdlog::info("{}: task '{}' ('{}'), K={} episodes of {} periods at {} Hz, rewards by {}; episodes in {}",
                rig.arm->name(), task.id, task.instruction, rc.k, episode_steps, rc.control_hz, rc.reward, dir);
 
   int published = 0, episodes = 0, successes = 0, aborted = 0;
   uint64_t draw = 0;
-  while ((groups == 0 || published < groups) && !shutdown::requested()) {
+  while ((opt.groups == 0 || published < opt.groups) && !shutdown::requested()) {
     heartbeat.set_state(ProcessState::Waiting);
     std::optional<robot::PendingGroup> g = store.pending();
     if (g && (g->task_id != suite.name + "/" + task.id || g->k != rc.k)) {
@@ -193,6 +247,7 @@ int body(int argc, char** argv) {
       store.published();
       g.reset();
     }
+    desk.set_arm(robot::arm_status(*rig.arm));
     desk.idle("waiting for the learner's weights");
     if (!source.ready()) break;
     if (g) {
@@ -218,16 +273,16 @@ int body(int argc, char** argv) {
     if (rig.sim) rig.sim->set_initial_state(static_cast<int>(g->initial_state));
     bool stopped = false;
     for (int i = store.episodes(); i < g->k && !stopped;) {
-      rig.arm->reset();
-      if (!desk.wait_reset_done(i)) {
+      if (!robot::prepare_scene(*rig.arm, desk, watchdog, i)) {
         stopped = true;
         break;
       }
       heartbeat.set_state(ProcessState::Running);
-      desk.running(i);
+      desk.running(i, rc.episode_s);
       spec.noise_seed = std::hash<std::string>{}(g->group_id + "/" + std::to_string(i));
-      robot::EpisodeResult e = run_episode(*rig.arm, rig.views, source.inference(), g->instruction, spec, limits,
+      robot::EpisodeResult e = run_episode(*rig.arm, *rig.eye, source.inference(), g->instruction, spec, limits,
                                            watchdog, desk, [] { return shutdown::requested(); });
+      desk.set_arm(robot::arm_status(*rig.arm));
       if (e.aborted) {
         ++aborted;
         heartbeat.set_counter("episodes_aborted", aborted);

@@ -3,6 +3,7 @@
 #include <poll.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <mutex>
@@ -11,20 +12,42 @@
 namespace lfh::robot {
 namespace {
 
-// The line for a state, "" when there is nothing to say.
+// The line for a state, "" when there is nothing to say: the desk's prompt, and the keys.
 std::string state_line(const nlohmann::json& s) {
   const std::string phase = s["phase"];
   const int ep = s["episode"].get<int>() + 1;
   const size_t k = s["k"];
+  std::string keys;
+  if (phase == "waiting_reset") {
+    if (!s["arm"]["fault"].get<std::string>().empty())
+      keys = "c y: recover";
+    else if (!s["arm"]["at_home"].get<bool>())
+      keys = "h y: move home (the area is clear)";
+    else
+      keys = "r: reset done";
+  } else if (phase == "running") {
+    keys = "s: success, ends it now; e: emergency stop";
+  } else if (phase == "waiting_reward") {
+    keys = "s success, f failure (video in the run folder)";
+  } else if (phase == "waiting_publish") {
+    keys = "p publish, or s N / f N to correct episode N";
+  } else if (phase != "homing" && phase != "recovering") {
+    return "";
+  }
+  // The episode-numbered forms the rehearsal's tests wait for.
   std::string line;
   if (phase == "waiting_reset")
-    line = "episode " + std::to_string(ep) + "/" + std::to_string(k) + ": arrange the scene, then r (reset done)";
+    line = "episode " + std::to_string(ep) + "/" + std::to_string(k) + ": arrange the scene";
   else if (phase == "running")
-    line = "episode " + std::to_string(ep) + " running (e: emergency stop)";
+    line = "episode " + std::to_string(ep) + " running";
   else if (phase == "waiting_reward")
-    line = "episode " + std::to_string(ep) + " over (video " + "in the run folder): s success, f failure";
+    line = "episode " + std::to_string(ep) + " over";
   else if (phase == "waiting_publish")
-    line = "group complete, rewards " + s["rewards"].dump() + ": p publish, or s N / f N to correct episode N";
+    line = "group complete, rewards " + s["rewards"].dump();
+  else
+    line = phase == "homing" ? "moving home" : "recovering";
+  line += ". " + s["prompt"].get<std::string>();
+  if (!keys.empty()) line += "  [" + keys + "]";
   if (s["estop"].get<bool>()) line = "EMERGENCY STOP engaged (" + s["estop_by"].get<std::string>() + "): x releases";
   if (!s["message"].get<std::string>().empty()) line += "  [" + s["message"].get<std::string>() + "]";
   return line;
@@ -34,11 +57,13 @@ std::string state_line(const nlohmann::json& s) {
 
 std::string press_line(Desk& desk, const std::string& line) {
   std::istringstream in(line);
-  std::string key;
-  in >> key;
+  std::string key, arg;
+  in >> key >> arg;
   int n = 0;
-  const bool numbered = static_cast<bool>(in >> n);
+  const bool numbered = !arg.empty() && std::all_of(arg.begin(), arg.end(), ::isdigit) && (n = std::stoi(arg), true);
   if (key == "r") return desk.press_reset_done();
+  if (key == "h") return desk.press_move_home(arg == "y");
+  if (key == "c") return desk.press_recover(arg == "y");
   if (key == "s" || key == "f") {
     const int episode = numbered ? n - 1 : desk.state()["episode"].get<int>();
     return desk.press_reward(episode, key == "s");
@@ -50,7 +75,7 @@ std::string press_line(Desk& desk, const std::string& line) {
   }
   if (key == "x") return desk.press_release();
   if (key.empty()) return "";
-  return "unknown key '" + key + "' (r, s, f, s N, f N, p, e, x)";
+  return "unknown key '" + key + "' (r, h y, c y, s, f, s N, f N, p, e, x)";
 }
 
 Terminal::Terminal(Desk& desk, int in_fd) : desk_(desk), fd_(in_fd) {

@@ -1,7 +1,8 @@
 // The person in the loop without a browser (robot.reward: terminal): each state change is
 // printed, and a line on standard input presses a button:
-//   r  reset done      s / f  the current episode succeeded / failed   s N / f N  correct episode N
-//   p  publish         e      emergency stop                            x          release it
+//   r    reset done    s / f  the current episode succeeded / failed   s N / f N  correct episode N
+//   h y  move home     c y    recover from a fault (y: the confirmation) s while running: success, ends it now
+//   p    publish       e      emergency stop                            x          release it
 #pragma once
 
 #include <atomic>

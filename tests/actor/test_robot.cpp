@@ -11,6 +11,7 @@
 #include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <thread>
 
 #include "actor/robot/camera.hpp"
@@ -150,6 +151,7 @@ TEST_CASE("the desk takes the person's presses in order and allows corrections u
   desk.begin_group("g1", "push the red cube left", {-1, -1});
   CHECK_THAT(desk.press_reward(0, true), Catch::Contains("no video"));
   CHECK_THAT(desk.press_publish(), Catch::Contains("not complete"));
+  desk.set_arm({true, ""});
   std::thread person([&] {
     for (int i = 0; i < 200 && desk.state()["phase"] != "waiting_reset"; ++i) std::this_thread::sleep_for(5ms);
     desk.press_estop("test");
@@ -158,9 +160,9 @@ TEST_CASE("the desk takes the person's presses in order and allows corrections u
     CHECK(desk.press_release().empty());
     CHECK(desk.press_reset_done().empty());
   });
-  CHECK(desk.wait_reset_done(0));
+  CHECK(desk.wait_scene(0) == SceneRequest::ResetDone);
   person.join();
-  desk.running(0);
+  desk.running(0, 3.0);
   std::thread judge([&] {
     for (int i = 0; i < 200 && desk.state()["phase"] != "waiting_reward"; ++i) std::this_thread::sleep_for(5ms);
     CHECK(press_line(desk, "s").empty());  // the terminal's key for the current episode
@@ -185,7 +187,7 @@ TEST_CASE("the desk takes the person's presses in order and allows corrections u
   REQUIRE(rewards);
   CHECK(*rewards == std::vector<int>{0, 0});
   desk.stop();
-  CHECK_FALSE(desk.wait_reset_done(0));  // stopped: waits return
+  CHECK(desk.wait_scene(0) == SceneRequest::Stop);  // stopped: waits return
 }
 
 TEST_CASE("the episode store keeps a group's episodes and rewards for a restart") {
@@ -311,17 +313,55 @@ TEST_CASE("an unplugged camera (its stream stops) is an error naming it within t
   serve.join();
 }
 
-TEST_CASE("the sim robot moves the grip point as commanded, halts on stop, and paces to the clock") {
-  const actor::Tabletop scene = actor::load_tabletop();
-  const tasks::Suite suite =
+namespace {
+
+const tasks::Suite& compose_hard() {
+  static const tasks::Suite suite =
       tasks::load_suite(tasks::suite_path("heldout_compose_hard"), actor::Env::tabletop_vocabulary());
+  return suite;
+}
+
+// The person's side of a test, on its own thread: Catch2's assertions are not thread-safe, so
+// it notes what failed and the test's thread asserts that after joining it.
+struct Person {
+  Desk& desk;
+  std::mutex mutex;
+  std::vector<std::string> failed;
+  void expect(bool ok, const std::string& what) {
+    std::lock_guard lock(mutex);
+    if (!ok) failed.push_back(what);
+  }
+  void expect_refused(const std::string& refusal, const std::string& containing, const std::string& what) {
+    expect(refusal.find(containing) != std::string::npos, what + ": refused with '" + refusal + "'");
+  }
+  // Waits (generously) for the desk to reach `phase`.
+  nlohmann::json await(const std::string& phase) {
+    for (int i = 0; i < 6000; ++i) {
+      const nlohmann::json s = desk.state();
+      if (s["phase"] == phase) return s;
+      std::this_thread::sleep_for(5ms);
+    }
+    expect(false, "the desk never reached " + phase + " (now " + desk.state()["phase"].get<std::string>() + ")");
+    return desk.state();
+  }
+};
+
+}  // namespace
+
+TEST_CASE("the sim robot moves as commanded only inside an episode, and paces from the episode's start") {
+  const actor::Tabletop scene = actor::load_tabletop();
+  const tasks::Suite& suite = compose_hard();
   SimRobot robot(scene, actor::EnvSpec{}, suite, suite.tasks[0], {0.0, 12});
-  robot.reset();
-  const RobotState s0 = robot.state();
-  CHECK(s0.joints.size() == 7);
+  CHECK(robot.at_home());  // the day starts with the arm home
   Command c;
   c.delta = {0.0, 0.0, -0.03};  // down, from the start pose near the top of the box
+  CHECK(robot.command(c) == "no episode is running");
+  CHECK(robot.moves() == 0);
+  REQUIRE(robot.begin_episode().empty());
+  const RobotState s0 = robot.state();
+  CHECK(s0.joints.size() == 7);
   for (int i = 0; i < 5; ++i) CHECK(robot.command(c).empty());
+  CHECK(robot.moves() == 5);
   const RobotState s1 = robot.state();
   CHECK(s1.ee_position[2] < s0.ee_position[2] - 0.05);
   CHECK(std::abs(s1.ee_position[0] - s0.ee_position[0]) < (s0.ee_position[2] - s1.ee_position[2]) / 2);  // mostly down
@@ -333,22 +373,171 @@ TEST_CASE("the sim robot moves the grip point as commanded, halts on stop, and p
   robot.stop();
   CHECK(robot.command(c) == "halted");
   CHECK_FALSE(robot.state().moving_allowed);
-  robot.reset();
+  CHECK(robot.moves() == 5);
+  // Away from home: an episode starts only after the person's Move home.
+  CHECK_THAT(robot.begin_episode(), Catch::Contains("move it home first"));
+  int ticks = 0;
+  CHECK(robot.home([&] { ++ticks; }).empty());
+  CHECK(ticks > 0);
+  CHECK(robot.moves() == 5u + ticks);
+  CHECK(robot.at_home());
+  REQUIRE(robot.begin_episode().empty());
+  CHECK(robot.state().ee_position[2] == Approx(s0.ee_position[2]).margin(0.002));  // where it started
   for (int i = 0; i < 12; ++i) robot.command({});
   CHECK(robot.command({}) == "the episode's time is up");
 
+  // The live view (another thread's renderer) shows what the episode loop's camera shows.
+  std::unique_ptr<View> live = robot.live_view("third_person");
+  cv::Mat seen;
+  std::thread([&] { seen = live->square(64); }).join();
+  CHECK(cv::norm(seen, third->square(64)) < 1e-6 * 64 * 64);
+
+  // A person arranging the scene for a while after homing does not shorten the episode: its
+  // clock starts at begin_episode (it started at the previous reset).
   SimRobot paced(scene, actor::EnvSpec{}, suite, suite.tasks[0], {2.0, 50});  // 10 Hz at twice real time
-  paced.reset();
+  std::this_thread::sleep_for(400ms);
+  REQUIRE(paced.begin_episode().empty());
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < 6; ++i) paced.command({});
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   CHECK(took >= 0.29);  // 6 periods of 50 ms
 }
 
+TEST_CASE("the sim robot holds still after a stop or a fault until the person acts; homing stops like an episode") {
+  const actor::Tabletop scene = actor::load_tabletop();
+  const tasks::Suite& suite = compose_hard();
+  SimRobot robot(scene, actor::EnvSpec{}, suite, suite.tasks[0], {0.0, 40});
+  REQUIRE(robot.begin_episode().empty());
+  Command c;
+  c.delta = {0.03, 0.0, -0.03};
+  for (int i = 0; i < 8; ++i) REQUIRE(robot.command(c).empty());
+  robot.hold();  // the episode is over
+  CHECK(robot.command(c) == "no episode is running");
+  CHECK(robot.moves() == 8);
+
+  // A stop during homing (at its second period, from the tick) leaves the arm where it stopped.
+  int ticks = 0;
+  CHECK(robot.home([&] {
+    if (++ticks == 2) robot.stop();
+  }) == "halted");
+  CHECK(robot.moves() == 10);
+  CHECK_FALSE(robot.at_home());
+  CHECK(robot.command(c) == "halted");
+
+  // A reflex: nothing moves, homing and episodes refused, until recover() (which moves nothing).
+  robot.inject_fault("cartesian_reflex");
+  CHECK(robot.fault() == "cartesian_reflex");
+  CHECK_THAT(robot.home([] {}), Catch::Contains("recover first"));
+  CHECK_THAT(robot.begin_episode(), Catch::Contains("recover first"));
+  CHECK(robot.moves() == 10);
+  CHECK(robot.recover().empty());
+  CHECK(robot.fault().empty());
+  CHECK(robot.moves() == 10);
+  CHECK(robot.command(c) == "halted");  // recovered, still held: the person's next action moves it
+
+  // The watchdog trips when homing stalls (a tick 300 ms late against 50 ms): halted like an episode.
+  {
+    Watchdog watchdog(50ms, [&] { robot.stop(); });
+    watchdog.arm();
+    int n = 0;
+    CHECK(robot.home([&] {
+      if (++n == 1) std::this_thread::sleep_for(300ms);
+      watchdog.feed();
+    }) == "halted");
+    CHECK(watchdog.tripped());
+    watchdog.disarm();
+  }
+  CHECK(robot.home([] {}).empty());
+  CHECK(robot.at_home());
+}
+
+TEST_CASE(
+    "through the desk, an emergency stop holds the arm until Move home or Reset done, and a reward never moves it") {
+  const actor::Tabletop scene = actor::load_tabletop();
+  const tasks::Suite& suite = compose_hard();
+  SimRobot robot(scene, actor::EnvSpec{}, suite, suite.tasks[0], {0.0, 8});
+  std::unique_ptr<View> eye = robot.view("third_person");
+  auto policy = policy::Inference::from_checkpoint(std::string(LFH_SOURCE_DIR) + "/data/base_policy");
+  Desk desk([&] { robot.stop(); });
+  desk.begin_group("g", suite.tasks[0].instruction, {-1});
+  Watchdog watchdog(5s, [&] { robot.stop(); });
+  EpisodeSpec spec;
+  spec.steps = 8;
+  spec.view_size = 64;
+  spec.relabel_every = 0;
+  SafetyLimits limits;
+  limits.watchdog_s = 5;
+  std::atomic<uint64_t> at_estop{0}, at_end{0};
+
+  Person p{desk};
+  std::thread person([&] {
+    p.await("waiting_reset");
+    const std::string first = desk.press_reset_done();
+    p.expect(first.empty(), "Reset done at home: " + first);
+    p.await("running");  // the actor's episode presses the stop itself, at a known period
+    nlohmann::json s = p.await("waiting_reset");
+    p.expect(s["estop"] == true, "the stop is engaged after the abort");
+    p.expect(robot.moves() == at_estop, "nothing moved the arm after the stop (homing included)");
+    p.expect(s["arm"]["at_home"] == false, "the arm stays where the stop left it");
+    p.expect_refused(desk.press_move_home(true), "emergency stop", "Move home while stopped");
+    p.expect(desk.press_release().empty(), "release");
+    p.expect_refused(desk.press_reset_done(), "Move home first", "Reset done away from home");
+    p.expect_refused(desk.press_move_home(false), "confirmation", "Move home unconfirmed");
+    p.expect(robot.moves() == at_estop, "released and refused: still nothing moved");
+    p.expect(desk.press_move_home(true).empty(), "Move home, confirmed");
+    for (int i = 0; i < 6000; ++i) {
+      s = desk.state();
+      if (s["phase"] == "waiting_reset" && s["arm"]["at_home"] == true) break;
+      std::this_thread::sleep_for(5ms);
+    }
+    p.expect(s["arm"]["at_home"] == true, "home after Move home");
+    p.expect(robot.moves() > at_estop, "Move home moved the arm");
+    p.expect(desk.press_reset_done().empty(), "Reset done after homing");
+    p.await("waiting_reward");
+    at_end = robot.moves();
+    p.expect(desk.press_reward(0, true).empty(), "the reward");
+    s = p.await("waiting_reset");  // the next episode's scene
+    p.expect(s["arm"]["at_home"] == false, "the arm stays where the episode ended");
+    p.expect(robot.moves() == at_end, "the reward click moved nothing");
+    desk.stop();
+  });
+
+  // The actor's side; a failed step stops the desk, so the person's waits end too.
+  const auto require = [&](bool ok, const char* what) {
+    if (ok) return;
+    desk.stop();
+    person.join();
+    for (const std::string& f : p.failed) FAIL_CHECK(f);
+    FAIL(what);
+  };
+  require(prepare_scene(robot, desk, watchdog, 0), "the first scene was never ready");
+  desk.running(0, 0.8);
+  int periods = 0;
+  const EpisodeResult stopped =
+      run_episode(robot, *eye, *policy, suite.tasks[0].instruction, spec, limits, watchdog, desk, [&] {
+        if (++periods == 3) {
+          desk.press_estop("test");
+          at_estop = robot.moves();
+        }
+        return false;
+      });
+  CHECK(stopped.aborted);
+  CHECK(stopped.why == "emergency stop");
+  require(prepare_scene(robot, desk, watchdog, 0), "the scene after the stop was never ready");
+  desk.running(0, 0.8);
+  const EpisodeResult done =
+      run_episode(robot, *eye, *policy, suite.tasks[0].instruction, spec, limits, watchdog, desk, [] { return false; });
+  CHECK_FALSE(done.aborted);
+  CHECK(done.trajectory.steps.size() == 8);
+  CHECK(desk.wait_reward(0, "/nowhere.mp4") == std::optional<bool>(true));
+  CHECK_FALSE(prepare_scene(robot, desk, watchdog, 1));  // the person stopped the desk there
+  person.join();
+  for (const std::string& f : p.failed) FAIL_CHECK(f);
+}
+
 TEST_CASE("on the sim backend the Safety layer holds whatever the policy does, and the watchdog aborts") {
   const actor::Tabletop scene = actor::load_tabletop();
-  const tasks::Suite suite =
-      tasks::load_suite(tasks::suite_path("heldout_compose_hard"), actor::Env::tabletop_vocabulary());
+  const tasks::Suite& suite = compose_hard();
   SimRobot robot(scene, actor::EnvSpec{}, suite, suite.tasks[0], {0.0, 40});
   std::unique_ptr<View> eye = robot.view("third_person");
   auto policy = policy::Inference::from_checkpoint(std::string(LFH_SOURCE_DIR) + "/data/base_policy");
@@ -364,7 +553,7 @@ TEST_CASE("on the sim backend the Safety layer holds whatever the policy does, a
   box.watchdog_s = 5;
   {
     Watchdog watchdog(std::chrono::duration<double>(box.watchdog_s), [&] { robot.stop(); });
-    robot.reset();
+    REQUIRE(robot.begin_episode().empty());
     double z_before = robot.state().ee_position[2];
     // A step-by-step check on what the robot reports: wrap the episode's view to sample the state.
     struct Probe : View {
@@ -378,8 +567,8 @@ TEST_CASE("on the sim backend the Safety layer holds whatever the policy does, a
         return inner.square(size);
       }
     } probe(robot, *eye);
-    const EpisodeResult e = run_episode(robot, {{"third_person", &probe}}, *policy, suite.tasks[0].instruction, spec,
-                                        box, watchdog, desk, [] { return false; });
+    const EpisodeResult e =
+        run_episode(robot, probe, *policy, suite.tasks[0].instruction, spec, box, watchdog, desk, [] { return false; });
     CHECK_FALSE(e.aborted);
     CHECK(e.trajectory.steps.size() == 40);
     CHECK(e.safety_clips > 0);  // the policy asked for more than the box and the step limit allow
@@ -400,9 +589,10 @@ TEST_CASE("on the sim backend the Safety layer holds whatever the policy does, a
     SafetyLimits quick = box;
     quick.watchdog_s = 0.0001;
     Watchdog watchdog(std::chrono::duration<double>(quick.watchdog_s), [&] { robot.stop(); });
-    robot.reset();
-    const EpisodeResult e = run_episode(robot, {{"third_person", eye.get()}}, *policy, suite.tasks[0].instruction, spec,
-                                        quick, watchdog, desk, [] { return false; });
+    REQUIRE(robot.home([] {}).empty());
+    REQUIRE(robot.begin_episode().empty());
+    const EpisodeResult e = run_episode(robot, *eye, *policy, suite.tasks[0].instruction, spec, quick, watchdog, desk,
+                                        [] { return false; });
     CHECK(e.aborted);
     CHECK_THAT(e.why, Catch::Contains("watchdog"));
     CHECK(e.trajectory.steps.size() < 40);

@@ -237,4 +237,17 @@ said="$(LFH_SOAK_HEAPTRACK=1 PATH="$dir/nopath" "$BASH" "$1/bench/soak.sh" "$dir
 [ ! -e "$dir/soak-started" ] || fail "soak started a process before refusing"
 [ ! -e "$dir/soak/soak.tsv" ] || fail "soak wrote soak.tsv before refusing"
 
+# lfh-config check refuses a franka robot backend on a build without libfranka (lfh-robot-actor
+# would), names the way out for a host without a robot actor, and takes the config there.
+if "$real_bin/lfh-config" --config "$1/launch_scripts/configs/lab_fr3.yaml" check --role robot 2> "$dir/franka.err"; then
+  grep -q "no libfranka" "$dir/franka.err" && fail "check passed yet said no libfranka"
+  echo "test_launch_lib: this build has libfranka; the refusal is not tested"
+else
+  grep -q "this build of lfh has no libfranka" "$dir/franka.err" || fail "unclear franka refusal: $(cat "$dir/franka.err")"
+  grep -q "check --role learner,relabeler" "$dir/franka.err" || fail "the refusal names no way out: $(cat "$dir/franka.err")"
+  "$real_bin/lfh-config" --config "$1/launch_scripts/configs/lab_fr3.yaml" check --role learner,relabeler ||
+    fail "a learner host's check refuses the lab config"
+fi
+"$real_bin/lfh-config" --config "$1/launch_scripts/configs/lab_sim.yaml" check || fail "lab_sim.yaml does not check"
+
 echo "test_launch_lib: passed"

@@ -4,7 +4,8 @@
 # mid-episode 2 aborts it (kept under aborted/, rolled again, reset refused until released); the
 # actor is killed (SIGKILL) and restarted on the same folder and resumes the group at episode 2
 # with the reward already given; episode 2 is judged a failure, corrected twice before
-# publication. A sim actor feeds the same learner at the same time: the learner's step holds one
+# publication. The arm moves only when the person asks: after each episode and after the stop
+# it stays where it was until 'h y' (Move home, confirmed). A sim actor feeds the same learner at the same time: the learner's step holds one
 # group of each, robot0's success 0.5 (the person's rewards) told apart from actor1's; the VLM
 # relabeler backend (against lfh-vlm-stub) relabels the robot's group and the learner trains its
 # hindsight group; lfh-status lists the robot actor and lfh-record records both groups.
@@ -67,17 +68,28 @@ await() {
 press() { echo "$1" >&7; }
 
 start_actor
-await "arrange the scene, then r" 1 120
+ready="step back, then press Reset done"  # the arm at home, the scene to arrange
+away="the arm is away from its home pose"
+await "$ready" 1 120
 press r
 await "episode 1 over" 1 60
 [ -s "$dir/robot/pending/ep0/video.mp4" ] || fail "episode 1 has no video for the person"
+codec=$(ffprobe -v error -select_streams v:0 -show_entries stream=codec_name,pix_fmt -of csv=p=0 "$dir/robot/pending/ep0/video.mp4")
+[ "$codec" = "h264,yuv420p" ] || fail "the person's video is '$codec', not H.264 yuv420p (what browsers play)"
 [ -f "$dir/robot/pending/ep0/sim_verdict" ] || fail "the sim backend wrote no verdict for the rehearsal"
 press s
-await "episode 2/2: arrange the scene" 1 60
+await "$away" 1 60  # the reward moved nothing: the arm is where the episode left it
 [ -f "$dir/robot/pending/ep0/reward.json" ] || fail "the reward of episode 1 is not on disk before episode 2"
 group=$(jq -r .group_id "$dir/robot/pending/group.json")
+press r  # refused: the arm moves home only when asked
+await "Move home first" 1 10
+press h  # refused: not confirmed
+await "needs your confirmation" 1 10
+press "h y"
+await "the arm is home" 1 30
+await "$ready" 2 30
 
-# Emergency stop mid-episode: aborted, kept aside, rolled again after release.
+# Emergency stop mid-episode: aborted, kept aside, rolled again after release and homing.
 press r
 await "episode 2 running" 1 30
 press e
@@ -87,15 +99,15 @@ await "aborted (emergency stop)" 1 30
 press r  # refused while the stop is engaged
 await "release it first" 1 10
 press x
+await "$away" 2 30  # released: still where the stop left it
 
 # The actor dies mid-group; a restart resumes the same group at episode 2.
-await "episode 2/2: arrange the scene" 2 30
 kill -KILL "$actor"
 wait "$actor" 2> /dev/null || true
 exec 7>&-
 start_actor
 await "resuming group $group (1 of 2 episodes on disk" 1 120
-await "episode 2/2: arrange the scene" 3 60
+await "$ready" 3 60
 press r
 await "episode 2 over" 1 60
 press f
