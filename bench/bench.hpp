@@ -25,5 +25,7 @@ void add_relabeler(CLI::App& app);
 void add_intake(CLI::App& app);
 // `pipeline`: learner steps/min of learner + N actors on demand, lag 0 against lag 1.
 void add_pipeline(CLI::App& app);
+// `transfer`: how far behaviour cloning on one goal carries to the goals that share parts with it.
+void add_transfer(CLI::App& app);
 
 }  // namespace lfh::bench

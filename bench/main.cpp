@@ -13,6 +13,7 @@ int body(int argc, char** argv) {
   lfh::bench::add_relabeler(app);
   lfh::bench::add_intake(app);
   lfh::bench::add_pipeline(app);
+  lfh::bench::add_transfer(app);
   CLI11_PARSE(app, argc, argv);
   return 0;
 }

@@ -21,6 +21,7 @@ add_library(lfh_common SHARED
   mcap.cpp
   recording.cpp
   subprocess.cpp
+  plot.cpp
 )
 target_include_directories(lfh_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lfh_common

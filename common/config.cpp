@@ -169,6 +169,7 @@ LearnerConfig parse_learner(config::Node n) {
   l.device = n.get_string("device", l.device);
   l.steps = static_cast<int>(n.get_int("steps", l.steps, 0, 1 << 30));
   l.checkpoint_every = static_cast<int>(n.get_int("checkpoint_every", l.checkpoint_every, 1, 1 << 30));
+  l.keep_checkpoints = static_cast<int>(n.get_int("keep_checkpoints", l.keep_checkpoints, 0, 1 << 30));
   l.seed = static_cast<uint64_t>(n.get_int("seed", static_cast<int64_t>(l.seed), 0, INT64_MAX));
   l.sft = parse_sft(n.section("sft"));
   l.ppo = parse_ppo(n.section("ppo"));
@@ -232,6 +233,7 @@ RelabelerConfig parse_relabeler(config::Node n) {
   a.api_key_env = v.get_string("api_key_env", a.api_key_env);
   a.temperature = v.get_double("temperature", a.temperature, 0, 2);
   a.max_tokens = static_cast<int>(v.get_int("max_tokens", a.max_tokens, 1, 1 << 20));
+  a.max_reply_bytes = v.get_int("max_reply_bytes", a.max_reply_bytes, 1024, int64_t{1} << 30);
   a.timeout_s = v.get_double("timeout_s", a.timeout_s, 0.01, 3600);
   a.retries = static_cast<int>(v.get_int("retries", a.retries, 0, 100));
   a.backoff_s = v.get_double("backoff_s", a.backoff_s, 0, 600);
@@ -429,7 +431,7 @@ void dump(YAML::Emitter& e, const LearnerConfig& l) {
       "auto_cap_steps", l.auto_cap_steps)("auto_cap_quantile", l.auto_cap_quantile)(
       "hindsight_ratio", l.hindsight_ratio)("hindsight_weight_cap", l.hindsight_weight_cap)(
       "kl_hindsight", l.kl_hindsight)("exploration_std", l.exploration_std)("device", l.device)("steps", l.steps)(
-      "checkpoint_every", l.checkpoint_every)("seed", l.seed);
+      "checkpoint_every", l.checkpoint_every)("keep_checkpoints", l.keep_checkpoints)("seed", l.seed);
   Out{o.key("sft")}("epochs", l.sft.epochs)("batch", l.sft.batch)("lr", l.sft.lr)("val_fraction", l.sft.val_fraction)(
       "augment_shift", l.sft.augment_shift);
   Out{o.key("ppo")}("gamma", l.ppo.gamma)("gae_lambda", l.ppo.gae_lambda)("value_coef", l.ppo.value_coef);
@@ -450,10 +452,10 @@ void dump(YAML::Emitter& e, const RelabelerConfig& r) {
       "flip_rate", r.oracle.flip_rate)("error_scale", r.oracle.error_scale);
   const auto& a = r.openai;
   Out{o.key("openai")}("base_url", a.base_url)("model", a.model)("api_key_env", a.api_key_env)(
-      "temperature", a.temperature)("max_tokens", a.max_tokens)("timeout_s", a.timeout_s)("retries", a.retries)(
-      "backoff_s", a.backoff_s)("max_frames", a.max_frames)("media", a.media)("video_fps", a.video_fps)(
-      "propose_prompt", a.propose_prompt)("score_prompt", a.score_prompt)("check_words", a.check_words)(
-      "max_words", a.max_words)("cassette", a.cassette)("cassette_path", a.cassette_path);
+      "temperature", a.temperature)("max_tokens", a.max_tokens)("max_reply_bytes", a.max_reply_bytes)(
+      "timeout_s", a.timeout_s)("retries", a.retries)("backoff_s", a.backoff_s)("max_frames", a.max_frames)(
+      "media", a.media)("video_fps", a.video_fps)("propose_prompt", a.propose_prompt)("score_prompt", a.score_prompt)(
+      "check_words", a.check_words)("max_words", a.max_words)("cassette", a.cassette)("cassette_path", a.cassette_path);
 }
 
 void dump(YAML::Emitter& e, const RobotConfig& r) {

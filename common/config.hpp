@@ -135,6 +135,9 @@ struct LearnerConfig {
   std::string device = "cpu";
   int steps = 0;  // 0: until interrupted
   int checkpoint_every = 5;
+  // Checkpoints kept: the newest N (and the best evaluated one, when EVAL actors evaluate); 0
+  // keeps every one. The resume point is apart.
+  int keep_checkpoints = 0;
   uint64_t seed = 1;
   SftConfig sft;
   PpoConfig ppo;
@@ -181,6 +184,7 @@ struct OpenAiConfig {
   std::string api_key_env = "LFH_VLM_API_KEY";  // the key is read from this variable, never logged
   double temperature = 0.8;
   int max_tokens = 1024;
+  int64_t max_reply_bytes = 4 << 20;  // a reply longer than this is cut off and the query fails
   double timeout_s = 120;
   int retries = 3;               // on 429, 5xx and connection errors
   double backoff_s = 1.0;        // doubled after each retry

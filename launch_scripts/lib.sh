@@ -421,7 +421,13 @@ lfh_train_run() {
 lfh_start_learner() {
   local rdir="$1" init="$2" llog="$3" resume=()
   shift 3
-  lfh_has_checkpoint "$rdir/checkpoints" && resume=(--resume)
+  # A run with a checkpoint continues; one killed before its first has nothing to resume, and
+  # the learner refuses a fresh start over its metrics unless told to move them aside.
+  if lfh_has_checkpoint "$rdir/checkpoints"; then
+    resume=(--resume)
+  elif [ -s "$rdir/metrics.jsonl" ] || [ -s "$rdir/eval.jsonl" ]; then
+    resume=(--force-new)
+  fi
   LFH_TORCH_THREADS="${LFH_TORCH_THREADS:-2}" "$bin/lfh-learner" "$@" train --init "$init" \
     --checkpoint-dir "$rdir/checkpoints" --metrics "$rdir/metrics.jsonl" "${resume[@]}" 2>>"$llog" &
   learner_pid=$!

@@ -39,6 +39,10 @@ void EvalBook::add(const TrajectoryGroup& g) {
   for (const auto& [id, c] : per_task) j["tasks"][id] = {{"episodes", c.first}, {"success", c.second}};
   out_ << j.dump() << "\n";
   out_.flush();
+  if (double(successes) / episodes > best_rate_) {
+    best_rate_ = double(successes) / episodes;
+    best_ = g.policy_version;
+  }
   spdlog::info("eval of policy version {}: success {:.3f} ({}/{} episodes, mean action)", g.policy_version,
                j["success_rate"].get<double>(), successes, episodes);
   tally_.erase(g.policy_version);

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "common/messages.hpp"
@@ -27,6 +28,9 @@ class EvalBook {
   bool pending(uint64_t version) const;
   // Logs every version whose evaluation never completed.
   void drop_pending();
+  // The evaluated version with the highest success so far (the earliest of equals), if any:
+  // the checkpoint a pruning keeps.
+  std::optional<uint64_t> best() const { return best_; }
 
  private:
   using Tally = std::map<std::string, std::pair<int, int>>;  // task id -> episodes, successes
@@ -35,6 +39,8 @@ class EvalBook {
   std::ofstream out_;
   std::map<uint64_t, int64_t> rollouts_at_;
   std::map<uint64_t, Tally> tally_;
+  std::optional<uint64_t> best_;
+  double best_rate_ = -1;
 };
 
 }  // namespace lfh::learner

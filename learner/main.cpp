@@ -25,6 +25,8 @@ int body(int argc, char** argv) {
                     "where checkpoints go (default runs/<experiment>/checkpoints)");
   train->add_option("--metrics", to.metrics, "metrics JSONL (default runs/<experiment>/metrics.jsonl)");
   train->add_flag("--resume", to.resume, "continue from the newest checkpoint and republish its weights");
+  train->add_flag("--force-new", to.force_new,
+                  "start afresh where a run already is: its checkpoints and metrics are moved aside first");
   add_config_flag(*train, po, "--exploration-std", "learner.exploration_std",
                   "exploration noise std per action component (0: the initial checkpoint's)");
   add_config_flag(*train, po, "--algorithm", "learner.algorithm", "grpo, lfh, ppo or lfh-ppo");

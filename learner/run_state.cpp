@@ -3,11 +3,23 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <sstream>
 
 #include "learner/loss.hpp"
 
 namespace lfh::learner {
+namespace {
+
+// 16 hex digits from the random device: unique across restarts, machines and copies of a command.
+std::string new_run_id() {
+  std::random_device rd;
+  char b[17];
+  std::snprintf(b, sizeof b, "%08x%08x", rd(), rd());
+  return b;
+}
+
+}  // namespace
 
 RunState RunState::fresh(const LearnerConfig& c) {
   RunState s;
@@ -16,6 +28,7 @@ RunState RunState::fresh(const LearnerConfig& c) {
   s.lambda = c.hindsight_lambda;
   s.lambda_fixed = !c.auto_lambda;
   s.rng.seed(c.seed);
+  s.run_id = new_run_id();
   return s;
 }
 
@@ -31,6 +44,11 @@ RunState RunState::restored(const policy::CheckpointMeta& m, const LearnerConfig
   s.lambda = m.lambda >= 0 ? m.lambda : c.hindsight_lambda;
   s.lambda_fixed = m.lambda >= 0 ? m.lambda_fixed : !c.auto_lambda;
   s.early_grad_ratios = m.early_grad_ratios;
+  s.run_id = m.run_id;
+  if (s.run_id.empty()) {
+    s.run_id = new_run_id();
+    spdlog::info("the checkpoint predates run ids: this run is {} from now on", s.run_id);
+  }
   return s;
 }
 
@@ -50,6 +68,7 @@ policy::CheckpointMeta RunState::meta(const policy::Architecture& arch, const st
   m.lambda = lambda;
   m.lambda_fixed = lambda_fixed;
   m.early_grad_ratios = early_grad_ratios;
+  m.run_id = run_id;
   return m;
 }
 

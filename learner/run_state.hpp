@@ -25,6 +25,9 @@ struct RunState {
   bool lambda_fixed = true;  // false while the auto lambda still collects gradient-norm ratios
   std::vector<double> early_grad_ratios;
   std::mt19937_64 rng;
+  // Which run this is: drawn at a fresh start, kept through resumes (a checkpoint from before run
+  // ids gets a new one, said in the log); every metrics line carries it.
+  std::string run_id;
 
   // A run from its initial checkpoint.
   static RunState fresh(const LearnerConfig& c);

@@ -92,6 +92,7 @@ StepRecord describe_step(const std::vector<TrajectoryGroup>& groups, const StepB
 nlohmann::ordered_json StepRecord::to_json() const {
   const UpdateStats& us = update;
   nlohmann::ordered_json j;
+  j["run_id"] = run_id;
   j["step"] = step;
   j["version"] = version;
   j["algorithm"] = algorithm;

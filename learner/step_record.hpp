@@ -16,6 +16,7 @@
 namespace lfh::learner {
 
 struct StepRecord {
+  std::string run_id;  // which training run (RunState::run_id)
   int64_t step = 0;
   uint64_t version = 0;
   std::string algorithm;

@@ -4,7 +4,10 @@
 #include <spdlog/spdlog.h>
 #include <torch/torch.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -107,6 +110,59 @@ std::optional<std::string> newest_resumable(const Paths& paths) {
   auto point = policy::newest_checkpoint(resume_dir(paths));
   if (!kept || !point) return kept ? kept : point;
   return std::filesystem::path(*point).filename() > std::filesystem::path(*kept).filename() ? point : kept;
+}
+
+// Removes the step_* checkpoints of `dir` but the newest `keep` and the one of version `best`
+// (a checkpoint's step is its policy version).
+void prune_checkpoints(const std::string& dir, int keep, std::optional<uint64_t> best) {
+  std::vector<std::filesystem::path> steps;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().filename().string().rfind("step_", 0) == 0) steps.push_back(e.path());
+  std::sort(steps.begin(), steps.end());
+  char best_name[32] = "";
+  if (best) std::snprintf(best_name, sizeof best_name, "step_%06llu", static_cast<unsigned long long>(*best));
+  for (size_t i = 0; i + static_cast<size_t>(keep) < steps.size(); ++i) {
+    if (steps[i].filename() == best_name) continue;
+    std::error_code ec;
+    std::filesystem::remove_all(steps[i], ec);
+    if (ec) spdlog::warn("learner.keep_checkpoints: cannot remove {}: {}", steps[i].string(), ec.message());
+  }
+}
+
+// What of an earlier run is at `paths`: its checkpoints and non-empty metrics files.
+std::vector<std::string> earlier_run(const Paths& paths) {
+  std::vector<std::string> found;
+  if (policy::newest_checkpoint(paths.checkpoints) || policy::newest_checkpoint(resume_dir(paths)))
+    found.push_back(paths.checkpoints);
+  for (const std::string& f : {paths.metrics, paths.eval}) {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(f, ec) && std::filesystem::file_size(f, ec) > 0) found.push_back(f);
+  }
+  return found;
+}
+
+// A fresh start never lands in a folder that holds a run: its steps would be appended to the
+// old run's metrics and its early checkpoints would overwrite the old ones while the old later
+// ones stay, for a --resume to take. --force-new moves the old run aside instead.
+void claim_run_folder(const Paths& paths, const TrainOptions& opt) {
+  if (opt.resume) return;
+  const std::vector<std::string> found = earlier_run(paths);
+  if (found.empty()) return;
+  std::string list;
+  for (const auto& f : found) list += (list.empty() ? "" : ", ") + f;
+  if (!opt.force_new)
+    throw Error("learner: " + list + " already hold(s) a training run; --resume continues it, --force-new moves it " +
+                "aside and starts afresh (never both in one folder)");
+  const std::time_t now = std::time(nullptr);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%dT%H%M%SZ", std::gmtime(&now));
+  for (const auto& f : found) {
+    const std::string aside = f + ".previous-" + stamp;
+    std::error_code ec;
+    std::filesystem::rename(f, aside, ec);
+    if (ec) throw Error("learner: --force-new cannot move " + f + " to " + aside + ": " + ec.message());
+    spdlog::warn("--force-new: the earlier run's {} moved to {}", f, aside);
+  }
 }
 
 Model open_model(const LearnerConfig& lc, const TrainOptions& opt, const Paths& paths, const std::string& chash) {
@@ -345,6 +401,7 @@ int train(const Config& config, const TrainOptions& opt) {
   const Paths paths = paths_for(config, opt);
   const std::string chash = config_hash(config);
   const bool use_hindsight = uses_hindsight(lc);
+  claim_run_folder(paths, opt);
   Model model = open_model(lc, opt, paths, chash);
   policy::PolicyNet& net = model.net;
   RunState& st = model.state;
@@ -402,6 +459,7 @@ int train(const Config& config, const TrainOptions& opt) {
     last_checkpoint_step = st.step;
     std::filesystem::remove_all(resume_dir(paths));  // older than this one now
     spdlog::info("checkpoint {}", where);
+    if (lc.keep_checkpoints > 0) prune_checkpoints(paths.checkpoints, lc.keep_checkpoints, eval.best());
   };
   const auto resume_point = [&] {
     const std::string where = save_to(resume_dir(paths));
@@ -453,6 +511,7 @@ int train(const Config& config, const TrainOptions& opt) {
     StepRecord rec = describe_step(groups, batch, answers, use_hindsight);
     st.rollouts += rec.trajectories;
     eval.published(st.version, st.rollouts);
+    rec.run_id = st.run_id;
     rec.step = st.step;
     rec.version = st.version;
     rec.algorithm = lc.algorithm;

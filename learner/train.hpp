@@ -15,6 +15,9 @@ struct TrainOptions {
   std::string checkpoint_dir;  // default runs/<experiment>/checkpoints
   std::string metrics;         // default runs/<experiment>/metrics.jsonl
   bool resume = false;
+  // A fresh start (no --resume) into paths that already hold a run is refused; force_new moves
+  // that run aside (each of its files and folders to <path>.previous-<UTC time>) first.
+  bool force_new = false;
   std::string learner_id = "learner0";
   // Frozen-policy evaluation through EVAL actors (`lfh-actor --eval --eval-every M`, mean
   // action): every version divisible by eval_every is written to eval_metrics once

@@ -3,7 +3,9 @@
 #include <nlohmann/json.hpp>
 #include <torch/torch.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <span>
@@ -24,10 +26,15 @@ std::span<const uint8_t> as_bytes(const std::string& s) {
 }
 
 void write_file(const fs::path& p, const void* data, size_t size) {
-  std::ofstream out(p, std::ios::binary);
-  out.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
-  out.close();
-  if (!out) throw Error("checkpoint: cannot write " + p.string());
+  lfh::write_file(p.string(), data, size, "checkpoint");
+}
+
+// A filesystem step of the checkpoint's, its failure named with the path and the reason.
+template <class F>
+void fs_step(const char* what, const fs::path& p, F f) {
+  std::error_code ec;
+  f(ec);
+  if (ec) throw Error(std::string("checkpoint: cannot ") + what + " " + p.string() + ": " + ec.message());
 }
 
 }  // namespace
@@ -38,9 +45,9 @@ std::string save_checkpoint(const std::string& dir, const CheckpointMeta& meta, 
   std::snprintf(name, sizeof name, "step_%06lld", static_cast<long long>(meta.step));
   const fs::path final_dir = fs::path(dir) / name;
   const fs::path tmp = fs::path(dir) / (std::string(".") + name + ".tmp");
-  fs::create_directories(dir);
-  fs::remove_all(tmp);
-  fs::create_directories(tmp);
+  fs_step("create", dir, [&](std::error_code& ec) { fs::create_directories(dir, ec); });
+  fs_step("remove", tmp, [&](std::error_code& ec) { fs::remove_all(tmp, ec); });
+  fs_step("create", tmp, [&](std::error_code& ec) { fs::create_directories(tmp, ec); });
   nlohmann::ordered_json j;
   j["kind"] = meta.kind;
   j["version"] = meta.version;
@@ -55,17 +62,36 @@ std::string save_checkpoint(const std::string& dir, const CheckpointMeta& meta, 
   j["lambda"] = meta.lambda;
   j["lambda_fixed"] = meta.lambda_fixed;
   j["early_grad_ratios"] = meta.early_grad_ratios;
+  if (!meta.run_id.empty()) j["run_id"] = meta.run_id;
   const std::string text = j.dump(2) + "\n";
+  // A write that fails (a full disk) leaves the earlier checkpoints as they were and no half
+  // one: the scratch folder goes, the error names the file and the reason.
+  struct Scratch {
+    const fs::path& p;
+    bool done = false;
+    ~Scratch() {
+      std::error_code ec;
+      if (!done) fs::remove_all(p, ec);
+    }
+  } scratch{tmp};
   const auto params = encode_parameters(*net);
   write_file(tmp / "policy.lfhw", params.data(), params.size());
-  if (optimizer) torch::save(*optimizer, (tmp / "optimizer.pt").string());
+  if (optimizer) {
+    try {
+      torch::save(*optimizer, (tmp / "optimizer.pt").string());
+    } catch (const c10::Error& e) {  // torch says only that the write failed; errno says why
+      throw Error("checkpoint: cannot write " + (tmp / "optimizer.pt").string() + ": " + std::strerror(errno) +
+                  " (torch: " + e.what_without_backtrace() + ")");
+    }
+  }
   if (value_head) {
     const auto value = encode_parameters(*value_head);
     write_file(tmp / "value.lfhw", value.data(), value.size());
   }
   write_file(tmp / "meta.json", text.data(), text.size());  // last: its presence marks a whole checkpoint
-  fs::remove_all(final_dir);
-  fs::rename(tmp, final_dir);
+  fs_step("remove", final_dir, [&](std::error_code& ec) { fs::remove_all(final_dir, ec); });
+  fs_step("rename the finished checkpoint to", final_dir, [&](std::error_code& ec) { fs::rename(tmp, final_dir, ec); });
+  scratch.done = true;
   return final_dir.string();
 }
 
@@ -106,6 +132,7 @@ CheckpointMeta read_checkpoint_meta(const std::string& path) {
     m.lambda = j.value("lambda", -1.0);  // absent before auto_lambda existed
     m.lambda_fixed = j.value("lambda_fixed", true);
     m.early_grad_ratios = j.value("early_grad_ratios", std::vector<double>{});
+    m.run_id = j.value("run_id", "");
     return m;
   } catch (const nlohmann::json::exception& e) {
     throw Error("checkpoint " + path + ": meta.json: " + e.what());

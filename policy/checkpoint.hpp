@@ -29,6 +29,7 @@ struct CheckpointMeta {
   bool lambda_fixed = true;  // false while auto_lambda is still collecting
   std::vector<double> early_grad_ratios;
   std::string kind = "rl";  // "sft", "init" (untrained, lfh-learner init) or "rl"
+  std::string run_id;       // the training run's (drawn at its start, kept through resumes); "" : older
 };
 
 // Returns the checkpoint's directory. `value_head` may be null (every algorithm but PPO).

@@ -37,8 +37,21 @@ std::string object_list(const TrajectoryGroup& g) {
 
 std::string key_of(const std::string& body) { return fnv1a64_hex(body); }
 
+// A reply read into memory up to a limit: a server that sends more (a runaway stream, a hostile
+// peer) is cut off there instead of growing the relabeler without bound.
+struct Reply {
+  std::string* body;
+  size_t limit;
+  bool over = false;
+};
+
 size_t collect(char* p, size_t size, size_t n, void* out) {
-  static_cast<std::string*>(out)->append(p, size * n);
+  auto* r = static_cast<Reply*>(out);
+  if (r->body->size() + size * n > r->limit) {
+    r->over = true;
+    return 0;  // curl ends the transfer with CURLE_WRITE_ERROR
+  }
+  r->body->append(p, size * n);
   return size * n;
 }
 
@@ -141,15 +154,23 @@ HttpResult OpenAiBackend::post(const std::string& body) const {
   curl_easy_setopt(c, CURLOPT_HTTPHEADER, headers);
   curl_easy_setopt(c, CURLOPT_POSTFIELDS, body.c_str());
   curl_easy_setopt(c, CURLOPT_POSTFIELDSIZE, static_cast<long>(body.size()));
+  Reply reply{&r.body, static_cast<size_t>(config_.max_reply_bytes)};
   curl_easy_setopt(c, CURLOPT_WRITEFUNCTION, collect);
-  curl_easy_setopt(c, CURLOPT_WRITEDATA, &r.body);
+  curl_easy_setopt(c, CURLOPT_WRITEDATA, &reply);
   curl_easy_setopt(c, CURLOPT_TIMEOUT_MS, static_cast<long>(config_.timeout_s * 1000));
   curl_easy_setopt(c, CURLOPT_NOSIGNAL, 1L);  // worker threads: no SIGALRM for timeouts
   const CURLcode rc = curl_easy_perform(c);
-  if (rc == CURLE_OK)
+  if (reply.over) {
+    r.too_large = true;
+    r.body.clear();
+    r.body.shrink_to_fit();
+    r.error = url + " sent more than relabeler.openai.max_reply_bytes (" + std::to_string(config_.max_reply_bytes) +
+              " bytes): cut off";
+  } else if (rc == CURLE_OK) {
     curl_easy_getinfo(c, CURLINFO_RESPONSE_CODE, &r.status);
-  else
+  } else {
     r.error = curl_easy_strerror(rc);
+  }
   curl_slist_free_all(headers);
   curl_easy_cleanup(c);
   return r;
@@ -178,6 +199,10 @@ bool OpenAiBackend::chat(const std::string& body, std::string* response, std::st
         out << nlohmann::json{{"key", key}, {"response", r.body}}.dump() << "\n";
       }
       return true;
+    }
+    if (r.too_large) {  // the same server would send the same again
+      *error = r.error;
+      return false;
     }
     const bool retry = r.status == 0 || r.status == 429 || r.status >= 500;
     const std::string what =

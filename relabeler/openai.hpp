@@ -18,7 +18,8 @@ namespace lfh::relabeler {
 struct HttpResult {
   long status = 0;  // 0: no HTTP answer (connection error, timeout)
   std::string body;
-  std::string error;  // curl's message when status is 0
+  std::string error;       // curl's message when status is 0
+  bool too_large = false;  // the reply passed relabeler.openai.max_reply_bytes: cut off, never retried
 };
 
 // A prompt template with each marked section "{?name}...{/name}" kept (markers removed) or cut

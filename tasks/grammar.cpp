@@ -204,6 +204,22 @@ std::string describe(const Goal& g) {
   return "";
 }
 
+std::string SharedParts::name() const {
+  std::string n;
+  for (const auto& [has, part] : {std::pair{verb, "verb"}, {object, "object"}, {relation, "relation"}})
+    if (has) n += (n.empty() ? "" : "+") + std::string(part);
+  return n.empty() ? "nothing" : n;
+}
+
+SharedParts shared_parts(const Goal& a, const Goal& b) {
+  SharedParts s;
+  s.verb = a.pred == b.pred;
+  s.object = a.object == b.object;
+  const bool a_dir = a.direction != Direction::None, b_dir = b.direction != Direction::None;
+  s.relation = (a_dir && b_dir && a.direction == b.direction) || (!a.target.empty() && a.target == b.target);
+  return s;
+}
+
 std::string paraphrase(const Goal& g) {
   switch (g.pred) {
     case Pred::Lifted:

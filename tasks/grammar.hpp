@@ -45,6 +45,18 @@ std::string describe(const Goal& g);
 // rephrase-only ablation's g'. Open and Closed have a single wording.
 std::string paraphrase(const Goal& g);
 
+// What two goals have in common, part by part: the verb (the predicate), the object, and the
+// relation — a push's direction, or the target of On / In / Near (two goals without one, such
+// as two lifts, share no relation). How transfer between goals is bucketed.
+struct SharedParts {
+  bool verb = false, object = false, relation = false;
+  int count() const { return int(verb) + int(object) + int(relation); }
+  // "verb+object+relation" (the same goal), "verb+relation", ..., "nothing".
+  std::string name() const;
+  bool operator==(const SharedParts&) const = default;
+};
+SharedParts shared_parts(const Goal& a, const Goal& b);
+
 // Lower case, punctuation removed, single spaces: how instructions are compared.
 std::string normalize(const std::string& text);
 

@@ -113,6 +113,9 @@ set_tests_properties(test_report PROPERTIES LABELS quick TIMEOUT 60)
 # lfh-eval on an untrained network: a result that adds up, reproducible, bad input refused.
 add_test(NAME test_eval COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_eval.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_eval PROPERTIES LABELS quick TIMEOUT 120)
+# A run folder belongs to one run: train --init over a run refused, --force-new moves it aside.
+add_test(NAME test_run_folder COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/learner/test_run_folder.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_run_folder PROPERTIES LABELS quick TIMEOUT 120)
 # lfh-learner train --exploration-std: taken from init, kept on resume, another value refused.
 add_test(NAME test_exploration_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/learner/test_exploration_cli.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_exploration_cli PROPERTIES LABELS quick TIMEOUT 120)

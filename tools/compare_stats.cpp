@@ -7,6 +7,7 @@
 #include <random>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 namespace lfh::compare {
 namespace {
@@ -179,6 +180,44 @@ Efficiency efficiency(const std::vector<SeedRun>& method, const std::vector<Seed
   e.q95 = percentile(ratios, 0.95);
   e.never_frac = double(never) / ratios.size();
   return e;
+}
+
+Ratio ratio_of_means(const std::vector<double>& num, const std::vector<double>& den, int resamples, uint64_t seed) {
+  if (num.size() != den.size()) throw std::invalid_argument("ratio_of_means: num and den differ in length");
+  Ratio r;
+  r.n = static_cast<int>(num.size());
+  const auto ratio = [&](const std::vector<size_t>& idx) {
+    double a = 0, b = 0;
+    for (size_t i : idx) {
+      a += num[i];
+      b += den[i];
+    }
+    return b == 0 ? kNaN : a / b;
+  };
+  std::vector<size_t> all(num.size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = i;
+  r.ratio = num.empty() ? kNaN : ratio(all);
+  if (num.size() < 2) {
+    r.se = r.q05 = r.q95 = kNaN;
+    return r;
+  }
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<size_t> pick(0, num.size() - 1);
+  std::vector<double> draws;
+  std::vector<size_t> idx(num.size());
+  for (int b = 0; b < resamples; ++b) {
+    for (auto& i : idx) i = pick(rng);
+    const double x = ratio(idx);
+    if (std::isfinite(x)) draws.push_back(x);
+  }
+  r.q05 = percentile(draws, 0.05);
+  r.q95 = percentile(draws, 0.95);
+  double m = 0, ss = 0;
+  for (double x : draws) m += x;
+  m /= std::max<size_t>(1, draws.size());
+  for (double x : draws) ss += (x - m) * (x - m);
+  r.se = draws.size() > 1 ? std::sqrt(ss / static_cast<double>(draws.size() - 1)) : kNaN;
+  return r;
 }
 
 std::vector<std::string> content_words(const std::string& instruction) {

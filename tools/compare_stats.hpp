@@ -83,6 +83,18 @@ Efficiency efficiency(const std::vector<SeedRun>& method, const std::vector<Seed
 // `r` with every evaluation after step 0 drawn again per task from Binomial(n, k / n).
 SeedRun redrawn(const SeedRun& r, std::mt19937_64& rng);
 
+// The ratio of two paired means, mean(num) / mean(den), over units that each give one value of
+// both (a transfer coefficient: the change on neighbouring goals over the change on the goal
+// trained, per trained goal and seed), with a bootstrap that resamples the units: the ratio's
+// 5th and 95th percentiles and its standard deviation over the resamples (its SE). NaN where
+// mean(den) is 0; resamples whose den mean is 0 are left out.
+struct Ratio {
+  double ratio = 0, se = 0, q05 = 0, q95 = 0;
+  int n = 0;
+};
+Ratio ratio_of_means(const std::vector<double>& num, const std::vector<double>& den, int resamples = 2000,
+                     uint64_t seed = 1);
+
 // Content words of an instruction: lower case, without articles and "up".
 std::vector<std::string> content_words(const std::string& instruction);
 

@@ -3,7 +3,9 @@
 //
 // Script (JSON): {"rules": [{"contains": "text in the request", "content": "...",
 //   "reasoning_content" | "reasoning": "...", "status": 200, "raw": "a non-JSON body",
-//   "delay_ms": 0, "times": 0}]}. The first rule whose `contains` occurs in the request body and
+//   "delay_ms": 0, "times": 0, "pad_bytes": 0, "endless": false}]}. `pad_bytes` pads the answer's
+// content with that many spaces (a huge reply); `endless` streams a reply that never ends (the
+// client must cut it off). The first rule whose `contains` occurs in the request body and
 // that has uses left (times 0 = unlimited) answers; `contains` is matched against the decoded
 // text parts and image URLs of the messages. No match: HTTP 400 naming the problem.
 #include <httplib.h>
@@ -27,6 +29,8 @@ using namespace lfh;
 struct Rule {
   std::string contains, content, reasoning_field, reasoning, raw;
   int status = 200, delay_ms = 0, times = 0, used = 0;
+  int64_t pad_bytes = 0;
+  bool endless = false;
 };
 
 std::vector<Rule> load_script(const std::string& path) {
@@ -52,6 +56,8 @@ std::vector<Rule> load_script(const std::string& path) {
     x.status = r.value("status", 200);
     x.delay_ms = r.value("delay_ms", 0);
     x.times = r.value("times", 0);
+    x.pad_bytes = r.value("pad_bytes", int64_t{0});
+    x.endless = r.value("endless", false);
     rules.push_back(x);
   }
   return rules;
@@ -126,11 +132,21 @@ int body(int argc, char** argv) {
       return;
     }
     res.status = rule.status;
+    if (rule.endless) {  // a JSON reply that never ends, 64 KiB at a time, until the client hangs up
+      res.set_chunked_content_provider("application/json", [](size_t offset, httplib::DataSink& sink) {
+        static const std::string chunk(64 << 10, ' ');
+        static const std::string head = R"({"choices": [{"message": {"content": ")";
+        if (offset == 0) sink.write(head.data(), head.size());
+        return sink.write(chunk.data(), chunk.size());
+      });
+      return;
+    }
     if (!rule.raw.empty()) {
       res.set_content(rule.raw, "application/json");
       return;
     }
-    nlohmann::json msg = {{"role", "assistant"}, {"content", rule.content}};
+    nlohmann::json msg = {{"role", "assistant"},
+                          {"content", rule.content + std::string(static_cast<size_t>(rule.pad_bytes), ' ')}};
     if (!rule.reasoning_field.empty()) msg[rule.reasoning_field] = rule.reasoning;
     const nlohmann::json out = {{"id", "stub-" + std::to_string(served.load())},
                                 {"object", "chat.completion"},

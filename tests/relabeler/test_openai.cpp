@@ -35,6 +35,8 @@ const char* kScript = R"({"rules": [
   {"contains": "told: \"move the red cube near the plate\"", "raw": "{not json"},
   {"contains": "told: \"put the red cube on the plate\"", "delay_ms": 3000, "content": "<final>pick up the red cube</final>"},
   {"contains": "told: \"put the red cube in the bowl\"", "content": "I think it pushed the cube."},
+  {"contains": "told: \"put the blue cube in the bowl\"", "content": "<final>pick up the red cube</final>", "pad_bytes": 10000000},
+  {"contains": "told: \"put the green cube on the plate\"", "endless": true},
   {"contains": "data:video/mp4;base64,", "content": "<final>pick up the red cube</final>"},
   {"contains": "VFJBSjBY", "content": "<answer>yes</answer>"},
   {"contains": "VFJBSjFY", "content": "<think>hard to see</think><answer>unsure</answer>"},
@@ -276,4 +278,25 @@ TEST_CASE("media: video sends the anchor's frames as one mp4 part", "[openai]") 
   const std::string mine = "lfh-frames-" + std::to_string(getpid()) + "-";
   for (const auto& e : std::filesystem::directory_iterator(std::filesystem::temp_directory_path()))
     CHECK(e.path().filename().string().rfind(mine, 0) == std::string::npos);
+}
+
+TEST_CASE("a reply past max_reply_bytes is cut off there, named, and not retried", "[openai]") {
+  Stub stub;
+  OpenAiConfig c = config(stub.url);
+  c.max_reply_bytes = 1 << 20;
+  c.retries = 3;
+  OpenAiBackend b(c);
+  for (const char* told : {"put the blue cube in the bowl", "put the green cube on the plate"}) {
+    INFO(told);  // a 10 MB answer, then one that never ends
+    const auto t0 = std::chrono::steady_clock::now();
+    const Proposal p = b.propose(group(told), 0);
+    CHECK(p.kind == Proposal::Kind::Failed);
+    CHECK_THAT(p.error, Contains("relabeler.openai.max_reply_bytes (1048576 bytes)") && Contains(stub.url));
+    CHECK(std::chrono::steady_clock::now() - t0 < 20s);  // at the limit, not at a timeout
+  }
+  // One request each: a server that sends too much would send it again.
+  std::ifstream log(stub.log);
+  int requests = 0;
+  for (std::string line; std::getline(log, line);) ++requests;
+  CHECK(requests == 2);
 }

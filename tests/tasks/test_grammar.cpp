@@ -148,3 +148,18 @@ TEST_CASE("a thresholds file with a bad key or value is refused", "[predicates]"
   std::ofstream(path) << "on:\n  plate: {radius: -1}\n";
   CHECK_THROWS_WITH(load_thresholds(path), Contains("'on.plate.radius'"));
 }
+
+TEST_CASE("shared parts bucket two goals by verb, object and relation", "[grammar]") {
+  const auto g = [](const char* s) { return parse(s, kScene); };
+  const auto shared = [&](const char* a, const char* b) { return shared_parts(g(a), g(b)).name(); };
+  CHECK(shared("push the red cube left", "push the red cube left") == "verb+object+relation");
+  CHECK(shared("push the red cube left", "push the bowl left") == "verb+relation");
+  CHECK(shared("push the red cube left", "push the red cube right") == "verb+object");
+  CHECK(shared("push the red cube left", "push the bowl right") == "verb");
+  CHECK(shared("push the red cube left", "pick up the red cube") == "object");
+  CHECK(shared("put the red cube in the bowl", "put the blue cube in the bowl") == "verb+relation");
+  CHECK(shared("put the red cube on the plate", "move the green cube near the plate") == "relation");
+  CHECK(shared("pick up the red cube", "pick up the blue cube") == "verb");  // no relation to share
+  CHECK(shared("pick up the red cube", "open the drawer") == "nothing");
+  CHECK(shared_parts(g("push the bowl left"), g("push the red cube left")).count() == 2);
+}

@@ -137,3 +137,23 @@ TEST_CASE("the per-step curve keeps the steps every run was evaluated at", "[com
   CHECK(st.at(20).n == 2);
   CHECK(mean_curve({a, b}).count(14) == 0);
 }
+
+TEST_CASE("a ratio of paired means, with a bootstrap over the units", "[compare]") {
+  // Neighbours gain half of what the trained goal gains, unit by unit, with noise.
+  const std::vector<double> den = {0.4, 0.6, 0.5, 0.3, 0.7, 0.5};
+  const std::vector<double> num = {0.22, 0.28, 0.25, 0.14, 0.36, 0.25};
+  const Ratio r = ratio_of_means(num, den, 2000, 3);
+  CHECK(r.n == 6);
+  CHECK(r.ratio == Approx(1.5 / 3.0));
+  CHECK(r.q05 < r.ratio);
+  CHECK(r.q95 > r.ratio);
+  CHECK(r.q95 - r.q05 < 0.1);  // the units agree: a narrow interval
+  CHECK(r.se > 0);
+  CHECK(r.se < 0.05);
+  // Units that disagree widen it.
+  const Ratio wide = ratio_of_means({0.5, -0.3, 0.6, -0.2, 0.4, 0.0}, den, 2000, 3);
+  CHECK(wide.q95 - wide.q05 > 4 * (r.q95 - r.q05));
+  CHECK(std::isnan(ratio_of_means({0.1, 0.2}, {0, 0}).ratio));  // nothing trained: undefined
+  CHECK(std::isnan(ratio_of_means({0.1}, {0.2}).se));           // one unit: no spread to tell
+  CHECK_THROWS(ratio_of_means({0.1}, {0.2, 0.3}));
+}
