@@ -12,7 +12,8 @@
 
 namespace lfh::plot {
 
-void gnuplot(const std::string& png, const std::string& script, const std::string& data) {
+void gnuplot(const std::string& png, const std::string& script,
+             const std::vector<std::pair<std::string, std::string>>& blocks) {
   const std::filesystem::path scratch = std::filesystem::temp_directory_path() /
                                         ("lfh-plot-" + std::to_string(getpid()) + "-" +
                                          std::to_string(std::chrono::steady_clock::now().time_since_epoch().count()));
@@ -25,7 +26,9 @@ void gnuplot(const std::string& png, const std::string& script, const std::strin
     }
   } remove{scratch};
   std::string text = "set terminal pngcairo size 1000,600 font \"DejaVu Sans,11\" noenhanced\n";
-  text += "set output '" + png + "'\n$DATA << EOD\n" + data + "EOD\n" + script;
+  text += "set output '" + png + "'\n";
+  for (const auto& [name, data] : blocks) text += "$" + name + " << EOD\n" + data + "EOD\n";
+  text += script;
   write_file_atomic((scratch / "plot.gp").string(), text, "plot");
   Subprocess p({"gnuplot", (scratch / "plot.gp").string()}, scratch.string());
   const int rc = p.wait(std::chrono::seconds(60));

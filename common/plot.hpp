@@ -3,12 +3,19 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace lfh::plot {
 
-// Runs gnuplot with `script`, in which `$DATA` is `data` (whitespace-separated columns, a row
-// per line, strings quoted), writing `png` (pngcairo, 1000x600). Throws lfh::Error with
-// gnuplot's own message when it is missing or fails.
-void gnuplot(const std::string& png, const std::string& script, const std::string& data);
+// Runs gnuplot with `script`, in which each data block is `$NAME` (whitespace-separated
+// columns, a row per line, strings quoted), writing `png` (pngcairo, 1000x600). Throws
+// lfh::Error with gnuplot's own message when it is missing or fails.
+void gnuplot(const std::string& png, const std::string& script,
+             const std::vector<std::pair<std::string, std::string>>& blocks);
+// One block, named DATA.
+inline void gnuplot(const std::string& png, const std::string& script, const std::string& data) {
+  gnuplot(png, script, {{"DATA", data}});
+}
 
 }  // namespace lfh::plot

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 #include <torch/torch.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <chrono>
@@ -165,7 +166,19 @@ void claim_run_folder(const Paths& paths, const TrainOptions& opt) {
   }
 }
 
-Model open_model(const LearnerConfig& lc, const TrainOptions& opt, const Paths& paths, const std::string& chash) {
+// The hash a checkpoint must carry to be resumed: this build's, or for a checkpoint of a build
+// that hashed a hand-kept list, that list's hash of this config (the new checkpoints carry the
+// full one).
+std::string hash_to_resume(const std::string& checkpoint, const std::string& chash, const std::string& legacy) {
+  const std::string written = policy::read_checkpoint_meta(checkpoint).config_hash;
+  if (written == chash || written != legacy) return chash;
+  spdlog::info("{}: an older build's checkpoint (config hash {}); its settings match this config's", checkpoint,
+               written);
+  return legacy;
+}
+
+Model open_model(const LearnerConfig& lc, const TrainOptions& opt, const Paths& paths, const std::string& chash,
+                 const std::string& legacy_hash) {
   std::optional<std::string> resume_from;
   if (opt.resume) resume_from = newest_resumable(paths);
   if (!resume_from && opt.init.empty())
@@ -198,8 +211,10 @@ Model open_model(const LearnerConfig& lc, const TrainOptions& opt, const Paths& 
                                                                   .eps(lc.adam_eps)
                                                                   .weight_decay(lc.weight_decay));
   if (resume_from) {
-    m.state = RunState::restored(
-        policy::load_checkpoint(*resume_from, m.net, m.optimizer.get(), chash, m.value_module()), lc);
+    m.state =
+        RunState::restored(policy::load_checkpoint(*resume_from, m.net, m.optimizer.get(),
+                                                   hash_to_resume(*resume_from, chash, legacy_hash), m.value_module()),
+                           lc);
     m.net->to(m.device);
     if (m.value) (*m.value)->to(m.device);
     move_optimizer_state(*m.optimizer, m.device);
@@ -369,7 +384,40 @@ void log_step(const StepRecord& r, const LearnerConfig& lc, double seconds_per_s
 
 }  // namespace
 
+namespace {
+
+// Settings of the learner section that do not change what an update does: everything else is
+// hashed, so a setting added later is in the hash unless it is named here.
+const std::set<std::string> kNotHashed = {"learner.steps", "learner.checkpoint_every", "learner.keep_checkpoints",
+                                          "learner.hindsight_timeout_s", "learner.device",
+                                          // checked on its own at resume, with its own message
+                                          "learner.exploration_std"};
+
+void hash_lines(const YAML::Node& n, const std::string& prefix, std::string& out) {
+  if (n.IsMap()) {
+    for (const auto& kv : n) hash_lines(kv.second, prefix + "." + kv.first.as<std::string>(), out);
+    return;
+  }
+  if (kNotHashed.count(prefix) || prefix.rfind("learner.sft.", 0) == 0) return;  // SFT is not the RL update
+  YAML::Emitter e;
+  e << YAML::Flow << n;
+  out += prefix + "=" + e.c_str() + "\n";
+}
+
+}  // namespace
+
 std::string config_hash(const Config& config) {
+  // The learner section as every process reads it (dump_config: defaults included), and the
+  // relabel mode its hindsight answers are made in.
+  std::string lines;
+  hash_lines(YAML::Load(dump_config(config))["learner"], "learner", lines);
+  lines += "relabeler.mode=" + config.relabeler.mode + "\n";
+  return "2:" + fnv1a64_hex(lines);
+}
+
+// Before every learner setting was hashed (a hand-kept list that left learner.hindsight_fade
+// out): accepted at resume so that runs of older builds continue.
+std::string legacy_config_hash(const Config& config) {
   const LearnerConfig& c = config.learner;
   nlohmann::ordered_json j;
   j["algorithm"] = c.algorithm;
@@ -402,7 +450,7 @@ int train(const Config& config, const TrainOptions& opt) {
   const std::string chash = config_hash(config);
   const bool use_hindsight = uses_hindsight(lc);
   claim_run_folder(paths, opt);
-  Model model = open_model(lc, opt, paths, chash);
+  Model model = open_model(lc, opt, paths, chash, legacy_config_hash(config));
   policy::PolicyNet& net = model.net;
   RunState& st = model.state;
   spdlog::info("policy: {} parameters, architecture {}; algorithm {}{}, B={} groups/step, lag {}",

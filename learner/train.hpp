@@ -29,9 +29,12 @@ struct TrainOptions {
   double eval_timeout_s = 300;  // after the last step, how long to wait for its evaluation
 };
 
-// Hash of the settings that shape the update: the learner's (not steps, checkpoint period,
-// timeouts) and the relabel mode its hindsight answers are made in.
+// Hash of the settings that shape the update: every learner setting but the few that do not
+// (steps, checkpoint period and retention, timeouts, device, SFT's) and the relabel mode its
+// hindsight answers are made in. A resume under another hash is refused.
 std::string config_hash(const Config& c);
+// The hash of builds before that (a hand-kept list), accepted at resume for their runs.
+std::string legacy_config_hash(const Config& c);
 
 int train(const Config& config, const TrainOptions& options);
 

@@ -15,8 +15,11 @@ target_link_libraries(lfh-vlm-stub PRIVATE lfh_common PkgConfig::HTTPLIB nlohman
 
 # lfh-compare: a comparison's statistics (means and standard errors over seeds, paired
 # differences, the sample-efficiency ratio's bootstrap); the statistics are a library the tests use.
+# The arithmetic (compare_stats) is a library of its own: lfh-bench transfer uses it too.
 add_library(lfh_compare STATIC compare_stats.cpp)
 target_include_directories(lfh_compare PUBLIC ${PROJECT_SOURCE_DIR})
+add_library(lfh_compare_report STATIC compare_load.cpp compare_report.cpp)
+target_link_libraries(lfh_compare_report PUBLIC lfh_compare lfh_actor lfh_common lfh_tasks nlohmann_json::nlohmann_json)
 add_executable(lfh-compare compare.cpp)
 lfh_front_end(lfh-compare)
-target_link_libraries(lfh-compare PRIVATE lfh_compare lfh_common lfh_tasks nlohmann_json::nlohmann_json)
+target_link_libraries(lfh-compare PRIVATE lfh_compare_report)

@@ -1,17 +1,16 @@
 #!/usr/bin/env bash
-# launch_scripts/report_comparison.sh on a made-up comparison whose numbers are known: final
-# success per seed (mean of the last two evaluations), the spread over seeds, groups kept, the
-# share of relabels that name a goal of the suite, the hindsight ratio's quantiles, each method's
-# GRPO reference (like for like in dual clip and noise), the step its final is reached, the
-# ratio, the per-task table, and the plots.
-# With the build's lfh-compare, the statistics section too: paired differences per seed and the
-# ratio from its own rule (the last 3 evaluations).
+# launch_scripts/report_comparison.sh (lfh-compare, the one engine of every figure) on a made-up
+# comparison whose numbers are known: the headline, the definitions stated once, final success
+# per seed (the mean of its last 3 evaluations), mean ± SE over seeds (one seed says so), groups
+# kept, the area, paired differences, each method's GRPO reference (like for like in dual clip
+# and noise), the ratio, the share of relabels that name a goal of the suite, the hindsight
+# ratio's quantiles, the per-task table, what the relabels reach, runs in progress, the plots.
 # Usage: test_report.sh SOURCE_DIR BIN_DIR
 set -euo pipefail
 src="$1"
 export LFH_BIN="$2"
 dir="$(mktemp -d)"
-trap 'rm -rf "$dir"' EXIT
+trap '[ -n "${KEEP:-}" ] || rm -rf "$dir"' EXIT
 fail() { echo "FAILED: $*" >&2; exit 1; }
 
 # Two of heldout_push's tasks (the report reads the suite's instructions from tasks/suites/).
@@ -63,54 +62,69 @@ done
   fail "report_comparison failed: $(cat "$dir/err")"
 [ "$(cat "$dir/out.md")" = "$(cat "$sdir/summary.md")" ] || fail "stdout is not summary.md"
 row() { grep -m1 "^| $1 |" "$dir/out.md" || fail "no row for $1 in: $(cat "$dir/out.md")"; }
-[ "$(row grpo)" = "| grpo | 2 | 10 | 0.250 ± 0.071 | 0.250 | 0.50 | - | - | grpo | 10 | 1.00 |" ] || fail "grpo row: $(row grpo)"
-[ "$(row lfh)" = "| lfh | 2 | 10 | 0.400 ± 0.000 | 0.400 | 0.75 | 2/4 (50 %) | 0.60 / 1.20 / 1.80 | grpo | 5 | 2.00 |" ] ||
-  fail "lfh row: $(row lfh)"
-grep -qx "grpo's final success 0.2500, first reached by its mean curve at step 10." "$dir/out.md" ||
+# GRPO: finals 0.2 and 0.3 (two evaluations each, both of the last 3) -> 0.250 ± 0.050; its
+# seed-mean curve 0.15, 0.35 (area 0.25) reaches 0.25 at step 10. LfH: 0.4 and 0.4, reaching
+# 0.25 at step 5: ratio 10 / 5; per-seed differences +0.2 and +0.1.
+[ "$(row grpo)" = "| grpo | 2 | 0.250 ± 0.050 | 0.250 | 0.50 | grpo | - | - | - | - | - |" ] || fail "grpo row: $(row grpo)"
+lfh=$(row lfh)
+[[ "$lfh" == "| lfh | 2 | 0.400 ± 0.000 | 0.400 | 0.75 | grpo | +0.150 ± 0.050 ["* ]] || fail "lfh row: $lfh"
+[[ "$lfh" == *"| s1: +0.200, s2: +0.100 | 2.00 (10 / 5) ["* ]] || fail "lfh paired and ratio: $lfh"
+# Two of LfH's four relabels name a goal of the suite (parsed: case aside); the r~ quantiles,
+# medians over its 20 hindsight steps, are step 6's.
+[[ "$lfh" == *"| 2/4 (50 %) | 0.60 / 1.20 / 1.80 |" ]] || fail "lfh relabels and r~: $lfh"
+grep -q "^\*\*Headline\*\*: lfh against grpo, 2 seed(s): sample-efficiency ratio 2.00 (10 / 5) \[" "$dir/out.md" ||
+  fail "headline: $(grep -m1 Headline "$dir/out.md")"
+grep -q "final success 0.400 ± 0.000 against 0.250 ± 0.050 (paired Δ +0.150 ± 0.050 .*, 2 of 2 seeds above)" "$dir/out.md" ||
+  fail "headline figures: $(grep -m1 Headline "$dir/out.md")"
+grep -q "^- A run's final success: the mean of its last 3 evaluations after step 0" "$dir/out.md" ||
+  fail "the definitions are not stated: $(head -20 "$dir/out.md")"
+grep -qx "grpo's final success 0.2500, first reached by its seed-mean curve at step 10." "$dir/out.md" ||
   fail "reference line: $(cat "$dir/out.md")"
-grep -q "Initial policy on .*: 0.050" "$dir/out.md" || fail "initial level: $(head -3 "$dir/out.md")"
-# Per task at the last evaluation (columns in task-name order: push_blue_fwd, push_red_left):
-# GRPO (0.2 + 0.5) / 2 on both, LfH 0.2 and 0.6.
-grep -qx "| method | push_blue_fwd | push_red_left |" "$dir/out.md" || fail "per-task header: $(cat "$dir/out.md")"
-grep -qx "| grpo | 0.35 | 0.35 |" "$dir/out.md" || fail "grpo per task: $(grep '^| grpo |' "$dir/out.md" | tail -1)"
-grep -qx "| lfh | 0.2 | 0.6 |" "$dir/out.md" || fail "lfh per task: $(grep '^| lfh |' "$dir/out.md" | tail -1)"
-# The statistics (lfh-compare): GRPO's finals 0.2 and 0.3, LfH's 0.4 and 0.4: per-seed
-# differences +0.2 and +0.1; GRPO's target 0.25 is reached by its mean curve at 10, LfH's at 5.
-grep -q "^## Statistics (lfh-compare)" "$dir/out.md" || fail "no statistics section: $(cat "$dir/out.md")"
-stats=$(grep -m1 "^| lfh | 2 | 0.400 ± 0.000 |" "$dir/out.md") || fail "lfh statistics row: $(grep '^| lfh |' "$dir/out.md")"
-[[ "$stats" == *"+0.150 ± 0.050"* && "$stats" == *"s1: +0.200, s2: +0.100"* && "$stats" == *"2.00 (10 / 5)"* ]] ||
-  fail "lfh statistics: $stats"
-grep -q "^| grpo | 2 | 0.250 ± 0.050 | 14/40" "$dir/out.md" || fail "grpo statistics row: $(grep '^| grpo |' "$dir/out.md")"
+grep -q "Initial policy on heldout_push: 0.050 (1/20 episodes)" "$dir/out.md" || fail "initial level: $(head -3 "$dir/out.md")"
+# Per task at the last evaluation, in the suite's order (push_red_left first, push_blue_fwd last).
+grep -qx "| initial policy | 0.000 | - | - | - | - | 0.100 |" "$dir/out.md" || fail "initial per task: $(grep '^| initial' "$dir/out.md")"
+grep -qx "| grpo | 0.350 | - | - | - | - | 0.350 |" "$dir/out.md" || fail "grpo per task: $(grep '^| grpo |' "$dir/out.md" | sed -n 2p)"
+grep -qx "| lfh | 0.600 | - | - | - | - | 0.200 |" "$dir/out.md" || fail "lfh per task: $(grep '^| lfh |' "$dir/out.md" | sed -n 2p)"
+# What the relabels reach: red left and blue forward named (+0.350 over the initial 0.05); red
+# right, red back (verb + object) and green forward (verb + relation) share two parts; green back one.
+grep -q "^| lfh | 4 | - | push_red_left, push_blue_fwd | +0.350 | push_red_right, push_red_back, push_green_fwd | not evaluated | push_green_back | not evaluated |" "$dir/out.md" ||
+  fail "what the relabels reach: $(grep '^| lfh | 4' "$dir/out.md")"
 for png in success groups_kept success_se; do
   [ "$(head -c 4 "$sdir/$png.png" 2>/dev/null | tail -c 3)" = PNG ] || fail "no $png.png"
 done
-# Finished runs only: no in-progress remark; a method whose runs stop at step 5 brings it.
-! grep -q "still in progress" "$dir/out.md" || fail "finished runs reported as in progress"
-# lfh-dual3 (one seed, at step 5 only: 0.3) is measured against grpo-dual3 (0.1 at 5, 0.3 at 10:
-# final 0.2, reached at 10) when that is in the report, else against grpo; lfh-std0.5 against
-# grpo, as grpo-std0.5 is not in the report.
+! grep -q "not yet evaluated" "$dir/out.md" || fail "finished runs reported as in progress"
+
+# lfh-dual3 (0.3 at steps 5 and 10) is measured against grpo-dual3 (0.1 and 0.3: final 0.2,
+# reached at 10) when that is in the report, else against grpo; lfh-std0.5 against grpo, as
+# grpo-std0.5 is not in the report. lfh-ep4's one run, evaluated at step 5 only, is in progress;
+# lfh-dual3's second seed has metrics but no evaluation: not a seed yet.
 metrics "$sdir/lfh-dual3/seed1/metrics.jsonl" 0.5
 evaluation "$sdir/lfh-dual3/seed1/eval/step_000005.json" 0.3 0.3
-metrics "$sdir/lfh-dual3/seed2/metrics.jsonl" 0.5    # just started: no evaluation yet, not a seed yet
+evaluation "$sdir/lfh-dual3/seed1/eval/step_000010.json" 0.3 0.3
+metrics "$sdir/lfh-dual3/seed2/metrics.jsonl" 0.5
 metrics "$sdir/grpo-dual3/seed1/metrics.jsonl" 0.25
 evaluation "$sdir/grpo-dual3/seed1/eval/step_000005.json" 0.1 0.1
 evaluation "$sdir/grpo-dual3/seed1/eval/step_000010.json" 0.3 0.3
 metrics "$sdir/lfh-std0.5/seed1/metrics.jsonl" 0.5
 evaluation "$sdir/lfh-std0.5/seed1/eval/step_000005.json" 0.3 0.3
 evaluation "$sdir/lfh-std0.5/seed1/eval/step_000010.json" 0.3 0.3
-"$src/launch_scripts/report_comparison.sh" "$dir/cmp" "$suite" grpo lfh lfh-dual3 grpo-dual3 lfh-std0.5 > "$dir/out2.md" 2> "$dir/err"
-row2() { grep -m1 "^| $1 |" "$dir/out2.md" | cut -d'|' -f"$2" | sed 's/^ *//; s/ *$//'; }
-[ "$(row2 lfh-dual3 3)/$(row2 lfh-dual3 4)" = 1/5 ] || fail "partial method: $(grep '^| lfh-dual3 |' "$dir/out2.md")"
-[ "$(row2 lfh-dual3 10)/$(row2 lfh-dual3 11)/$(row2 lfh-dual3 12)" = "grpo-dual3/5/2.00" ] ||
-  fail "lfh-dual3 against its reference: $(grep '^| lfh-dual3 |' "$dir/out2.md")"
-[ "$(row2 grpo-dual3 10)/$(row2 grpo-dual3 11)" = "grpo-dual3/10" ] || fail "grpo-dual3: $(grep '^| grpo-dual3 |' "$dir/out2.md")"
-[ "$(row2 lfh-std0.5 10)/$(row2 lfh-std0.5 11)/$(row2 lfh-std0.5 12)" = "grpo/5/2.00" ] ||
-  fail "lfh-std0.5 against grpo: $(grep '^| lfh-std0.5 |' "$dir/out2.md")"
-grep -qx "grpo-dual3's final success 0.2000, first reached by its mean curve at step 10." "$dir/out2.md" ||
+metrics "$sdir/lfh-ep4/seed1/metrics.jsonl" 0.5
+evaluation "$sdir/lfh-ep4/seed1/eval/step_000005.json" 0.3 0.3
+"$src/launch_scripts/report_comparison.sh" "$dir/cmp" "$suite" grpo lfh lfh-dual3 grpo-dual3 lfh-std0.5 lfh-ep4 > "$dir/out2.md" 2> "$dir/err" ||
+  fail "second report failed: $(cat "$dir/err")"
+cell() { grep -m1 "^| $1 |" "$dir/out2.md" | cut -d'|' -f"$2" | sed 's/^ *//; s/ *$//'; }
+[ "$(cell lfh-dual3 4)" = "0.300 (1 seed)" ] || fail "one seed's final: $(grep -m1 '^| lfh-dual3 |' "$dir/out2.md")"
+[[ "$(cell lfh-dual3 7)/$(cell lfh-dual3 10)" == "grpo-dual3/2.00 (10 / 5) ["* ]] ||
+  fail "lfh-dual3 against its reference: $(grep -m1 '^| lfh-dual3 |' "$dir/out2.md")"
+[ "$(cell lfh-dual3 8)" = "+0.100 (1 seed)" ] || fail "one seed's paired Δ: $(cell lfh-dual3 8)"
+[ "$(cell grpo-dual3 7)" = grpo-dual3 ] || fail "grpo-dual3: $(grep -m1 '^| grpo-dual3 |' "$dir/out2.md")"
+[ "$(cell lfh-std0.5 7)" = grpo ] || fail "lfh-std0.5 against grpo: $(grep -m1 '^| lfh-std0.5 |' "$dir/out2.md")"
+grep -qx "grpo-dual3's final success 0.2000, first reached by its seed-mean curve at step 10." "$dir/out2.md" ||
   fail "grpo-dual3 reference line: $(cat "$dir/out2.md")"
-grep -q "Runs still in progress" "$dir/out2.md" || fail "runs in progress not said: $(cat "$dir/out2.md")"
-# Without grpo-dual3 in the report (its files left in plots/), lfh-dual3 falls back to grpo.
+grep -q "^1 run(s) not yet evaluated at step 10" "$dir/out2.md" || fail "runs in progress not said: $(cat "$dir/out2.md")"
+! grep -q "^| lfh-ep4 | 1 |" "$dir/out2.md" || fail "a run in progress is in the final table"
+# Without grpo-dual3 in the report, lfh-dual3 falls back to grpo.
 "$src/launch_scripts/report_comparison.sh" "$dir/cmp" "$suite" grpo lfh-dual3 > "$dir/out3.md" 2> "$dir/err"
-[ "$(grep -m1 '^| lfh-dual3 |' "$dir/out3.md" | cut -d'|' -f10 | tr -d ' ')" = grpo ] ||
+[ "$(grep -m1 '^| lfh-dual3 |' "$dir/out3.md" | cut -d'|' -f7 | tr -d ' ')" = grpo ] ||
   fail "lfh-dual3 without grpo-dual3: $(grep '^| lfh-dual3 |' "$dir/out3.md")"
 echo "test_report: passed"

@@ -43,6 +43,23 @@ ls "$dir"/m.jsonl.previous-* > /dev/null 2>&1 || fail "--force-new did not move 
 second=$(run_id "$dir/ck")
 [ -n "$second" ] && [ "$second" != "$first" ] || fail "the new run has the old run id ($second)"
 grep -q "the earlier run's .*/ck moved to" "$dir/new.log" || fail "--force-new did not say what it moved"
+# A resume under settings that change the update is refused, every learner setting included
+# (hindsight_fade was once left out of the hash); one that does not (keep_checkpoints) is taken.
+resume_with() {
+  "$bin/lfh-learner" "${common[@]}" --set "$1" train --init "$src/data/base_policy" --checkpoint-dir "$dir/ck" \
+    --metrics "$dir/m.jsonl" --steps 2 --resume
+}
+resume_with learner.hindsight_fade=true > /dev/null 2> "$dir/fade.log" && fail "a resume with hindsight_fade flipped ran"
+grep -q "written with learner config .*, this run has" "$dir/fade.log" || fail "unclear refusal: $(tail -3 "$dir/fade.log")"
+"$bin/lfh-learner" "${common[@]}" --set learner.keep_checkpoints=3 train --init "$src/data/base_policy" \
+  --checkpoint-dir "$dir/ck" --metrics "$dir/m.jsonl" --steps 2 --resume 2> "$dir/keep.log" &
+pid=$!
+pids+=($pid)
+for _ in $(seq 300); do grep -q "waiting for" "$dir/keep.log" && break; kill -0 "$pid" 2> /dev/null || break; sleep 0.2; done
+grep -q "resumed from" "$dir/keep.log" || fail "a resume with only keep_checkpoints changed was refused: $(tail -3 "$dir/keep.log")"
+kill -INT "$pid"
+wait "$pid" || true
+
 # A full disk at checkpoint time: the error names the file and the reason, and no half
 # checkpoint is left (a 200 KiB tmpfs in a mount namespace of the learner's own; root only).
 if [ "$(id -u)" = 0 ] && command -v unshare > /dev/null; then

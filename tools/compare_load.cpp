@@ -1,0 +1,136 @@
+#include "tools/compare_load.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+#include "actor/env.hpp"
+#include "common/config.hpp"
+#include "common/error.hpp"
+#include "common/file_io.hpp"
+
+namespace fs = std::filesystem;
+
+namespace lfh::compare {
+namespace {
+
+nlohmann::json read_json(const fs::path& p) {
+  try {
+    return nlohmann::json::parse(read_file(p.string(), "lfh-compare"));
+  } catch (const nlohmann::json::exception& e) {
+    throw Error("lfh-compare: " + p.string() + ": " + e.what());
+  }
+}
+
+Eval eval_of(const fs::path& p) {
+  const auto j = read_json(p);
+  Eval e;
+  try {
+    for (const auto& [id, t] : j.at("result").at("tasks").items()) {
+      const int k = t.at("successes").get<int>(), n = t.at("episodes").get<int>();
+      e.tasks[id] = {k, n};
+      e.successes += k;
+      e.episodes += n;
+    }
+  } catch (const nlohmann::json::exception& ex) {
+    throw Error("lfh-compare: " + p.string() + ": not an lfh-eval result: " + ex.what());
+  }
+  return e;
+}
+
+// step_000040.json -> 40; -1 for another name.
+int step_of(const fs::path& p) {
+  const std::string s = p.stem().string();
+  if (s.rfind("step_", 0) != 0) return -1;
+  try {
+    return std::stoi(s.substr(5));
+  } catch (const std::exception&) {
+    return -1;
+  }
+}
+
+void read_metrics(const fs::path& path, int k, RunData& r) {
+  std::ifstream in(path);
+  int line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    if (line.empty()) continue;
+    const auto j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded()) throw Error("lfh-compare: " + path.string() + ":" + std::to_string(line_no) + ": not JSON");
+    const int step = j.value("step", 0);
+    r.rollouts[step] = j.value("rollouts", int64_t{0});
+    r.kept[step] = j.value("groups_kept", 0.0);
+    if (j.value("groups_hindsight", 0) > 0 && j.contains("ratio_hindsight_q") && j["ratio_hindsight_q"].size() == 3)
+      r.ratio_q.push_back({j["ratio_hindsight_q"][0].get<double>(), j["ratio_hindsight_q"][1].get<double>(),
+                           j["ratio_hindsight_q"][2].get<double>()});
+    if (j.contains("hindsight"))
+      for (const auto& h : j["hindsight"]) {
+        r.relabels.push_back(h.value("hindsight", ""));
+        r.unsure += h.value("unsure", 0);
+        r.relabeled_rewards += k;
+      }
+  }
+}
+
+RunData load_run(const fs::path& sd, int seed, const std::map<int, Eval>& init) {
+  RunData r;
+  r.run.seed = seed;
+  const auto i = init.count(seed) ? init.find(seed) : init.find(-1);
+  if (i != init.end()) r.run.evals[0] = i->second;
+  if (fs::is_directory(sd / "eval"))
+    for (const auto& f : fs::directory_iterator(sd / "eval"))
+      if (f.path().extension() == ".json" && step_of(f.path()) > 0 && fs::file_size(f.path()) > 0)
+        r.run.evals[step_of(f.path())] = eval_of(f.path());
+  int k = 0;
+  if (fs::exists(sd / "config.yaml")) k = load_config((sd / "config.yaml").string()).actor.k;
+  if (fs::exists(sd / "metrics.jsonl")) read_metrics(sd / "metrics.jsonl", k, r);
+  return r;
+}
+
+}  // namespace
+
+const MethodData* Comparison::find(const std::string& m) const {
+  for (const auto& d : methods)
+    if (d.name == m) return &d;
+  return nullptr;
+}
+
+Comparison load_comparison(const std::string& run_dir, const std::string& suite,
+                           const std::vector<std::string>& methods) {
+  Comparison c;
+  c.run_dir = run_dir;
+  c.suite_name = suite;
+  c.suite = tasks::load_suite(tasks::suite_path(suite), actor::Env::tabletop_vocabulary());
+  const fs::path sdir = fs::path(run_dir) / suite;
+  if (fs::is_directory(sdir / "eval"))
+    for (const auto& f : fs::directory_iterator(sdir / "eval")) {
+      const std::string n = f.path().stem().string();
+      if (f.path().extension() != ".json" || fs::file_size(f.path()) == 0) continue;
+      if (n == "init") c.init[-1] = eval_of(f.path());
+      if (n.rfind("init_seed", 0) == 0) c.init[std::stoi(n.substr(9))] = eval_of(f.path());
+    }
+  for (const auto& m : methods) {
+    MethodData d;
+    d.name = m;
+    const fs::path mdir = sdir / m;
+    std::vector<std::pair<int, fs::path>> seeds;
+    if (fs::is_directory(mdir))
+      for (const auto& e : fs::directory_iterator(mdir)) {
+        const std::string n = e.path().filename().string();
+        if (e.is_directory() && n.rfind("seed", 0) == 0 && n.size() > 4 &&
+            std::all_of(n.begin() + 4, n.end(), ::isdigit))
+          seeds.emplace_back(std::stoi(n.substr(4)), e.path());
+      }
+    std::sort(seeds.begin(), seeds.end());
+    for (const auto& [seed, path] : seeds) {
+      RunData r = load_run(path, seed, c.init);
+      if (r.run.evals.size() > 1 || (r.run.evals.size() == 1 && !r.run.evals.count(0))) d.runs.push_back(std::move(r));
+    }
+    c.methods.push_back(std::move(d));
+  }
+  return c;
+}
+
+}  // namespace lfh::compare

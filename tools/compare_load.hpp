@@ -1,0 +1,47 @@
+// What lfh-compare reads of a comparison's folder (run_comparison.sh's layout), as plain data:
+//   RUN_DIR/SUITE/eval/init.json | init_seedK.json    the initial policy's evaluation (step 0)
+//   RUN_DIR/SUITE/METHOD/seedK/eval/step_NNNNNN.json  the frozen evaluations of its checkpoints
+//   RUN_DIR/SUITE/METHOD/seedK/metrics.jsonl          per learner step: rollouts, groups kept,
+//                                                     what the relabels named, the hindsight ratio
+//   RUN_DIR/SUITE/METHOD/seedK/config.yaml            the run's config (its K), read as processes do
+// and the suite's tasks through tasks::load_suite. A file that is there but broken is an error
+// naming it; a run without evaluations after step 0 is not a seed yet.
+#pragma once
+
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "tasks/suite.hpp"
+#include "tools/compare_stats.hpp"
+
+namespace lfh::compare {
+
+struct RunData {
+  SeedRun run;                                 // evaluations by step (0: the initial policy's)
+  std::map<int, int64_t> rollouts;             // learner step -> rollouts collected by then
+  std::map<int, double> kept;                  // learner step -> share of groups with gradient
+  std::vector<std::array<double, 3>> ratio_q;  // the hindsight ratio's q10/q50/q90, per step with hindsight
+  std::vector<std::string> relabels;           // every g' its relabeler named
+  int unsure = 0, relabeled_rewards = 0;       // hindsight rewards that were "unsure", of all given
+};
+
+struct MethodData {
+  std::string name;
+  std::vector<RunData> runs;  // seeds with at least one evaluation after step 0, by seed
+};
+
+struct Comparison {
+  std::string run_dir, suite_name;
+  tasks::Suite suite;
+  std::map<int, Eval> init;  // seed -> the initial policy's evaluation; -1: the one of every seed
+  std::vector<MethodData> methods;
+  const MethodData* find(const std::string& m) const;
+};
+
+// Throws lfh::Error naming the file for anything unreadable or malformed.
+Comparison load_comparison(const std::string& run_dir, const std::string& suite,
+                           const std::vector<std::string>& methods);
+
+}  // namespace lfh::compare
