@@ -2,7 +2,8 @@
 # loop and the network policy behind the torch-free Inference facade; lfh-actor, lfh-eval and
 # lfh-render-scene are its command lines. No torch header is included here.
 
-add_library(lfh_actor SHARED env.cpp expert.cpp rollout.cpp network_policy.cpp policy_source.cpp work_queue.cpp)
+add_library(lfh_actor SHARED env.cpp expert.cpp rollout.cpp network_policy.cpp policy_source.cpp work_queue.cpp
+                             learner_verdict.cpp)
 target_include_directories(lfh_actor PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(lfh_actor PUBLIC lfh_sim lfh_tasks lfh_policy lfh_video PRIVATE ${OpenCV_LIBS})
 

@@ -9,6 +9,7 @@
 #include <optional>
 #include <random>
 
+#include "actor/learner_verdict.hpp"
 #include "actor/network_policy.hpp"
 #include "actor/policy_source.hpp"
 #include "actor/rollout.hpp"
@@ -17,6 +18,7 @@
 #include "common/dds.hpp"
 #include "common/error.hpp"
 #include "common/heartbeat.hpp"
+#include "common/peer_watch.hpp"
 #include "common/process.hpp"
 #include "common/shutdown.hpp"
 #include "common/topics.hpp"
@@ -141,12 +143,17 @@ int body(int argc, char** argv) {
   Domain domain(config.transport);
   Participant participant(domain, config.experiment);
   Heartbeat heartbeat(participant, config.experiment, "actor", po.id);
+  refuse_second_copy(participant, "actor", po.id);
   Writer<TrajectoryGroup> writer(participant);
+  actor::LearnerVerdict verdict(participant, actor_id);
+  std::vector<Setting> settings;  // what every group is rolled under, for the learner to check
+  for (const auto& [k, v] : actor_shared_settings(config, false)) settings.push_back({k, v});
   std::unique_ptr<actor::PolicySource> source;
-  if (!o.demos)
-    source = std::make_unique<actor::PolicySource>(
-        participant, heartbeat, actor::PolicySourceOptions{o.device, o.checkpoint, o.groups_per_version, o.eval_every},
-        config.experiment);
+  if (!o.demos) {
+    actor::PolicySourceOptions so{o.device, o.checkpoint, o.groups_per_version, o.eval_every};
+    if (!o.eval) so.while_waiting = [&verdict] { verdict.check(); };  // a refused actor waits for no version
+    source = std::make_unique<actor::PolicySource>(participant, heartbeat, so, config.experiment);
+  }
   // Demand applies to the training actors on the learner's weights; evaluation, demonstration
   // and frozen-checkpoint actors of the same experiment roll on their own.
   std::unique_ptr<actor::WorkQueue> queue;
@@ -177,6 +184,7 @@ int body(int argc, char** argv) {
     uint64_t noise_seed = 0;
     std::optional<actor::Job> job;
     heartbeat.set_state(ProcessState::Waiting);
+    if (!o.demos && !o.eval) verdict.check();
     if (queue) {
       job = next_job(*queue, *source);
       if (!job) break;
@@ -217,6 +225,8 @@ int body(int argc, char** argv) {
     group.task_id = suite.name + "/" + task->id;
     group.instruction = task->instruction;
     group.initial_state = static_cast<uint64_t>(init);
+    group.incarnation = process_incarnation();
+    group.settings = settings;
     const actor::BatchPolicy policy =
         source ? actor::network_policy(source->inference(), task->instruction, noise_seed, !o.eval)
                : actor::expert_policy(o.k, spec.controller, o.demo_noise, noise_seed);

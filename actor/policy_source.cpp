@@ -31,6 +31,7 @@ bool PolicySource::ready() {
     for (auto& w : reader_->take(have_budget ? 0ms : 200ms, 8)) accept(w);
     if (inference_ && used_ < o_.groups_per_version) return true;
     if (shutdown::requested()) return false;
+    if (o_.while_waiting) o_.while_waiting();  // e.g. the learner's verdict on this actor (it may throw)
     if (std::chrono::steady_clock::now() - last_log > 5s) {
       last_log = std::chrono::steady_clock::now();
       const double waited = std::chrono::duration<double>(last_log - t0).count();

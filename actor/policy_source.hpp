@@ -4,6 +4,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -18,6 +19,8 @@ struct PolicySourceOptions {
   std::string checkpoint;      // "" : the learner's weights
   int groups_per_version = 1;
   int eval_every = 0;  // evaluating actors: every M-th version only
+  // Called while ready() waits for weights (a few times a second); may throw to stop the actor.
+  std::function<void()> while_waiting;
 };
 
 class PolicySource {

@@ -6,6 +6,7 @@ add_library(lfh_common SHARED
   messages.cpp
   messages_dds.cpp
   cdr_decode.cpp
+  cdr_encode.cpp
   dds.cpp
   topics.cpp
   raw.cpp

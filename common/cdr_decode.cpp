@@ -91,7 +91,9 @@ void read(In& in, Image& m) {
   in.seq(m.data);
 }
 
-void read(In& in, Step& m) {
+// `layout`: the schema version the bytes were written in (3 appended fields; before, they
+// keep their defaults).
+void read(In& in, Step& m, uint32_t layout) {
   read(in, m.frame);
   in.seq(m.proprio);
   in.seq(m.action);
@@ -99,11 +101,12 @@ void read(In& in, Step& m) {
   in.seq(m.state.object_pose);
   in.seq(m.state.fixture_qpos);
   in.seq(m.state.touching);
+  m.human = layout >= 3 && in.get_bool();
 }
 
-void read(In& in, Trajectory& m) {
+void read(In& in, Trajectory& m, uint32_t layout) {
   m.steps.resize(in.count(4 * 4));
-  for (auto& s : m.steps) read(in, s);
+  for (auto& s : m.steps) read(in, s, layout);
   m.reward = in.get<float>();
   m.success = in.get_bool();
   m.termination = in.str();
@@ -150,7 +153,15 @@ bool decode(const uint8_t* data, size_t size, TrajectoryGroup& m) {
   m.initial_state = in.get<uint64_t>();
   m.created_ns = in.get<int64_t>();
   m.trajectories.resize(in.count(4 * 5));
-  for (auto& t : m.trajectories) read(in, t);
+  for (auto& t : m.trajectories) read(in, t, m.schema_version);
+  if (m.schema_version >= 3) {
+    m.incarnation = in.str();
+    m.settings.resize(in.count(5 + 5));
+    for (auto& s : m.settings) {
+      s.key = in.str();
+      s.value = in.str();
+    }
+  }
   return in.ok();
 }
 
@@ -175,6 +186,7 @@ bool decode(const uint8_t* data, size_t size, HindsightGroup& m) {
   m.relabeler_id = in.str();
   m.error = in.str();
   m.created_ns = in.get<int64_t>();
+  if (m.schema_version >= 3) m.group_digest = in.get<uint64_t>();
   return in.ok();
 }
 
@@ -213,6 +225,10 @@ bool decode(const uint8_t* data, size_t size, Status& m) {
     c.value = in.get<double>();
   }
   m.last_error = in.str();
+  if (m.schema_version >= 3) {
+    m.incarnation = in.str();
+    m.started_ns = in.get<int64_t>();
+  }
   return in.ok();
 }
 

@@ -16,7 +16,9 @@ bool decodable(const uint8_t* data, size_t size);
 // The schema_version member (first in every topic type, in XCDR1 and XCDR2 alike); 0 when too short.
 uint32_t schema_version(const uint8_t* data, size_t size);
 
-// Each returns false (leaving `out` unspecified) when the bytes are not a valid sample.
+// Each returns false (leaving `out` unspecified) when the bytes are not a valid sample. The
+// layout is the sample's own schema_version's: a sample of an older version reads with the
+// fields it did not have left at their defaults (lfh-upgrade's input).
 bool decode(const uint8_t* data, size_t size, TrajectoryGroup& out);
 bool decode(const uint8_t* data, size_t size, HindsightGroup& out);
 bool decode(const uint8_t* data, size_t size, PolicyWeights& out);

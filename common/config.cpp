@@ -277,6 +277,7 @@ RobotConfig parse_robot(config::Node n) {
   r.page_port = static_cast<int>(n.get_int("page_port", r.page_port, 0, 65535));
   r.page_token_file = n.get_string("page_token_file", r.page_token_file);
   r.view_fps = n.get_double("view_fps", r.view_fps, 0.5, 60);
+  r.teleop_device = n.get_string("teleop_device", r.teleop_device);
   r.sim_speed = n.get_double("sim_speed", r.sim_speed, 0, 1000);
   r.dir = n.get_string("dir", r.dir);
   r.policy_camera = n.get_enum("policy_camera", r.policy_camera, {"third_person", "wrist"});
@@ -462,7 +463,8 @@ void dump(YAML::Emitter& e, const RobotConfig& r) {
   Out o(e);
   o("backend", r.backend)("task", r.task)("k", r.k)("episode_s", r.episode_s)("control_hz", r.control_hz)(
       "reward", r.reward)("page_bind", r.page_bind)("page_port", r.page_port)("page_token_file", r.page_token_file)(
-      "view_fps", r.view_fps)("sim_speed", r.sim_speed)("dir", r.dir)("policy_camera", r.policy_camera)
+      "view_fps", r.view_fps)("teleop_device", r.teleop_device)("sim_speed", r.sim_speed)("dir", r.dir)("policy_camera",
+                                                                                                        r.policy_camera)
       .list("scene_objects", r.scene_objects)
       .list("fixtures", r.fixtures);
   Out{o.key("cameras")}("third_person", r.cameras.third_person)("wrist", r.cameras.wrist)("stale_s", r.cameras.stale_s);
@@ -522,6 +524,18 @@ void check_experiment_id(const std::string& id) {
 
 std::string security_identity_for(const std::string& role) {
   return role == "learner" || role == "actor" || role == "relabeler" ? role : "observer";
+}
+
+std::vector<std::pair<std::string, std::string>> actor_shared_settings(const Config& c, bool robot) {
+  // What makes a group the run's: its size, the suite it was drawn from, the reward it was
+  // judged by, the frames the policy saw. (An episode-length cap is a rollout budget an actor may
+  // set for itself.)
+  const std::vector<std::string> keys =
+      robot ? std::vector<std::string>{"robot.k", "actor.suite", "policy.image_size"}
+            : std::vector<std::string>{"actor.k", "actor.suite", "actor.reward", "policy.image_size"};
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& k : keys) out.emplace_back(k, config_value(c, k));
+  return out;
 }
 
 }  // namespace lfh

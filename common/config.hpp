@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace lfh {
@@ -260,6 +261,9 @@ struct RobotConfig {
   // holding one (at least 16 characters), so the URL stays the same across restarts.
   std::string page_token_file;
   double view_fps = 10;  // the page's live camera views, frames per second, in every phase
+  // A gamepad or SpaceMouse (Linux evdev, /dev/input/eventN) for the person to take over an
+  // episode and drive the arm (actor/robot/teleop.hpp); "" : the page's keys only.
+  std::string teleop_device;
   double sim_speed = 1;  // sim backend: 1 real time, 2 twice as fast, 0 unpaced
   std::string dir;       // episodes on disk; "" : runs/<experiment>/robot
   std::string policy_camera = "third_person";
@@ -299,6 +303,11 @@ std::string dump_config(const Config& c);
 // One setting by its key path ("learner.steps", "transport.peers"), as dump_config writes it
 // (a list as a YAML flow list). Throws config::ConfigError naming an unknown key.
 std::string config_value(const Config& c, const std::string& key);
+
+// The settings an actor shares with the learner it rolls for, as its TrajectoryGroups carry them
+// (key, value as config_value gives it): the learner refuses a group whose settings differ from
+// its own. `robot`: the lab actor's (its K is robot.k).
+std::vector<std::pair<std::string, std::string>> actor_shared_settings(const Config& c, bool robot);
 
 // An experiment id becomes a DDS partition: letters, digits, '_', '-', '.' only.
 void check_experiment_id(const std::string& id);

@@ -16,6 +16,8 @@ Heartbeat::Heartbeat(Participant& p, std::string experiment, std::string role, s
   gethostname(host, sizeof host - 1);
   status_.host = host;
   status_.pid = static_cast<int32_t>(getpid());
+  status_.incarnation = process_incarnation();
+  status_.started_ns = process_started_ns();
   thread_ = std::thread([this] { run(); });
 }
 

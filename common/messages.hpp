@@ -10,7 +10,7 @@
 
 namespace lfh {
 
-inline constexpr uint32_t kSchemaVersion = 2;  // must equal lfh::SCHEMA_VERSION in the IDL
+inline constexpr uint32_t kSchemaVersion = 3;  // must equal lfh::SCHEMA_VERSION in the IDL
 
 enum class ImageEncoding : int32_t { RawRgb8 = 0, Png = 1, Jpeg = 2 };
 enum class GroupKind : int32_t { Train = 0, Eval = 1, Demo = 2 };
@@ -54,6 +54,7 @@ struct Step {
   std::vector<float> action;
   float logprob = 0.f;
   PrivilegedState state;
+  bool human = false;  // a person drove it: kept out of the policy's ratio
   bool operator==(const Step&) const = default;
 };
 
@@ -66,6 +67,11 @@ struct Trajectory {
   std::vector<uint32_t> relabel_frame_steps;
   PrivilegedState final_state;  // sim: after the last action
   bool operator==(const Trajectory&) const = default;
+};
+
+struct Setting {
+  std::string key, value;
+  bool operator==(const Setting&) const = default;
 };
 
 struct TrajectoryGroup {
@@ -82,6 +88,8 @@ struct TrajectoryGroup {
   uint64_t initial_state = 0;  // index of the suite's initial state the K rollouts share
   int64_t created_ns = 0;
   std::vector<Trajectory> trajectories;
+  std::string incarnation;        // the actor process's random id
+  std::vector<Setting> settings;  // what it was rolled under (learner/group_check.hpp)
   bool operator==(const TrajectoryGroup&) const = default;
 };
 
@@ -103,6 +111,7 @@ struct HindsightGroup {
   std::string relabeler_id;
   std::string error;
   int64_t created_ns = 0;
+  uint64_t group_digest = 0;  // group_digest() of the group answered
   bool operator==(const HindsightGroup&) const = default;
 };
 
@@ -155,6 +164,8 @@ struct Status {
   int64_t time_ns = 0;
   std::vector<Counter> counters;
   std::string last_error;
+  std::string incarnation;  // the process's random id
+  int64_t started_ns = 0;
   bool operator==(const Status&) const = default;
 };
 
@@ -162,6 +173,18 @@ struct Status {
 uint64_t fnv1a64(const uint8_t* data, size_t size);
 // 16 lower-case hex digits of FNV-1a 64 over a text (architecture, config and request keys).
 std::string fnv1a64_hex(const std::string& text);
+
+// What a group's rollouts are, in 64 bits: FNV-1a over its id and each trajectory's length,
+// actions, log-probs, human marks and reward (not who made it: the same draw rolled again after
+// a restart is the same group). A hindsight answer carries the
+// digest of the group it was computed on; the learner trains it only on a group with the same.
+uint64_t group_digest(const TrajectoryGroup& g);
+
+// A fresh random process incarnation id (16 hex digits), unique across restarts and hosts.
+std::string new_incarnation();
+// This process's: drawn once, at its first use (a heartbeat's or a group's), and its start time.
+const std::string& process_incarnation();
+int64_t process_started_ns();
 
 // Approximate serialized size in bytes (for logs and benchmarks).
 size_t payload_bytes(const TrajectoryGroup& g);

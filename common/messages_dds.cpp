@@ -48,6 +48,7 @@ void to_c(const Step& in, lfh_Step& out) {
   view(out.state.object_pose, in.state.object_pose);
   view(out.state.fixture_qpos, in.state.fixture_qpos);
   view(out.state.touching, in.state.touching);
+  out.human = in.human;
 }
 
 void to_c(const Trajectory& in, lfh_Trajectory& out, Arena& arena) {
@@ -104,6 +105,7 @@ void from_c(const lfh_Step& in, Step& out) {
   out.state.object_pose = copy<float>(in.state.object_pose);
   out.state.fixture_qpos = copy<float>(in.state.fixture_qpos);
   out.state.touching = copy<uint8_t>(in.state.touching);
+  out.human = in.human;
 }
 
 void from_c(const lfh_Trajectory& in, Trajectory& out) {
@@ -136,6 +138,12 @@ void to_c(const TrajectoryGroup& in, lfh_TrajectoryGroup& out, Arena& arena) {
   view_structs<dds_sequence_lfh_Trajectory, lfh_Trajectory>(
       out.trajectories, in.trajectories, arena,
       [&arena](const Trajectory& t, lfh_Trajectory& c) { to_c(t, c, arena); });
+  out.incarnation = cstr(in.incarnation);
+  view_structs<dds_sequence_lfh_Setting, lfh_Setting>(out.settings, in.settings, arena,
+                                                      [](const Setting& s, lfh_Setting& c) {
+                                                        c.key = cstr(s.key);
+                                                        c.value = cstr(s.value);
+                                                      });
 }
 
 void to_c(const HindsightGroup& in, lfh_HindsightGroup& out, Arena&) {
@@ -156,6 +164,7 @@ void to_c(const HindsightGroup& in, lfh_HindsightGroup& out, Arena&) {
   out.relabeler_id = cstr(in.relabeler_id);
   out.error = cstr(in.error);
   out.created_ns = in.created_ns;
+  out.group_digest = in.group_digest;
 }
 
 void to_c(const PolicyWeights& in, lfh_PolicyWeights& out, Arena&) {
@@ -186,6 +195,8 @@ void to_c(const Status& in, lfh_Status& out, Arena& arena) {
                                                         c.value = s.value;
                                                       });
   out.last_error = cstr(in.last_error);
+  out.incarnation = cstr(in.incarnation);
+  out.started_ns = in.started_ns;
 }
 
 void from_c(const lfh_TrajectoryGroup& in, TrajectoryGroup& out) {
@@ -203,6 +214,11 @@ void from_c(const lfh_TrajectoryGroup& in, TrajectoryGroup& out) {
   out.created_ns = in.created_ns;
   out.trajectories =
       copy_structs<Trajectory>(in.trajectories, [](const lfh_Trajectory& c, Trajectory& t) { from_c(c, t); });
+  out.incarnation = str(in.incarnation);
+  out.settings = copy_structs<Setting>(in.settings, [](const lfh_Setting& c, Setting& s) {
+    s.key = str(c.key);
+    s.value = str(c.value);
+  });
 }
 
 void from_c(const lfh_HindsightGroup& in, HindsightGroup& out) {
@@ -223,6 +239,7 @@ void from_c(const lfh_HindsightGroup& in, HindsightGroup& out) {
   out.relabeler_id = str(in.relabeler_id);
   out.error = str(in.error);
   out.created_ns = in.created_ns;
+  out.group_digest = in.group_digest;
 }
 
 void to_c(const WorkOrder& in, lfh_WorkOrder& out, Arena& arena) {
@@ -267,6 +284,8 @@ void from_c(const lfh_Status& in, Status& out) {
     s.value = c.value;
   });
   out.last_error = str(in.last_error);
+  out.incarnation = str(in.incarnation);
+  out.started_ns = in.started_ns;
 }
 
 void from_c(const lfh_WorkOrder& in, WorkOrder& out) {

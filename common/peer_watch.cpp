@@ -1,7 +1,11 @@
 #include "common/peer_watch.hpp"
 
+#include "common/error.hpp"
+
 #include <spdlog/fmt/fmt.h>
 #include <unistd.h>
+
+#include <iterator>
 
 namespace lfh {
 namespace {
@@ -23,9 +27,34 @@ PeerWatch::PeerWatch(Participant& p) : reader_(p), pid_(getpid()) {
 
 void PeerWatch::poll(std::chrono::milliseconds wait) {
   for (auto& s : reader_.take(wait, 256)) {
-    const std::string key = s.role + "/" + s.process_id;
-    seen_[key] = std::move(s);
+    // A process started again (a new incarnation of the same id) replaces the one before it,
+    // which would otherwise stay silent for ever; a second live copy of an id stays beside it.
+    const std::string id = s.role + "/" + s.process_id;
+    const int64_t now = dds_time();
+    for (auto it = seen_.begin(); it != seen_.end();) {
+      const Status& o = it->second;
+      const bool replaced = o.role == s.role && o.process_id == s.process_id && o.incarnation != s.incarnation &&
+                            o.started_ns < s.started_ns &&
+                            (o.state == ProcessState::Stopped || now - o.time_ns > 3'000'000'000);
+      it = replaced ? seen_.erase(it) : std::next(it);
+    }
+    seen_[id + "/" + s.incarnation] = std::move(s);
   }
+}
+
+std::vector<std::pair<Status, Status>> PeerWatch::duplicates(double silent_s) const {
+  const int64_t now = dds_time();
+  std::vector<std::pair<Status, Status>> out;
+  for (auto a = seen_.begin(); a != seen_.end(); ++a)
+    for (auto b = std::next(a); b != seen_.end(); ++b)
+      if (a->second.role == b->second.role && a->second.process_id == b->second.process_id &&
+          a->second.incarnation != b->second.incarnation && a->second.state != ProcessState::Stopped &&
+          b->second.state != ProcessState::Stopped && !silent(a->second, now, silent_s) &&
+          !silent(b->second, now, silent_s)) {
+        const bool a_first = a->second.started_ns <= b->second.started_ns;
+        out.emplace_back(a_first ? a->second : b->second, a_first ? b->second : a->second);
+      }
+  return out;
 }
 
 std::string PeerWatch::describe(const std::string& role, double silent_s) const {
@@ -61,6 +90,27 @@ std::vector<Status> PeerWatch::others(const std::string& role, double silent_s) 
         !(s.pid == pid_ && s.host == host_))
       out.push_back(s);
   return out;
+}
+
+void refuse_second_copy(Participant& p, const std::string& role, const std::string& process_id,
+                        std::chrono::milliseconds wait) {
+  PeerWatch peers(p);
+  const auto end = std::chrono::steady_clock::now() + wait;
+  while (std::chrono::steady_clock::now() < end) {
+    peers.poll(std::chrono::milliseconds(100));
+    for (const auto& [key, s] : peers.seen()) {
+      const bool twin = s.role == role && s.process_id == process_id && s.incarnation != process_incarnation() &&
+                        s.state != ProcessState::Stopped && s.state != ProcessState::Failed &&
+                        s.time_ns > process_started_ns();  // alive since this one started
+      const bool first = s.started_ns < process_started_ns() ||
+                         (s.started_ns == process_started_ns() && s.incarnation < process_incarnation());
+      if (twin && first)
+        throw Error(
+            role + process_id + " already runs in this experiment (pid " + std::to_string(s.pid) + " on " + s.host +
+            ", instance " + s.incarnation.substr(0, 8) +
+            "): a second copy would mix its groups and heartbeats with the first's; give this one another --id");
+    }
+  }
 }
 
 }  // namespace lfh

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "common/cdr_decode.hpp"
+#include "common/cdr_encode.hpp"
 #include "common/error.hpp"
 #include "common/raw.hpp"
 #include "common/shutdown.hpp"
@@ -24,29 +25,33 @@ std::vector<TopicId> or_all(const std::vector<TopicId>& v) {
   return all;
 }
 
-// The oldest schema version whose layout of each type is this build's: upgrade() rewrites
-// the version of messages from it on. Version 2 changed no layout (WorkOrder came with builds
-// that still said 1, so its version-1 messages have today's layout too).
-uint32_t same_layout_since(TopicId) { return 1; }
+// The oldest schema version upgrade() can read: every version's layout is known to
+// cdr_decode (version 2 changed no layout; version 3 appended fields, read there as empty).
+constexpr uint32_t kOldestReadable = 1;
 
+// A sample of an older version read in its own layout and written again in this build's (the
+// fields it did not have empty); false when its bytes do not decode.
 template <class Msg>
-bool decodes(const std::vector<uint8_t>& bytes) {
+bool rewrite(std::vector<uint8_t>& bytes) {
   Msg m;
-  return cdr::decode(bytes.data(), bytes.size(), m);
+  if (!cdr::decode(bytes.data(), bytes.size(), m)) return false;
+  m.schema_version = kSchemaVersion;
+  bytes = cdr::encode(m);
+  return true;
 }
 
-bool decodes_as(TopicId id, const std::vector<uint8_t>& b) {
+bool rewrite_as(TopicId id, std::vector<uint8_t>& b) {
   switch (id) {
     case TopicId::TrajectoryGroup:
-      return decodes<TrajectoryGroup>(b);
+      return rewrite<TrajectoryGroup>(b);
     case TopicId::HindsightGroup:
-      return decodes<HindsightGroup>(b);
+      return rewrite<HindsightGroup>(b);
     case TopicId::PolicyWeights:
-      return decodes<PolicyWeights>(b);
+      return rewrite<PolicyWeights>(b);
     case TopicId::Status:
-      return decodes<Status>(b);
+      return rewrite<Status>(b);
     case TopicId::WorkOrder:
-      return decodes<WorkOrder>(b);
+      return rewrite<WorkOrder>(b);
   }
   return false;
 }
@@ -75,12 +80,12 @@ UpgradeResult upgrade(const std::string& in, const std::string& out) {
       }
       const uint32_t v = id ? cdr::schema_version(m.data.data(), m.data.size()) : kSchemaVersion;
       const std::string where = in + ": message " + std::to_string(m.sequence) + " on " + ch.topic;
-      if (v > kSchemaVersion || (id && v < same_layout_since(*id)))
+      if (v > kSchemaVersion || (id && v < kOldestReadable))
         throw Error(where + " is of schema version " + std::to_string(v) + ", which this build cannot upgrade to " +
                     std::to_string(kSchemaVersion) + " (its layout differs)");
       if (v < kSchemaVersion) {
-        std::memcpy(m.data.data() + 4, &kSchemaVersion, 4);  // the first member, after the CDR header
-        if (!decodes_as(*id, m.data)) throw Error(where + " does not decode as this build's type");
+        if (!rewrite_as(*id, m.data))
+          throw Error(where + " does not decode as a sample of schema version " + std::to_string(v));
         ++r.upgraded;
       } else {
         ++r.unchanged;

@@ -111,13 +111,18 @@ StepBatch build_batch(const std::vector<TrajectoryGroup>& given, const std::map<
         rows.put(row, g.trajectories[i].steps[si], arch, step_where(g, i, si));
         row_group[row] = static_cast<int64_t>(gi);
         reward[row] = g.trajectories[i].reward;
-        if (u.grpo) {
+        // A step a person drove (an intervention) is not the policy's sample: its ratio to
+        // pi_old means nothing, so it enters neither term (its reward still counts for the
+        // trajectory, and its observation stays in the row for the critic).
+        const bool human = g.trajectories[i].steps[si].human;
+        if (human) ++b.human_steps;
+        if (u.grpo && !human) {
           omask[row] = true;
           oadv[row] = p.adv[i];
           std::copy(p.tokens.begin(), p.tokens.end(), otok + row * L);
           ++b.orig_samples;
         }
-        if (u.hindsight) {
+        if (u.hindsight && !human) {
           hmask[row] = true;
           hadv[row] = p.hadv[i];
           std::copy(p.htokens.begin(), p.htokens.end(), htok + row * L);

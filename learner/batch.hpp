@@ -40,6 +40,7 @@ struct StepBatch {
   std::vector<int64_t> trajectory_begin;  // first row of each trajectory, then `rows`
   std::vector<GroupUse> groups;           // every group given, in group_id order
   int64_t orig_samples = 0, hind_samples = 0;
+  int64_t human_steps = 0;  // rows a person drove: in no term's samples
 
   int groups_kept() const;  // groups that give gradient through either term
   // The share of the groups whose original rewards have no spread (all alike): what

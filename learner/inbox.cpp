@@ -13,6 +13,7 @@ using namespace std::chrono_literals;
 Inbox::Inbox(Participant& p, const Config& c, const policy::Architecture& arch, EvalBook& eval)
     : groups_(p),
       hindsight_(p),
+      full_(c),
       config_(c.learner),
       experiment_(c.experiment),
       mode_(relabel_mode_from_string(c.relabeler.mode)),
@@ -38,6 +39,39 @@ bool Inbox::refuse_malformed(const TrajectoryGroup& g) {
     spdlog::error("{}: the group is skipped ({} skipped so far)", e.what(), malformed_);
     return true;
   }
+}
+
+bool Inbox::refuse_settings(const TrajectoryGroup& g) {
+  std::string why;
+  for (const Setting& s : g.settings) {
+    std::string here;
+    try {
+      here = config_value(full_, s.key);
+    } catch (const std::exception&) {
+      here = "(no such setting here)";
+    }
+    if (here != s.value) {
+      why = s.key + ": " + s.value + " in the group, " + here + " here";
+      break;
+    }
+    // The group's own size against the K it claims.
+    if ((s.key == "actor.k" || s.key == "robot.k") && std::to_string(g.trajectories.size()) != s.value) {
+      why = s.key + " " + s.value + ", but the group holds " + std::to_string(g.trajectories.size()) + " rollouts";
+      break;
+    }
+  }
+  if (why.empty()) return false;
+  ++refused_settings_;
+  Refusal& r = refusals_[g.actor_id + "/" + g.incarnation];
+  r.actor_id = g.actor_id;
+  r.incarnation = g.incarnation;
+  r.why = why;
+  if (r.count++ % 100 == 0)
+    spdlog::error(
+        "{}'s groups are refused: they were rolled under other settings than this learner's ({}; group "
+        "{}, {} refused from it so far): start it with this experiment's config",
+        g.actor_id, why, g.group_id, r.count);
+  return true;
 }
 
 void Inbox::poll(uint64_t version, std::chrono::milliseconds timeout) {
@@ -75,7 +109,7 @@ std::vector<TrajectoryGroup> Inbox::take_groups(size_t b) {
   taken_arrived_.clear();
   while (out.size() < b && !pending_.empty()) {
     const std::string& id = pending_.begin()->first;
-    consumed_.insert(id);
+    consumed_[id] = group_digest(pending_.begin()->second);
     if (auto it = arrived_.find(id); it != arrived_.end()) {
       taken_arrived_.insert(*it);
       arrived_.erase(it);
@@ -86,12 +120,23 @@ std::vector<TrajectoryGroup> Inbox::take_groups(size_t b) {
   return out;
 }
 
-bool Inbox::take_answer(const std::string& group_id, HindsightGroup& out) {
-  auto it = answers_.find(group_id);
+bool Inbox::take_answer(const TrajectoryGroup& group, HindsightGroup& out) {
+  auto it = answers_.find(group.group_id);
   if (it == answers_.end()) return false;
   out = std::move(it->second);
   answers_.erase(it);
-  answer_arrived_.erase(group_id);
+  answer_arrived_.erase(group.group_id);
+  // An answer says which rollouts it judged: one computed on another group of this id (a
+  // second copy of an actor, a replayed recording) must not reward these.
+  const uint64_t digest = group_digest(group);
+  if (out.group_digest != 0 && out.group_digest != digest) {
+    ++answers_mismatched_;
+    spdlog::error(
+        "the hindsight answer for group {} was computed on other rollouts (digest {:016x}, the group's "
+        "{:016x}): refused, the group trains without one ({} refused so far)",
+        group.group_id, out.group_digest, digest, answers_mismatched_);
+    return false;
+  }
   return true;
 }
 
@@ -100,8 +145,21 @@ void Inbox::accept(TrajectoryGroup&& g, uint64_t version) {
   if (g.kind == GroupKind::Eval && eval_.enabled()) eval_.add(g);
   if (g.kind != GroupKind::Train) return;  // EVAL and DEMO groups are not training data
   if (refuse_malformed(g)) return;
-  if (consumed_.count(g.group_id) || pending_.count(g.group_id)) {
-    spdlog::warn("group {} arrived twice; the second copy is ignored", g.group_id);
+  if (refuse_settings(g)) return;
+  const uint64_t digest = group_digest(g);
+  const auto consumed = consumed_.find(g.group_id);
+  const auto pending = pending_.find(g.group_id);
+  if (consumed != consumed_.end() || pending != pending_.end()) {
+    const uint64_t first = consumed != consumed_.end() ? consumed->second : group_digest(pending->second);
+    if (first == digest) {
+      spdlog::warn("group {} arrived twice; the second copy is ignored", g.group_id);
+    } else {
+      ++collisions_;
+      spdlog::error(
+          "group {} from {} (instance {}) has the id of another group with other rollouts: refused (two "
+          "copies of one actor id? lfh-status shows both; {} so far)",
+          g.group_id, g.actor_id, g.incarnation, collisions_);
+    }
     return;
   }
   if (g.policy_version > version) {

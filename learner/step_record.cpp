@@ -110,6 +110,9 @@ nlohmann::ordered_json StepRecord::to_json() const {
   j["refused"] = refused;
   j["foreign"] = foreign;
   j["malformed"] = malformed;
+  j["refused_settings"] = refused_settings;
+  j["collisions"] = collisions;
+  j["answers_mismatched"] = answers_mismatched;
   j["lag_mean"] = lag_mean;
   j["lag_max"] = lag_max;
   j["groups_by_actor"] = groups_by_actor;

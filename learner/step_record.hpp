@@ -31,6 +31,9 @@ struct StepRecord {
   int64_t samples_grpo = 0, samples_hindsight = 0;
   uint64_t dropped_stale = 0, refused = 0;
   uint64_t foreign = 0, malformed = 0;  // samples of another experiment; groups the policy cannot take
+  // Groups rolled under other settings than the learner's; groups whose id another group with
+  // other rollouts had; hindsight answers computed on other rollouts than their group's.
+  uint64_t refused_settings = 0, collisions = 0, answers_mismatched = 0;
   // How old the step's groups were: versions between each group's and the one it updates.
   double lag_mean = 0;
   uint64_t lag_max = 0;

@@ -283,16 +283,28 @@ struct RelabelerWatch {
   }
 };
 
+// Whose groups this learner refuses for their settings: a counter per actor instance in the
+// heartbeat ("refused:<actor id>/<instance>", which the actor watches: it stops after a few) and
+// the newest reason as its last error (which lfh-status shows).
+void tell_refusals(Heartbeat& heartbeat, const Inbox& inbox) {
+  for (const auto& [key, r] : inbox.refusals()) heartbeat.set_counter("refused:" + key, static_cast<double>(r.count));
+  if (!inbox.refusals().empty()) {
+    const auto& last = inbox.refusals().rbegin()->second;
+    heartbeat.set_error("refusing " + last.actor_id + "'s groups: " + last.why);
+  }
+}
+
 // Step 1: B groups of the current version (or within the lag), logging every 10 s while it
 // waits what it has from whom and which actors it hears (a silent one is what is missing).
 // Empty when shutdown was requested.
 std::vector<TrajectoryGroup> wait_for_groups(Inbox& inbox, PeerWatch& peers, WorkPlanner* planner,
                                              RelabelerWatch& relabelers, std::set<std::string>& warned,
-                                             const RunState& st, const LearnerConfig& lc) {
+                                             const RunState& st, const LearnerConfig& lc, Heartbeat& heartbeat) {
   const auto t0 = Clock::now();
   auto last_log = t0;
   while (!shutdown::requested() && inbox.ready() < size_t(lc.groups_per_step)) {
     inbox.poll(st.version, 200ms);
+    tell_refusals(heartbeat, inbox);
     peers.poll();
     warn_other_learners(peers, warned);
     if (planner) planner->refresh(peers);
@@ -366,7 +378,7 @@ std::map<std::string, HindsightGroup> collect_answers(Inbox& inbox, PeerWatch& p
   std::map<std::string, HindsightGroup> answers;
   for (const auto& g : groups) {
     HindsightGroup h;
-    if (inbox.take_answer(g.group_id, h)) answers.emplace(g.group_id, std::move(h));
+    if (inbox.take_answer(g, h)) answers.emplace(g.group_id, std::move(h));
   }
   return answers;
 }
@@ -529,7 +541,7 @@ int train(const Config& config, const TrainOptions& opt) {
     const auto t_wait = Clock::now();
     heartbeat.set_state(ProcessState::Waiting);
     const std::vector<TrajectoryGroup> groups =
-        wait_for_groups(inbox, peers, planner ? &*planner : nullptr, relabelers, warned_learners, st, lc);
+        wait_for_groups(inbox, peers, planner ? &*planner : nullptr, relabelers, warned_learners, st, lc, heartbeat);
     if (groups.empty()) break;
     if (lc.max_version_lag > 0) open_next(st.step + 2);
     const auto answers = use_hindsight
@@ -569,6 +581,9 @@ int train(const Config& config, const TrainOptions& opt) {
     rec.refused = inbox.refused();
     rec.foreign = inbox.foreign();
     rec.malformed = inbox.malformed();
+    rec.refused_settings = inbox.refused_settings();
+    rec.collisions = inbox.collisions();
+    rec.answers_mismatched = inbox.answers_mismatched();
     for (const auto& g : groups) {
       const uint64_t lag = rec.version - 1 - g.policy_version;  // against the version updated
       rec.lag_mean += double(lag) / double(groups.size());

@@ -17,6 +17,7 @@ HindsightGroup skeleton(const TrajectoryGroup& g, const Rules& r, const std::str
   h.original_instruction = g.instruction;
   h.backend = backend;
   h.relabeler_id = id;
+  h.group_digest = group_digest(g);  // the rollouts this answer judges: the learner checks it
   return h;
 }
 

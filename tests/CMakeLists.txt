@@ -137,6 +137,9 @@ set_tests_properties(test_netns PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIMEO
 add_test(NAME test_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/test_slurm.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_slurm PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)
 
+# An actor of another K refused by the learner and stopped; a second actor with a live one's id refused.
+add_test(NAME test_integrity COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_integrity.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_integrity PROPERTIES LABELS slow TIMEOUT 400)
 # Two learners in one experiment: each warns of the other, once, and keeps serving.
 add_test(NAME test_two_learners COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_two_learners.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_two_learners PROPERTIES LABELS slow TIMEOUT 120)

@@ -212,11 +212,9 @@ Ratio ratio_of_means(const std::vector<double>& num, const std::vector<double>& 
   }
   r.q05 = percentile(draws, 0.05);
   r.q95 = percentile(draws, 0.95);
-  double m = 0, ss = 0;
-  for (double x : draws) m += x;
-  m /= std::max<size_t>(1, draws.size());
-  for (double x : draws) ss += (x - m) * (x - m);
-  r.se = draws.size() > 1 ? std::sqrt(ss / static_cast<double>(draws.size() - 1)) : kNaN;
+  // From the interval, not the resamples' sd: a resample whose denominator comes near 0 sends
+  // the ratio far out, which would make the sd of a well-measured ratio huge.
+  r.se = draws.size() > 1 ? (r.q95 - r.q05) / (2 * 1.6449) : kNaN;
   return r;
 }
 

@@ -86,8 +86,9 @@ SeedRun redrawn(const SeedRun& r, std::mt19937_64& rng);
 // The ratio of two paired means, mean(num) / mean(den), over units that each give one value of
 // both (a transfer coefficient: the change on neighbouring goals over the change on the goal
 // trained, per trained goal and seed), with a bootstrap that resamples the units: the ratio's
-// 5th and 95th percentiles and its standard deviation over the resamples (its SE). NaN where
-// mean(den) is 0; resamples whose den mean is 0 are left out.
+// 5th and 95th percentiles, and an SE read from them (their distance / 2 x 1.645, robust to the
+// resamples whose denominator comes near 0). NaN where mean(den) is 0; resamples whose den mean
+// is 0 are left out.
 struct Ratio {
   double ratio = 0, se = 0, q05 = 0, q95 = 0;
   int n = 0;

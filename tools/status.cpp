@@ -12,15 +12,23 @@
 
 namespace {
 
-void print_table(const std::map<std::string, lfh::Status>& seen, int64_t now_ns) {
-  std::printf("%-12s %-8s %-9s %-6s %-8s %s\n", "role", "id", "state", "pid", "age(s)", "counters / last error");
-  for (const auto& [key, s] : seen) {
+void print_table(const lfh::PeerWatch& peers, int64_t now_ns) {
+  std::printf("%-12s %-8s %-9s %-6s %-8s %-9s %s\n", "role", "id", "state", "pid", "age(s)", "instance",
+              "counters / last error");
+  for (const auto& [key, s] : peers.seen()) {
     std::string counters;
     for (const auto& c : s.counters) counters += c.name + "=" + fmt::format("{:g}", c.value) + " ";
     if (!s.last_error.empty()) counters += "| error: " + s.last_error;
-    std::printf("%-12s %-8s %-9s %-6d %-8.1f %s\n", s.role.c_str(), s.process_id.c_str(), lfh::to_string(s.state),
-                s.pid, (now_ns - s.time_ns) / 1e9, counters.c_str());
+    std::printf("%-12s %-8s %-9s %-6d %-8.1f %-9s %s\n", s.role.c_str(), s.process_id.c_str(), lfh::to_string(s.state),
+                s.pid, (now_ns - s.time_ns) / 1e9, s.incarnation.substr(0, 8).c_str(), counters.c_str());
   }
+  // Two live processes with one role and id: their groups and heartbeats would be taken for one.
+  for (const auto& [first, second] : peers.duplicates(10.0))
+    std::printf(
+        "DUPLICATE: %s%s runs twice: pid %d on %s (instance %s, started first) and pid %d on %s (instance %s)\n",
+        first.role.c_str(), first.process_id.c_str(), first.pid, first.host.c_str(),
+        first.incarnation.substr(0, 8).c_str(), second.pid, second.host.c_str(),
+        second.incarnation.substr(0, 8).c_str());
   std::fflush(stdout);
 }
 
@@ -61,10 +69,10 @@ int body(int argc, char** argv) {
     return 0;
   }
   collect(std::chrono::milliseconds(static_cast<int64_t>(wait_s * 1000)));
-  print_table(peers.seen(), dds_time());
+  print_table(peers, dds_time());
   while (watch && !lfh::shutdown::requested()) {
     collect(std::chrono::milliseconds(1000));
-    print_table(peers.seen(), dds_time());
+    print_table(peers, dds_time());
   }
   return peers.seen().empty() ? 2 : 0;
 }

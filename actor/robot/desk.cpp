@@ -77,6 +77,7 @@ void Desk::running(int episode, double episode_s) {
   episode_s_ = episode_s;
   episode_start_ = std::chrono::steady_clock::now();
   ended_early_ = false;
+  intervening_ = false;  // every episode starts with the policy driving
   message_.clear();
   changed(lock);
 }
@@ -84,6 +85,35 @@ void Desk::running(int episode, double episode_s) {
 bool Desk::ended_early() const {
   std::lock_guard lock(mutex_);
   return ended_early_;
+}
+
+std::optional<HumanCommand> Desk::intervention() const {
+  std::lock_guard lock(mutex_);
+  if (!intervening_ || phase_ != Phase::Running) return std::nullopt;
+  HumanCommand c = human_;
+  if (std::chrono::duration<double>(std::chrono::steady_clock::now() - human_at_).count() > kHumanHoldS)
+    c.delta = {0.f, 0.f, 0.f};  // no fresh command: hold still (the gripper as it was)
+  return c;
+}
+
+std::string Desk::press_take_over(bool on) {
+  std::unique_lock lock(mutex_);
+  if (phase_ != Phase::Running)
+    return "taking over is for a running episode (now " + std::string(to_string(phase_)) + ")";
+  if (estop_) return "the emergency stop is engaged";
+  if (intervening_ == on) return on ? "you already drive the arm" : "the policy already drives the arm";
+  intervening_ = on;
+  human_ = HumanCommand{};
+  human_at_ = std::chrono::steady_clock::now();
+  changed(lock);
+  return "";
+}
+
+void Desk::human_command(HumanCommand c) {
+  std::lock_guard lock(mutex_);
+  if (!intervening_) return;
+  human_ = std::move(c);
+  human_at_ = std::chrono::steady_clock::now();
 }
 
 std::optional<bool> Desk::wait_reward(int episode, const std::string& video_path) {
@@ -240,7 +270,11 @@ std::string Desk::prompt() const {
     case Phase::Recovering:
       return "Clearing the arm's fault (the arm does not move).";
     case Phase::Running:
-      return ep + " is running: stay clear of the arm. Success ends it now; EMERGENCY STOP aborts it.";
+      if (intervening_)
+        return ep +
+               ": YOU drive the arm (arrows: forward/back/left/right, a / z: up / down, g: gripper); t gives "
+               "it back to the policy. EMERGENCY STOP aborts it.";
+      return ep + " is running: stay clear of the arm. Success ends it now, t takes it over; EMERGENCY STOP aborts it.";
     case Phase::WaitingReward:
       return ep + " is over: watch its video, then press Success or Failure.";
     case Phase::WaitingPublish:
@@ -269,6 +303,7 @@ nlohmann::json Desk::state() const {
           {"estop", estop_},
           {"estop_by", estop_by_},
           {"arm", {{"at_home", arm_.at_home}, {"fault", arm_.fault}}},
+          {"intervening", intervening_},
           {"elapsed_s", elapsed},
           {"episode_s", episode_s_},
           {"message", message_},

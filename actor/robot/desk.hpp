@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <chrono>
 #include <condition_variable>
 #include <functional>
@@ -28,6 +29,14 @@ const char* to_string(Phase p);
 
 // What the person asked for while the actor waited for the scene.
 enum class SceneRequest { ResetDone, MoveHome, Recover, Stop };
+
+// A person's command while they drive the arm (an intervention): a translation in the policy's
+// action units ([-1, 1] per axis, before the Safety layer) and the gripper, and its source.
+struct HumanCommand {
+  std::array<float, 3> delta{};
+  bool close_gripper = false;
+  std::string source;  // "page", "gamepad", "terminal"
+};
 
 // What the arm is, as the actor loop last saw it: Reset done needs it home and without a fault.
 struct ArmStatus {
@@ -52,6 +61,11 @@ class Desk {
   void running(int episode, double episode_s);
   // The person pressed Success during the running episode: it ends now, judged a success.
   bool ended_early() const;
+  // While the person drives the arm (they took over the running episode): their newest
+  // command, or no motion when none came within kHumanHoldS (a page that lost its connection
+  // leaves the arm still); nothing while the policy drives.
+  std::optional<HumanCommand> intervention() const;
+  static constexpr double kHumanHoldS = 0.3;
   // The episode's video is ready (path served by the page); then waits for its reward (given
   // already when it ended early).
   std::optional<bool> wait_reward(int episode, const std::string& video_path);
@@ -74,6 +88,11 @@ class Desk {
   // While the episode runs: Success ends it now. Afterwards: its reward (or a correction).
   std::string press_reward(int episode, bool success);
   std::string press_publish();
+  // Take over the running episode (on) or give it back to the policy (off); refused outside an
+  // episode or while the emergency stop is engaged.
+  std::string press_take_over(bool on);
+  // The person's command while they drive (ignored otherwise).
+  void human_command(HumanCommand c);
   void press_estop(const std::string& by);
   std::string press_release();
 
@@ -97,7 +116,9 @@ class Desk {
   std::vector<int> rewards_;
   int episode_ = 0;
   std::optional<SceneRequest> request_;
-  bool publish_ = false, estop_ = false, stopping_ = false, ended_early_ = false;
+  bool publish_ = false, estop_ = false, stopping_ = false, ended_early_ = false, intervening_ = false;
+  HumanCommand human_;
+  std::chrono::steady_clock::time_point human_at_;
   ArmStatus arm_;
   std::string estop_by_;
   double episode_s_ = 0;

@@ -62,6 +62,23 @@ EpisodeResult run_episode(Robot& robot, View& eye_view, policy::Inference& polic
     policy.act({s.frame.data.data()}, {proprio}, instruction, noise, action, logprob);
     s.action = action;
     s.logprob = logprob.at(0);
+    if (const std::optional<HumanCommand> h = desk.intervention()) {
+      // The person drives: their command is the step's action (through the same Safety layer),
+      // marked human, with the policy's log-density of it (the learner keeps it out of the ratio).
+      std::vector<float> mean, mean_lp;
+      policy.act({s.frame.data.data()}, {proprio}, instruction, {}, mean, mean_lp);
+      const std::vector<float> sd = policy.stddev();
+      action = {h->delta[0], h->delta[1], h->delta[2], h->close_gripper ? -1.f : 1.f};
+      double lp = mean_lp.at(0);
+      for (size_t k = 0; k < action.size() && k < mean.size(); ++k) {
+        const double z = (action[k] - mean[k]) / sd.at(k);
+        lp -= 0.5 * z * z;
+      }
+      s.action = action;
+      s.logprob = static_cast<float>(lp);
+      s.human = true;
+      ++r.human_steps;
+    }
     if (spec.privileged) s.state = spec.privileged();
     const SafeCommand safe = make_safe(action.data(), state, closed, limits, joints);
     r.safety_clips += safe.clipped_box || safe.clipped_step || safe.refused;

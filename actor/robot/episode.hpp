@@ -38,6 +38,7 @@ struct EpisodeResult {
   bool aborted = false;
   std::string why;       // termination or the abort's reason
   int safety_clips = 0;  // periods the Safety layer changed the command
+  int human_steps = 0;   // periods the person drove (Step::human)
 };
 
 // Runs on an arm the caller started (Robot::begin_episode); `eye` is spec.policy_camera.

@@ -14,7 +14,10 @@ namespace fs = std::filesystem;
 namespace lfh::robot {
 namespace {
 
-constexpr char kMagic[8] = {'L', 'F', 'H', 'E', 'P', 'I', '0', '1'};
+// 02: a byte per step after its state, 1 where a person drove it (an intervention). 01 (earlier
+// builds, no such byte) is still read, so their pending episodes resume.
+constexpr char kMagic[8] = {'L', 'F', 'H', 'E', 'P', 'I', '0', '2'};
+constexpr char kMagic01[8] = {'L', 'F', 'H', 'E', 'P', 'I', '0', '1'};
 
 void write_atomic(const std::string& path, const std::string& bytes) {
   write_file_atomic(path, bytes, "episode store");
@@ -106,6 +109,7 @@ std::string encode_steps(const std::vector<Step>& steps, const PrivilegedState& 
     out.append(reinterpret_cast<const char*>(s.action.data()), s.action.size() * sizeof(float));
     put(out, s.logprob);
     put_state(out, s.state);
+    put(out, static_cast<uint8_t>(s.human));
   }
   put_state(out, final_state);
   return out;
@@ -115,7 +119,8 @@ std::vector<Step> decode_steps(const std::string& bytes, const std::string& path
   Cursor c(bytes, path);
   char magic[8];
   c.bytes(magic, sizeof magic);
-  if (std::memcmp(magic, kMagic, sizeof magic) != 0) c.fail("not an lfh episode file (magic)");
+  const bool v1 = std::memcmp(magic, kMagic01, sizeof magic) == 0;
+  if (!v1 && std::memcmp(magic, kMagic, sizeof magic) != 0) c.fail("not an lfh episode file (magic)");
   std::vector<Step> steps(c.count(20));
   for (Step& s : steps) {
     s.frame.width = c.get<uint16_t>();
@@ -130,6 +135,7 @@ std::vector<Step> decode_steps(const std::string& bytes, const std::string& path
     c.bytes(s.action.data(), s.action.size() * sizeof(float));
     s.logprob = c.get<float>();
     s.state = get_state(c);
+    s.human = !v1 && c.get<uint8_t>() != 0;
   }
   final_state = get_state(c);
   if (!c.done()) c.fail("bytes after the last step");

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "actor/env.hpp"
+#include "actor/learner_verdict.hpp"
 #include "actor/policy_source.hpp"
 #include "actor/robot/episode.hpp"
 #include "actor/robot/episode_store.hpp"
@@ -20,11 +21,13 @@
 #include "actor/robot/live_views.hpp"
 #include "actor/robot/page.hpp"
 #include "actor/robot/sim_robot.hpp"
+#include "actor/robot/teleop.hpp"
 #include "actor/robot/terminal.hpp"
 #include "common/dds.hpp"
 #include "common/error.hpp"
 #include "common/file_io.hpp"
 #include "common/heartbeat.hpp"
+#include "common/peer_watch.hpp"
 #include "common/process.hpp"
 #include "common/shutdown.hpp"
 #include "common/topics.hpp"
@@ -196,6 +199,8 @@ int body(int argc, char** argv) {
   robot::Desk desk([&] { rig.arm->stop(); });
   FrontEnd front = start_front_end(desk, rc, dir);
   robot::LiveViews live(desk, std::move(rig.live), 256, rc.view_fps);
+  std::unique_ptr<robot::Teleop> teleop;
+  if (!rc.teleop_device.empty()) teleop = std::make_unique<robot::Teleop>(desk, robot::TeleopOptions{rc.teleop_device});
   // Every wait on the person ends when the process is asked to stop.
   std::atomic<bool> done{false};
   std::thread stopper([&] {
@@ -215,10 +220,13 @@ int body(int argc, char** argv) {
   Domain domain(config.transport);
   Participant participant(domain, config.experiment);
   Heartbeat heartbeat(participant, config.experiment, "actor", actor_id);
+  refuse_second_copy(participant, "actor", actor_id);
+  actor::LearnerVerdict verdict(participant, actor_id);
   heartbeat.set_counter("robot", 1);  // a lab actor, one arm
   Writer<TrajectoryGroup> writer(participant);
-  actor::PolicySource source(participant, heartbeat,
-                             actor::PolicySourceOptions{config.actor.device, opt.checkpoint, 1, 0}, config.experiment);
+  actor::PolicySourceOptions so{config.actor.device, opt.checkpoint, 1, 0};
+  so.while_waiting = [&verdict] { verdict.check(); };
+  actor::PolicySource source(participant, heartbeat, so, config.experiment);
   robot::EpisodeSpec spec;
   spec.steps = episode_steps;
   spec.image_size = config.policy.image_size;
@@ -248,6 +256,7 @@ int body(int argc, char** argv) {
       g.reset();
     }
     desk.set_arm(robot::arm_status(*rig.arm));
+    verdict.check();
     desk.idle("waiting for the learner's weights");
     if (!source.ready()) break;
     if (g) {
@@ -297,8 +306,8 @@ int body(int argc, char** argv) {
       write_episode_video(store.video_path(i), e, g->instruction, rc.control_hz);
       if (rig.sim)  // the rehearsal's scripted person reads the sim's verdict; no group carries it
         std::ofstream(store.episode_file(i, "sim_verdict")) << (rig.sim->verdict() ? 1 : 0) << "\n";
-      spdlog::info("episode {}/{} of {} ended ({}, {} safety clips); waiting for its reward", i + 1, g->k, g->group_id,
-                   e.why, e.safety_clips);
+      spdlog::info("episode {}/{} of {} ended ({}, {} safety clips, {} steps by the person); waiting for its reward",
+                   i + 1, g->k, g->group_id, e.why, e.safety_clips, e.human_steps);
       const std::optional<bool> reward = desk.wait_reward(i, store.video_path(i));
       if (!reward) {
         stopped = true;
@@ -321,6 +330,8 @@ int body(int argc, char** argv) {
     group.scene_objects = rig.scene_objects;
     group.fixture_joints = rig.fixture_joints;
     group.initial_state = g->initial_state;
+    group.incarnation = process_incarnation();
+    for (const auto& [k, v] : actor_shared_settings(config, true)) group.settings.push_back({k, v});
     int ok = 0;
     for (int i = 0; i < g->k; ++i) {
       store.save_reward(i, (*final_rewards)[i] == 1);  // a correction made on the page

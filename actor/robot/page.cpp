@@ -6,6 +6,8 @@
 #include <netinet/in.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <random>
 
@@ -161,6 +163,34 @@ Page::Page(Desk& desk, const std::string& bind, int port, std::string token)
       return;
     }
     answer(res, desk_.press_reward(episode, success == 1));
+  });
+  s.Post("/api/take_over", [this](const httplib::Request& req, httplib::Response& res) {
+    int on = 0;
+    if (!int_param(req, "on", on) || (on != 0 && on != 1)) {
+      res.status = 400;
+      res.set_content("take_over needs on=0|1", "text/plain");
+      return;
+    }
+    answer(res, desk_.press_take_over(on == 1));
+  });
+  s.Post("/api/intervene", [this](const httplib::Request& req, httplib::Response& res) {
+    HumanCommand c;
+    c.source = "page";
+    try {
+      const char* axes[3] = {"dx", "dy", "dz"};
+      for (int k = 0; k < 3; ++k) {
+        const float v = std::stof(req.get_param_value(axes[k]));
+        if (!std::isfinite(v)) throw std::invalid_argument("not finite");
+        c.delta[k] = std::clamp(v, -1.f, 1.f);
+      }
+      c.close_gripper = req.get_param_value("grip") == "1";
+    } catch (const std::exception&) {
+      res.status = 400;
+      res.set_content("intervene needs dx, dy, dz in [-1, 1] and grip=0|1", "text/plain");
+      return;
+    }
+    desk_.human_command(c);
+    answer(res, "");
   });
   s.Post("/api/publish",
          [this](const httplib::Request&, httplib::Response& res) { answer(res, desk_.press_publish()); });

@@ -26,7 +26,8 @@ std::string state_line(const nlohmann::json& s) {
     else
       keys = "r: reset done";
   } else if (phase == "running") {
-    keys = "s: success, ends it now; e: emergency stop";
+    keys = s["intervening"].get<bool>() ? "m DX DY DZ [c]: your command; t: back to the policy; e: emergency stop"
+                                        : "s: success, ends it now; t: take over; e: emergency stop";
   } else if (phase == "waiting_reward") {
     keys = "s success, f failure (video in the run folder)";
   } else if (phase == "waiting_publish") {
@@ -74,8 +75,22 @@ std::string press_line(Desk& desk, const std::string& line) {
     return "";
   }
   if (key == "x") return desk.press_release();
+  if (key == "t") return desk.press_take_over(!desk.state()["intervening"].get<bool>());
+  if (key == "m") {  // m DX DY DZ [c]: the person's command while they drive (c: gripper closed)
+    std::istringstream rest(line.substr(line.find('m') + 1));
+    HumanCommand c;
+    c.source = "terminal";
+    std::string grip;
+    if (!(rest >> c.delta[0] >> c.delta[1] >> c.delta[2]))
+      return "m needs DX DY DZ in [-1, 1] (and c to close the gripper)";
+    rest >> grip;
+    for (auto& d : c.delta) d = std::clamp(d, -1.f, 1.f);
+    c.close_gripper = grip == "c";
+    desk.human_command(c);
+    return "";
+  }
   if (key.empty()) return "";
-  return "unknown key '" + key + "' (r, h y, c y, s, f, s N, f N, p, e, x)";
+  return "unknown key '" + key + "' (r, h y, c y, s, f, s N, f N, p, e, x, t, m DX DY DZ [c])";
 }
 
 Terminal::Terminal(Desk& desk, int in_fd) : desk_(desk), fd_(in_fd) {

@@ -103,6 +103,7 @@ TEST_CASE("the same seed gives the same groups", "[actor]") {
   for (size_t i = 0; i < 2; ++i) {
     a[i].created_ns = b[i].created_ns = 0;
     a[i].experiment = b[i].experiment = "";
+    a[i].incarnation = b[i].incarnation = "";  // two processes: two instances
     CHECK(a[i] == b[i]);
   }
 }
@@ -177,6 +178,7 @@ TEST_CASE("lfh-actor runs a checkpoint: TRAIN groups whose log-probs the learner
   for (size_t i = 0; i < 2; ++i) {
     again[i].created_ns = groups[i].created_ns;
     again[i].experiment = groups[i].experiment;
+    again[i].incarnation = groups[i].incarnation;
     CHECK(again[i] == groups[i]);
   }
 }

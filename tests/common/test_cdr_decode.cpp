@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "common/cdr_decode.hpp"
+#include "common/cdr_encode.hpp"
 #include "common/dds.hpp"
 #include "common/error.hpp"
 #include "common/mcap.hpp"
@@ -39,6 +40,7 @@ std::vector<uint8_t> serialized(Participant& p, const Msg& m) {
 template <class Msg>
 void check_type(Participant& p, const Msg& m) {
   const auto bytes = serialized(p, m);
+  CHECK(cdr::encode(m) == bytes);  // the encoder writes what Cyclone writes
   REQUIRE(cdr::decodable(bytes.data(), bytes.size()));
   CHECK(cdr::schema_version(bytes.data(), bytes.size()) == kSchemaVersion);
   Msg out;
@@ -94,10 +96,18 @@ TEST_CASE("a recording of another schema version is refused by name; a mixed one
   Domain d(test::on_domain(16));
   Participant p(d, "cdr");
   TrajectoryGroup ours = test::make_group(1, 2, 4, 1001);
+  // A version-2 group in version 2's layout: no human marks, incarnation or settings.
   TrajectoryGroup old = ours;
-  old.schema_version = kSchemaVersion - 1;
+  old.schema_version = 2;
   old.group_id = "old-group";
-  const auto ours_bytes = serialized(p, ours), old_bytes = serialized(p, old);
+  old.incarnation.clear();
+  old.settings.clear();
+  for (auto& t : old.trajectories)
+    for (auto& s : t.steps) s.human = false;
+  const auto ours_bytes = serialized(p, ours), old_bytes = cdr::encode(old, 2);
+  TrajectoryGroup read_old;
+  REQUIRE(cdr::decode(old_bytes.data(), old_bytes.size(), read_old));  // read in its own layout
+  CHECK(read_old == old);
   const auto dir = std::filesystem::temp_directory_path() / ("lfh-schema-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto write = [&](const std::string& name, const std::vector<const std::vector<uint8_t>*>& messages) {
@@ -112,8 +122,7 @@ TEST_CASE("a recording of another schema version is refused by name; a mixed one
   const std::string old_only = write("old.mcap", {&old_bytes, &old_bytes});
   const std::string mixed = write("mixed.mcap", {&old_bytes, &ours_bytes});
   using Catch::Matchers::Contains;
-  CHECK_THROWS_WITH(read_recording(old_only), Contains(old_only) &&
-                                                  Contains("schema version " + std::to_string(kSchemaVersion - 1)) &&
+  CHECK_THROWS_WITH(read_recording(old_only), Contains(old_only) && Contains("schema version 2") &&
                                                   Contains("reads version " + std::to_string(kSchemaVersion)));
   const Recorded r = read_recording(mixed);
   REQUIRE(r.groups.size() == 1);

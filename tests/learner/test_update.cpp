@@ -87,6 +87,49 @@ TEST_CASE("an all-zero group gives exactly zero GRPO gradient; relabeled, it rai
   CHECK(d_success > d_fail);
 }
 
+TEST_CASE("steps a person drove enter neither term: their actions move nothing", "[update][human]") {
+  torch::manual_seed(17);
+  policy::PolicyNet net(test::tiny_architecture());
+  const policy::Tokenizer tok(net->architecture());
+  const std::string g = "pick up the red cube", g2 = "push the green cube left";
+  auto group = test::sampled_group(net, "h", g, {1, 0, 0, 1}, 4, 5);
+  for (auto& t : group.trajectories) t.steps[1].human = t.steps[2].human = true;  // an intervention, two steps
+  const std::map<std::string, HindsightGroup> answer = {{"h", test::relabeled(group, g2, {0, 1, 1, 0})}};
+  const StepBatch b = build_batch({group}, answer, tok, net->architecture());
+  CHECK(b.rows == 16);
+  CHECK(b.human_steps == 8);
+  CHECK(b.orig_samples == 8);
+  CHECK(b.hind_samples == 8);
+  // Whatever the person's actions were, the update is the same.
+  auto other = group;
+  for (auto& t : other.trajectories)
+    for (int s : {1, 2}) t.steps[s].action = {0.9f, -0.9f, 0.9f, -0.9f};
+  const auto run = [&](const TrajectoryGroup& grp) {
+    policy::PolicyNet n(test::tiny_architecture());
+    torch::NoGradGuard no_grad;
+    for (size_t i = 0; i < n->parameters().size(); ++i) n->parameters()[i].copy_(net->parameters()[i]);
+    torch::GradMode::set_enabled(true);
+    auto opt = make_optimizer(n);
+    std::mt19937_64 rng(3);
+    std::map<std::string, HindsightGroup> a = {{"h", test::relabeled(grp, g2, {0, 1, 1, 0})}};
+    update(n, opt, build_batch({grp}, a, tok, n->architecture()), small_update(), rng, nullptr);
+    return snapshot(n);
+  };
+  const auto after_a = run(group), after_b = run(other);
+  for (size_t i = 0; i < after_a.size(); ++i) CHECK(torch::equal(after_a[i], after_b[i]));
+  // Without the marks the same change of actions moves the result.
+  auto unmarked = other;
+  for (auto& t : unmarked.trajectories)
+    for (auto& st : t.steps) st.human = false;
+  auto plain = group;
+  for (auto& t : plain.trajectories)
+    for (auto& st : t.steps) st.human = false;
+  const auto after_c = run(plain), after_d = run(unmarked);
+  bool differs = false;
+  for (size_t i = 0; i < after_c.size(); ++i) differs |= !torch::equal(after_c[i], after_d[i]);
+  CHECK(differs);
+}
+
 TEST_CASE("hindsight_fade's share: the groups of a step whose original rewards have no spread", "[update][fade]") {
   torch::manual_seed(5);
   policy::PolicyNet net(test::tiny_architecture());

@@ -45,6 +45,7 @@ TrajectoryGroup make_group(uint64_t seed, int k, int steps, size_t frame_bytes) 
       st.state.object_pose = floats(rng, 21);
       st.state.fixture_qpos = floats(rng, 1);
       st.state.touching = {0, 1, 0};
+      st.human = s % 3 == 2;  // some steps a person drove
       t.steps.push_back(std::move(st));
     }
     t.reward = static_cast<float>(i % 2);
@@ -56,6 +57,8 @@ TrajectoryGroup make_group(uint64_t seed, int k, int steps, size_t frame_bytes) 
     t.final_state.touching = {0, 1, 0};
     g.trajectories.push_back(std::move(t));
   }
+  g.incarnation = "0123456789abcdef";
+  g.settings = {{"actor.k", std::to_string(k)}, {"policy.image_size", "64"}};
   return g;
 }
 
@@ -78,6 +81,7 @@ HindsightGroup make_hindsight(uint64_t seed) {
   h.queries = 5;
   h.relabeler_id = "relabeler0";
   h.created_ns = static_cast<int64_t>(seed);
+  h.group_digest = 0x1234567890abcdefull ^ seed;
   return h;
 }
 
@@ -107,6 +111,8 @@ Status make_status(uint64_t seq) {
   s.time_ns = static_cast<int64_t>(seq);
   s.counters = {{"groups", 3.0}, {"steps", 120.0}};
   s.last_error = "";
+  s.incarnation = "fedcba9876543210";
+  s.started_ns = 1000;
   return s;
 }
 
