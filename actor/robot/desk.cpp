@@ -116,7 +116,7 @@ void Desk::human_command(HumanCommand c) {
   human_at_ = std::chrono::steady_clock::now();
 }
 
-std::optional<bool> Desk::wait_reward(int episode, const std::string& video_path) {
+std::optional<int> Desk::wait_reward(int episode, const std::string& video_path) {
   std::unique_lock lock(mutex_);
   phase_ = Phase::WaitingReward;
   episode_ = episode;
@@ -125,7 +125,7 @@ std::optional<bool> Desk::wait_reward(int episode, const std::string& video_path
   changed(lock);
   cv_.wait(lock, [&] { return stopping_ || rewards_.at(episode) >= 0; });
   if (stopping_) return std::nullopt;
-  return rewards_[episode] == 1;
+  return rewards_[episode];
 }
 
 std::optional<std::vector<int>> Desk::wait_publish() {
@@ -226,6 +226,17 @@ std::string Desk::press_reward(int episode, bool success) {
   return "";
 }
 
+std::string Desk::press_unsure(int episode) {
+  std::unique_lock lock(mutex_);
+  if (episode < 0 || episode >= static_cast<int>(rewards_.size()))
+    return "no episode " + std::to_string(episode) + " in this group";
+  const bool current = phase_ == Phase::WaitingReward && episode == episode_;
+  if (!current && rewards_[episode] < 0) return "episode " + std::to_string(episode + 1) + " has no video to judge yet";
+  rewards_[episode] = 2;
+  changed(lock);
+  return "";
+}
+
 std::string Desk::press_publish() {
   std::unique_lock lock(mutex_);
   if (phase_ != Phase::WaitingPublish) return "the group is not complete yet";
@@ -276,7 +287,7 @@ std::string Desk::prompt() const {
                "it back to the policy. EMERGENCY STOP aborts it.";
       return ep + " is running: stay clear of the arm. Success ends it now, t takes it over; EMERGENCY STOP aborts it.";
     case Phase::WaitingReward:
-      return ep + " is over: watch its video, then press Success or Failure.";
+      return ep + " is over: watch its video, then press Success or Failure (Unsure if you cannot tell).";
     case Phase::WaitingPublish:
       return "All " + std::to_string(rewards_.size()) +
              " episodes are judged. Correct a reward with its flip button if needed, then press Publish group.";

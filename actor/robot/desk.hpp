@@ -68,9 +68,10 @@ class Desk {
   static constexpr double kHumanHoldS = 0.3;
   // The episode's video is ready (path served by the page); then waits for its reward (given
   // already when it ended early).
-  std::optional<bool> wait_reward(int episode, const std::string& video_path);
-  // Every reward given: waits for "publish" (corrections allowed); the final rewards, or
-  // nullopt on stop().
+  // The label: 0 failure, 1 success, 2 unsure.
+  std::optional<int> wait_reward(int episode, const std::string& video_path);
+  // Every reward given: waits for "publish" (corrections allowed); the final labels (0 failure,
+  // 1 success, 2 unsure), or nullopt on stop().
   std::optional<std::vector<int>> wait_publish();
   void idle(const std::string& message);
   void note(const std::string& message);  // shown on the page and the terminal
@@ -87,6 +88,8 @@ class Desk {
   std::string press_recover(bool confirmed);
   // While the episode runs: Success ends it now. Afterwards: its reward (or a correction).
   std::string press_reward(int episode, bool success);
+  // The person cannot tell: the episode's reward is 0.5 (once it is over; a correction too).
+  std::string press_unsure(int episode);
   std::string press_publish();
   // Take over the running episode (on) or give it back to the policy (off); refused outside an
   // episode or while the emergency stop is engaged.

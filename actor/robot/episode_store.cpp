@@ -221,9 +221,9 @@ Trajectory EpisodeStore::load_episode(int i) const {
   if (t.steps.size() != meta.value("steps", size_t{0}))
     throw Error("episode store: " + d + " holds " + std::to_string(t.steps.size()) + " steps, its episode.json says " +
                 meta.value("steps", std::string("?")));
-  if (const auto r = reward(i)) {
-    t.success = *r;
-    t.reward = *r ? 1.f : 0.f;
+  if (const auto l = label(i)) {
+    t.success = *l == 1;
+    t.reward = *l == 1 ? 1.f : *l == 2 ? 0.5f : 0.f;  // unsure: half, as the relabeler scores it
   }
   return t;
 }
@@ -242,19 +242,31 @@ void EpisodeStore::abort_episode(int i, const Trajectory& t, const std::string& 
   fs::remove_all(episode_dir(i));
 }
 
-void EpisodeStore::save_reward(int i, bool success) {
-  const nlohmann::json j = {{"success", success},
+namespace {
+const char* kLabels[] = {"failure", "success", "unsure"};
+}
+
+void EpisodeStore::save_label(int i, int label) {
+  if (label < 0 || label > 2) throw Error("episode store: label " + std::to_string(label) + " is not 0, 1 or 2");
+  const nlohmann::json j = {{"label", kLabels[label]},
+                            {"success", label == 1},
                             {"time_ns", std::chrono::system_clock::now().time_since_epoch().count()}};
   write_atomic(episode_dir(i) + "/reward.json", j.dump() + "\n");
 }
 
-std::optional<bool> EpisodeStore::reward(int i) const {
+std::optional<int> EpisodeStore::label(int i) const {
   const std::string path = episode_dir(i) + "/reward.json";
   if (!fs::exists(path)) return std::nullopt;
   const nlohmann::json j = read_json(path);
+  if (j.contains("label") && j["label"].is_string()) {  // earlier builds wrote only "success"
+    for (int l = 0; l < 3; ++l)
+      if (j["label"] == kLabels[l]) return l;
+    throw Error("episode store: " + path + ": label '" + j["label"].get<std::string>() +
+                "' is none of failure, success, unsure");
+  }
   if (!j.contains("success") || !j["success"].is_boolean())
-    throw Error("episode store: " + path + " has no boolean 'success'");
-  return j["success"].get<bool>();
+    throw Error("episode store: " + path + " has no label and no boolean 'success'");
+  return j["success"].get<bool>() ? 1 : 0;
 }
 
 void EpisodeStore::published() {

@@ -43,8 +43,15 @@ class EpisodeStore {
   std::string episode_file(int i, const std::string& name) const;
   // An episode the person stopped (emergency stop, a fault): moved to aborted/, never trained.
   void abort_episode(int i, const Trajectory& t, const std::string& why);
-  void save_reward(int i, bool success);
-  std::optional<bool> reward(int i) const;
+  // The person's label of episode i: 0 failure, 1 success, 2 unsure (its reward 0.5, as the
+  // relabeler's unsure). reward.json keeps the label and whether it is a success.
+  void save_label(int i, int label);
+  void save_reward(int i, bool success) { save_label(i, success ? 1 : 0); }
+  std::optional<int> label(int i) const;
+  std::optional<bool> reward(int i) const {
+    const auto l = label(i);
+    return l ? std::optional<bool>(*l == 1) : std::nullopt;
+  }
   // Moves the pending group to published/<group id>.
   void published();
   const std::string& dir() const { return dir_; }

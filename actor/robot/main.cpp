@@ -277,7 +277,7 @@ int body(int argc, char** argv) {
     }
     std::vector<int> rewards(g->k, -1);
     for (int i = 0; i < store.episodes(); ++i)
-      if (const auto r = store.reward(i)) rewards[i] = *r;
+      if (const auto l = store.label(i)) rewards[i] = *l;
     desk.begin_group(g->group_id, g->instruction, rewards);
     if (rig.sim) rig.sim->set_initial_state(static_cast<int>(g->initial_state));
     bool stopped = false;
@@ -308,12 +308,12 @@ int body(int argc, char** argv) {
         std::ofstream(store.episode_file(i, "sim_verdict")) << (rig.sim->verdict() ? 1 : 0) << "\n";
       spdlog::info("episode {}/{} of {} ended ({}, {} safety clips, {} steps by the person); waiting for its reward",
                    i + 1, g->k, g->group_id, e.why, e.safety_clips, e.human_steps);
-      const std::optional<bool> reward = desk.wait_reward(i, store.video_path(i));
+      const std::optional<int> reward = desk.wait_reward(i, store.video_path(i));
       if (!reward) {
         stopped = true;
         break;
       }
-      store.save_reward(i, *reward);
+      store.save_label(i, *reward);
       ++i;
     }
     if (stopped) break;
@@ -334,7 +334,7 @@ int body(int argc, char** argv) {
     for (const auto& [k, v] : actor_shared_settings(config, true)) group.settings.push_back({k, v});
     int ok = 0;
     for (int i = 0; i < g->k; ++i) {
-      store.save_reward(i, (*final_rewards)[i] == 1);  // a correction made on the page
+      store.save_label(i, (*final_rewards)[i]);  // a correction made on the page
       group.trajectories.push_back(store.load_episode(i));
       ok += group.trajectories.back().success;
     }

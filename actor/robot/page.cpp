@@ -157,12 +157,12 @@ Page::Page(Desk& desk, const std::string& bind, int port, std::string token)
   });
   s.Post("/api/reward", [this](const httplib::Request& req, httplib::Response& res) {
     int episode = 0, success = 0;
-    if (!int_param(req, "episode", episode) || !int_param(req, "success", success) || (success != 0 && success != 1)) {
+    if (!int_param(req, "episode", episode) || !int_param(req, "success", success) || success < 0 || success > 2) {
       res.status = 400;
-      res.set_content("a reward needs episode=<index> and success=0|1", "text/plain");
+      res.set_content("a reward needs episode=<index> and success=0|1|2 (2: unsure)", "text/plain");
       return;
     }
-    answer(res, desk_.press_reward(episode, success == 1));
+    answer(res, success == 2 ? desk_.press_unsure(episode) : desk_.press_reward(episode, success == 1));
   });
   s.Post("/api/take_over", [this](const httplib::Request& req, httplib::Response& res) {
     int on = 0;

@@ -4,7 +4,7 @@
 //   GET  /api/view/<camera>.jpg    the newest frame; ?after=N waits (up to 2 s) for one newer than N
 //   GET  /api/video/<i>.mp4        episode i's video (H.264)
 //   POST /api/reset_done, /api/move_home (confirm=1), /api/recover (confirm=1),
-//        /api/reward (episode, success), /api/publish, /api/release, /api/estop,
+//        /api/reward (episode, success=0|1|2: 2 unsure), /api/publish, /api/release, /api/estop,
 //        /api/take_over (on=0|1), /api/intervene (dx, dy, dz in [-1, 1], grip=0|1)
 // Every request under /api/ needs the page's token (header X-LFH-Token, or token=… in the query
 // or the form) but the emergency stop: anyone who can reach the page may stop the arm, since a

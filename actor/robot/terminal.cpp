@@ -29,7 +29,7 @@ std::string state_line(const nlohmann::json& s) {
     keys = s["intervening"].get<bool>() ? "m DX DY DZ [c]: your command; t: back to the policy; e: emergency stop"
                                         : "s: success, ends it now; t: take over; e: emergency stop";
   } else if (phase == "waiting_reward") {
-    keys = "s success, f failure (video in the run folder)";
+    keys = "s success, f failure, u unsure (video in the run folder)";
   } else if (phase == "waiting_publish") {
     keys = "p publish, or s N / f N to correct episode N";
   } else if (phase != "homing" && phase != "recovering") {
@@ -65,9 +65,9 @@ std::string press_line(Desk& desk, const std::string& line) {
   if (key == "r") return desk.press_reset_done();
   if (key == "h") return desk.press_move_home(arg == "y");
   if (key == "c") return desk.press_recover(arg == "y");
-  if (key == "s" || key == "f") {
+  if (key == "s" || key == "f" || key == "u") {
     const int episode = numbered ? n - 1 : desk.state()["episode"].get<int>();
-    return desk.press_reward(episode, key == "s");
+    return key == "u" ? desk.press_unsure(episode) : desk.press_reward(episode, key == "s");
   }
   if (key == "p") return desk.press_publish();
   if (key == "e") {
@@ -90,7 +90,7 @@ std::string press_line(Desk& desk, const std::string& line) {
     return "";
   }
   if (key.empty()) return "";
-  return "unknown key '" + key + "' (r, h y, c y, s, f, s N, f N, p, e, x, t, m DX DY DZ [c])";
+  return "unknown key '" + key + "' (r, h y, c y, s, f, u, s N, f N, u N, p, e, x, t, m DX DY DZ [c])";
 }
 
 Terminal::Terminal(Desk& desk, int in_fd) : desk_(desk), fd_(in_fd) {

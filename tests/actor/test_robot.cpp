@@ -8,6 +8,11 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include <fcntl.h>
+#include <linux/input.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <atomic>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +26,7 @@
 #include "actor/robot/franka_robot.hpp"
 #include "actor/robot/safety.hpp"
 #include "actor/robot/sim_robot.hpp"
+#include "actor/robot/teleop.hpp"
 #include "actor/robot/terminal.hpp"
 #include "common/config.hpp"
 #include "common/error.hpp"
@@ -178,6 +184,9 @@ TEST_CASE("the desk takes the person's presses in order and allows corrections u
   judge2.join();
   std::thread publisher([&] {
     for (int i = 0; i < 200 && desk.state()["phase"] != "waiting_publish"; ++i) std::this_thread::sleep_for(5ms);
+    CHECK(press_line(desk, "u 2").empty());  // episode 2 (numbered from 1): unsure
+    CHECK(desk.state()["rewards"][1] == 2);
+    CHECK(press_line(desk, "f 2").empty());  // and back to a failure
     CHECK(press_line(desk, "f 1").empty());  // episode 1 (numbered from 1) corrected to a failure
     CHECK_THAT(press_line(desk, "q"), Catch::Contains("unknown key"));
     CHECK(desk.press_publish().empty());
@@ -227,6 +236,26 @@ TEST_CASE("the episode store keeps a group's episodes and rewards for a restart"
   fs::resize_file(steps, fs::file_size(steps) - 7);
   CHECK_THROWS_WITH(store.load_episode(0), Catch::Contains("steps.bin is damaged at byte"));
 
+  // Unsure: the label kept, the reward a half (as the relabeler's unsure); an older reward.json
+  // (success only) still reads.
+  store.save_label(0, 2);
+  CHECK(store.label(0) == std::optional<int>(2));
+  CHECK(store.reward(0) == std::optional<bool>(false));
+  std::ofstream(dir / "pending/ep0/reward.json") << R"({"success": true})";
+  CHECK(store.label(0) == std::optional<int>(1));
+  std::ofstream(dir / "pending/ep0/reward.json") << R"({"label": "maybe"})";
+  CHECK_THROWS_WITH(store.label(0), Catch::Contains("none of failure, success, unsure"));
+  {
+    const fs::path d2 = temp_dir("store_unsure");
+    EpisodeStore s2(d2.string());
+    s2.begin({"robot0-v4-1", "heldout/push", "push the red cube left", 4, 2, 1});
+    s2.save_episode(0, episode(3, 20));
+    s2.save_label(0, 2);
+    const Trajectory t = s2.load_episode(0);
+    CHECK(t.reward == 0.5f);  // what the learner trains on
+    CHECK_FALSE(t.success);
+    fs::remove_all(d2);
+  }
   store.published();
   CHECK_FALSE(store.pending());
   CHECK(fs::exists(dir / "published/robot0-v3-1/group.json"));
@@ -612,4 +641,100 @@ TEST_CASE("robot config: limits, backends and the franka backend's absence are n
   CHECK(parse_config(dump_config(c), "dump").robot.scene_objects == std::vector<std::string>{"red cube"});
   if (!have_franka())
     CHECK_THROWS_WITH(make_franka_robot({}), Catch::Contains("no libfranka") && Catch::Contains("Franka_DIR"));
+}
+
+TEST_CASE("a person who takes over drives the arm through the Safety layer; their steps are marked human",
+          "[robot][hil]") {
+  const actor::Tabletop scene = actor::load_tabletop();
+  const tasks::Suite& suite = compose_hard();
+  SimRobot robot(scene, actor::EnvSpec{}, suite, suite.tasks[0], {0.0, 12});
+  std::unique_ptr<View> eye = robot.view("third_person");
+  auto policy = policy::Inference::from_checkpoint(std::string(LFH_SOURCE_DIR) + "/data/base_policy");
+  Desk desk([&] { robot.stop(); });
+  desk.begin_group("g", suite.tasks[0].instruction, {-1});
+  EpisodeSpec spec;
+  spec.steps = 12;
+  spec.view_size = 64;
+  spec.relabel_every = 0;
+  SafetyLimits limits;
+  limits.watchdog_s = 5;
+  Watchdog watchdog(5s, [&] { robot.stop(); });
+  CHECK_THAT(desk.press_take_over(true), Catch::Contains("running episode"));  // not before an episode
+  REQUIRE(robot.begin_episode().empty());
+  desk.running(0, 1.2);
+  int period = 0;
+  // Periods 4-7: the person drives up (+z) with the gripper closed; from period 8 they give it back.
+  const EpisodeResult e =
+      run_episode(robot, *eye, *policy, suite.tasks[0].instruction, spec, limits, watchdog, desk, [&] {
+        ++period;
+        if (period == 4) CHECK(desk.press_take_over(true).empty());
+        if (period >= 4 && period < 8) desk.human_command({{0.f, 0.f, 1.f}, true, "test"});
+        if (period == 8) CHECK(desk.press_take_over(false).empty());
+        return false;
+      });
+  REQUIRE(e.trajectory.steps.size() == 12);
+  CHECK(e.human_steps == 4);
+  for (int i = 0; i < 12; ++i) {
+    const Step& s = e.trajectory.steps[i];
+    INFO("step " << i);
+    CHECK(s.human == (i >= 3 && i < 7));  // the callback runs before each period's decision
+    CHECK(std::isfinite(s.logprob));
+    if (s.human) CHECK(s.action == std::vector<float>{0.f, 0.f, 1.f, -1.f});
+  }
+  // The policy's density of a command far from its mean is lower than of its own samples.
+  CHECK(e.trajectory.steps[4].logprob < e.trajectory.steps[1].logprob);
+  // A person whose commands stop coming holds the arm still.
+  REQUIRE(robot.home([] {}).empty());
+  REQUIRE(robot.begin_episode().empty());
+  desk.running(0, 1.2);
+  CHECK(desk.press_take_over(true).empty());
+  desk.human_command({{1.f, 0.f, 0.f}, false, "test"});
+  std::this_thread::sleep_for(std::chrono::milliseconds(static_cast<int>(Desk::kHumanHoldS * 1000) + 100));
+  const auto held = desk.intervention();
+  REQUIRE(held);
+  CHECK(held->delta == std::array<float, 3>{0.f, 0.f, 0.f});
+}
+
+TEST_CASE("a gamepad's events (evdev) take over, drive and give back", "[robot][hil]") {
+  const fs::path dir = temp_dir("teleop");
+  const std::string fifo = (dir / "event0").string();
+  REQUIRE(mkfifo(fifo.c_str(), 0600) == 0);
+  Desk desk([] {});
+  desk.begin_group("g", "pick up the red cube", {-1});
+  desk.running(0, 10);
+  Teleop pad(desk, {fifo});
+  const int w = ::open(fifo.c_str(), O_WRONLY);
+  REQUIRE(w >= 0);
+  const auto send = [&](uint16_t type, uint16_t code, int32_t value) {
+    input_event ev{};
+    ev.type = type;
+    ev.code = code;
+    ev.value = value;
+    REQUIRE(::write(w, &ev, sizeof ev) == static_cast<ssize_t>(sizeof ev));
+  };
+  const auto until = [&](auto ok) {
+    for (int i = 0; i < 400 && !ok(); ++i) std::this_thread::sleep_for(5ms);
+    return ok();
+  };
+  send(EV_KEY, BTN_SOUTH, 1);  // button 1: take over
+  CHECK(until([&] { return desk.state()["intervening"] == true; }));
+  send(EV_ABS, ABS_Y, -32768);  // the stick pushed fully up: forward (+x)
+  send(EV_ABS, ABS_X, 0);       // centred left-right (inside the dead zone)
+  send(EV_KEY, BTN_EAST, 1);    // button 2: close the gripper
+  CHECK(until([&] {
+    const auto c = desk.intervention();
+    return c && c->delta[0] > 0.9f && c->close_gripper;
+  }));
+  const auto c = desk.intervention();
+  REQUIRE(c);
+  CHECK(std::abs(c->delta[1]) < 0.01f);
+  CHECK(c->source == "gamepad");
+  send(EV_KEY, BTN_SOUTH, 1);  // give it back
+  CHECK(until([&] { return desk.state()["intervening"] == false; }));
+  CHECK_FALSE(desk.intervention());
+  CHECK(pad.events() >= 5);
+  ::close(w);
+  CHECK_THROWS_WITH(Teleop(desk, {(dir / "none").string()}),
+                    Catch::Contains("robot.teleop_device") && Catch::Contains("cannot open"));
+  fs::remove_all(dir);
 }

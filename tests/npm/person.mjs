@@ -18,6 +18,8 @@
 //   --flip-first      corrects the first episode's reward with its flip button before publishing
 //   --then-offline    after the groups, waits for the page's "not answering" banner (the test
 //                     then kills the actor) and checks the stop button shows it
+//   --take-over       during the first episode it judges, takes the arm over (t), drives it
+//                     forward with the arrow key for a moment, and gives it back (t)
 // URL is the one the actor wrote to ROBOT_DIR/page_url (with its token).
 // Usage: node person.mjs URL ROBOT_DIR [--estop SHOT.png] [--checks] [--groups N] [--flip-first] [--then-offline]
 import fs from "node:fs";
@@ -30,6 +32,7 @@ const groups = Number(option("--groups", "0"));
 const flipFirst = rest.includes("--flip-first");
 const checks = rest.includes("--checks");
 const thenOffline = rest.includes("--then-offline");
+let takeOver = rest.includes("--take-over");
 const token = new URL(url).searchParams.get("token") || "";
 const api = (path) => new URL(path, url).toString();
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
@@ -148,6 +151,17 @@ async function judgeGroup() {
   while (rewards.length < k) {
     const episode = await prepareScene();
     if (episode !== rewards.length) await fail("preparing episode " + episode + ", expected " + rewards.length);
+    if (takeOver) {  // an intervention: the person drives for a moment, then gives the arm back
+      takeOver = false;
+      await until((s) => s.phase === "running", "the episode running", 60);
+      await page.keyboard.press("t");
+      await until((s) => s.intervening, "the person driving", 10);
+      await page.keyboard.down("ArrowUp");
+      await sleep(700);  // driving time (the page sends the command ten times a second)
+      await page.keyboard.up("ArrowUp");
+      await page.keyboard.press("t");
+      await until((s) => !s.intervening || s.phase !== "running", "the policy driving again", 10);
+    }
     const s = await until((s) => s.phase === "waiting_reward" || (s.phase === "waiting_reset" && s.episode === episode &&
                                                                    !s.arm.at_home),
                           "episode " + (episode + 1) + "'s end");

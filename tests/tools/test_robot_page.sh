@@ -7,8 +7,9 @@
 # video play, and gives the sim's verdict; the live views advance while the arm waits; a key
 # pressed when it can do nothing is answered with the reason. The first reward is corrected with
 # its flip button and the group published; a learner trains on it, and its step's train_success
-# must be the mean of the rewards the browser gave. Then the actor is killed and the page must
-# say loudly that it is not answering.
+# must be the mean of the rewards the browser gave. In the first judged episode the person takes
+# the arm over with the keyboard (t, an arrow, t), and those steps are the person's. Then the
+# actor is killed and the page must say loudly that it is not answering.
 # Skipped (77) without chromium or tests/npm's node_modules.
 # Usage: test_robot_page.sh BIN_DIR SOURCE_DIR
 source "$(dirname "${BASH_SOURCE[0]}")/../support/shell.sh"
@@ -53,7 +54,7 @@ curl -s -H "X-LFH-Token: $token" "${base}api/state" | jq -e '.estop == true' > /
 [ "$(code -X POST -d "" -H "X-LFH-Token: $token" "${base}api/release")" = 200 ] || fail "the release with the token is refused"
 
 (cd "$src/tests/npm" && exec node person.mjs "$url" "$dir/robot" --estop "$dir/estop.png" --checks --groups 1 \
-  --flip-first --then-offline > "$dir/person.out" 2> "$dir/person.err") &
+  --flip-first --take-over --then-offline > "$dir/person.out" 2> "$dir/person.err") &
 person=$!
 pids+=($person)
 for _ in $(seq 1 1200); do
@@ -65,6 +66,8 @@ rewards=$(head -n 1 "$dir/person.out")
 [ -n "$rewards" ] || fail "the browser's person gave no rewards"
 [ "$(ls "$dir/robot/aborted" | wc -l)" -eq 1 ] || fail "the e-stopped episode is not under aborted/"
 grep -q "aborted: emergency stop" "$dir/actor.log" || fail "the actor did not log the aborted episode"
+grep -q "episode 1/2 of .* ended (.*, [1-9][0-9]* steps by the person)" "$dir/actor.log" ||
+  fail "the person's intervention in episode 1 left no human steps: $(grep 'ended (' "$dir/actor.log")"
 want=$(echo "$rewards" | jq 'add / length')
 for _ in $(seq 1 240); do
   [ -s "$dir/metrics.jsonl" ] && break
