@@ -26,6 +26,10 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_BUILD_RPATH ${CMAKE_BINARY_DIR}/lib)
+# Installed (cmake --install build --prefix P, or launch_scripts/build.sh --prefix P): binaries
+# in P/bin find their libraries in P/lib, and every data file they read is in P/share/lfh
+# (common/data_files.hpp), so a node with only P runs every role.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../lib")
 
 # Two cores: ccache makes a re-configure or a branch switch cheap. The base dir and NOHASHDIR
 # (with -g ccache otherwise hashes the build directory) let a fresh clone elsewhere hit the
@@ -81,3 +85,17 @@ add_subdirectory(relabeler)
 add_subdirectory(tools)
 add_subdirectory(bench)
 add_subdirectory(tests)
+
+# What `cmake --install` puts under the prefix: the binaries, the shared libraries, the data
+# files (tasks and suites, the scene, the relabeler's prompts, the robot page) and the shipped
+# base policy.
+install(TARGETS lfh-actor lfh-eval lfh-render-scene lfh-robot-actor lfh-learner lfh-relabeler lfh-record
+                lfh-replay lfh-status lfh-config lfh-upgrade lfh-vlm-stub lfh-compare lfh-bench
+        RUNTIME DESTINATION bin)
+install(TARGETS lfh_common lfh_video lfh_tasks lfh_policy lfh_sim lfh_actor lfh_robot lfh_learner lfh_relabel
+        LIBRARY DESTINATION lib)
+install(DIRECTORY tasks/ DESTINATION share/lfh/tasks FILES_MATCHING PATTERN "*.yaml")
+install(DIRECTORY actor/sim/assets/ DESTINATION share/lfh/assets)
+install(DIRECTORY relabeler/prompts/ DESTINATION share/lfh/prompts)
+install(DIRECTORY actor/robot/page/ DESTINATION share/lfh/page)
+install(DIRECTORY data/base_policy DESTINATION share/lfh)

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/data_files.hpp"
 #include "common/error.hpp"
 
 namespace lfh::actor {
@@ -24,8 +25,8 @@ const std::map<std::string, double>& Env::footprints() {
 tasks::SceneVocabulary Env::tabletop_vocabulary() { return {kObjects, kFixtures}; }
 
 Tabletop load_tabletop() {
-  return {std::make_shared<const sim::Model>(std::string(LFH_SIM_ASSETS) + "/tabletop.xml"),
-          tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml")};
+  return {std::make_shared<const sim::Model>(data_dir(DataKind::Assets) + "/tabletop.xml"),
+          tasks::load_thresholds(data_dir(DataKind::Tasks) + "/predicates.yaml")};
 }
 
 Env::Env(std::shared_ptr<const sim::Model> model, EnvSpec spec, tasks::Thresholds thresholds)

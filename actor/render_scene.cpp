@@ -6,6 +6,7 @@
 
 #include <cstdio>
 
+#include "common/data_files.hpp"
 #include "actor/sim/sim.hpp"
 #include "common/error.hpp"
 #include "common/process.hpp"
@@ -13,7 +14,7 @@
 namespace {
 int body(int argc, char** argv) {
   CLI::App app{"lfh-render-scene: render a scene camera to PNG"};
-  std::string scene = std::string(LFH_SIM_ASSETS) + "/tabletop.xml", camera = "agentview", key = "home", out;
+  std::string scene = lfh::data_dir(lfh::DataKind::Assets) + "/tabletop.xml", camera = "agentview", key = "home", out;
   int size = 256;
   app.add_option("--scene", scene, "MJCF file");
   app.add_option("--camera", camera);

@@ -23,8 +23,13 @@ add_library(lfh_common SHARED
   recording.cpp
   subprocess.cpp
   plot.cpp
+  data_files.cpp
+  config_check.cpp
 )
 target_include_directories(lfh_common PUBLIC ${PROJECT_SOURCE_DIR})
+# The source tree: where data_files.cpp finds the data files when neither LFH_DATA nor an
+# installed tree has them.
+target_compile_definitions(lfh_common PRIVATE LFH_SOURCE_TREE="${PROJECT_SOURCE_DIR}")
 target_link_libraries(lfh_common
   PUBLIC CycloneDDS::ddsc spdlog::spdlog yaml-cpp CLI11::CLI11 Threads::Threads
   PRIVATE lfh_idl PkgConfig::ZSTD lfh_idl_text_iface)

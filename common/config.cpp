@@ -1,5 +1,6 @@
 #include "common/config.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <type_traits>
 #include <cstdint>
@@ -68,6 +69,27 @@ TransportConfig parse_transport(config::Node n) {
     throw config::ConfigError(n.file() +
                               ": 'transport.interface: auto' finds the interface from the route to the "
                               "first of 'transport.hosts', which is empty");
+  // A multi-host run that could not hear itself is refused here, naming the keys, instead of
+  // waiting for peers it never reaches.
+  // (Addresses only: a name that resolves to loopback is config_check's.)
+  const auto loopback = [](const std::string& a) { return a.rfind("127.", 0) == 0 || a == "::1"; };
+  if (!t.hosts.empty() && n.has("peers"))
+    for (const auto& h : t.hosts)
+      if (std::find(t.peers.begin(), t.peers.end(), h) == t.peers.end())
+        throw config::ConfigError(n.file() + ": 'transport.peers' leaves out '" + h + "' of 'transport.hosts': its " +
+                                  "processes would never be found (the peers default to the hosts: leave " +
+                                  "'transport.peers' out, or list every host in it)");
+  if (!t.hosts.empty() && std::any_of(t.hosts.begin(), t.hosts.end(), loopback) &&
+      !std::all_of(t.hosts.begin(), t.hosts.end(), loopback))
+    throw config::ConfigError(n.file() + ": 'transport.hosts' mixes loopback and other addresses: the host given as " +
+                              "loopback could not be reached from the others (a name that resolves to 127.0.1.1, " +
+                              "Debian's line for the host's own name, does that: give its address)");
+  if (loopback(t.interface))
+    for (const auto& p : t.peers)
+      if (!loopback(p) && p != "localhost")
+        throw config::ConfigError(n.file() + ": 'transport.interface' is " + t.interface + " (loopback) but '" + p +
+                                  "' of 'transport.peers' is another host: nothing would reach it (interface: auto " +
+                                  "takes the address that routes to the first of 'transport.hosts')");
   if (t.fragment_size > t.max_message_size - 256)
     throw config::ConfigError(n.file() + ": 'transport.fragment_size' (" + std::to_string(t.fragment_size) +
                               ") must be at least 256 bytes below 'transport.max_message_size' (" +

@@ -41,7 +41,11 @@ Node Node::load_file(const std::string& path) {
   // An empty file would run on the defaults without a word: almost always the wrong file.
   if (ss.str().find_first_not_of(" \t\r\n") == std::string::npos)
     throw ConfigError(path + ": the config file is empty");
-  return parse(ss.str(), path);
+  Node n = parse(ss.str(), path);
+  // So would a file of comments only (a template whose settings were never written in).
+  if (n.node_.size() == 0)
+    throw ConfigError(path + ": the config file holds no settings (only comments?); a run would take every default");
+  return n;
 }
 
 Node Node::parse(const std::string& text, const std::string& name) {
@@ -100,7 +104,8 @@ void Node::set(const std::string& assignment) {
 std::string Node::key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
 std::string Node::where(const std::string& key, const YAML::Node& n) const {
-  // The longest --set that wrote this key or a mapping above it.
+  // The longest --set that wrote this key or a mapping above it, or one that made this key as a
+  // mapping on its way to a key below it (--set nosuch.key=1 makes 'nosuch').
   for (std::string k = key_path(key);;) {
     const auto it = sets_->find(k);
     if (it != sets_->end()) return "--set " + it->second;
@@ -108,6 +113,9 @@ std::string Node::where(const std::string& key, const YAML::Node& n) const {
     if (dot == std::string::npos) break;
     k.resize(dot);
   }
+  const std::string below = key_path(key) + ".";
+  for (const auto& [k, assignment] : *sets_)
+    if (k.rfind(below, 0) == 0) return "--set " + assignment;
   const auto m = n.Mark();
   if (m.line < 0) return file_;
   return file_ + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
@@ -127,7 +135,11 @@ bool Node::has(const std::string& key) const { return node_.IsMap() && node_[key
 
 Node Node::section(const std::string& key) {
   YAML::Node n = lookup(key);
-  if (!n.IsDefined() || n.IsNull()) return Node(YAML::Node(YAML::NodeType::Map), file_, key_path(key), sets_);
+  if (!n.IsDefined()) return Node(YAML::Node(YAML::NodeType::Map), file_, key_path(key), sets_);
+  // `policy: ~` (or a section whose settings lost their indentation): defaults, said nowhere.
+  if (n.IsNull())
+    throw ConfigError(where(key, n) + ": '" + key_path(key) +
+                      "' is empty: give its settings below it, or leave it out for the defaults");
   if (!n.IsMap()) fail(key, n, "a mapping");
   return Node(n, file_, key_path(key), sets_);
 }

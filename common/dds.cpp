@@ -42,6 +42,14 @@ struct SecurityFiles {
   std::string identity_ca, certificate, private_key, permissions_ca, governance, permissions;
 };
 
+SecurityFiles security_files(const SecurityConfig& s);
+
+}  // namespace
+
+void check_security_files(const SecurityConfig& s) { security_files(s); }
+
+namespace {
+
 SecurityFiles security_files(const SecurityConfig& s) {
   const auto pick = [&](const std::string& given, const std::string& in_pki, const char* key) {
     const std::string path = given.empty() ? s.pki + "/" + in_pki : given;

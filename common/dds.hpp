@@ -36,6 +36,10 @@ class Entity {
 // explicit peers (no multicast), and limits that carry samples of tens of MiB.
 std::string cyclone_xml(const TransportConfig& t);
 
+// Throws lfh::Error naming the key when a file of transport.security (for s.identity) is not
+// there: what joining the domain would refuse.
+void check_security_files(const SecurityConfig& s);
+
 // The local address this host would send from to reach `host` (an address or a name): a UDP
 // socket connected there asks the routing table without sending anything. Throws lfh::Error
 // naming the host when it cannot be resolved or reached by any route.

@@ -1,11 +1,11 @@
 #include "common/peer_watch.hpp"
 
-#include "common/error.hpp"
-
 #include <spdlog/fmt/fmt.h>
 #include <unistd.h>
 
 #include <iterator>
+
+#include "common/error.hpp"
 
 namespace lfh {
 namespace {

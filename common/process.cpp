@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "common/config_check.hpp"
 #include "common/log.hpp"
 #include "common/shutdown.hpp"
 
@@ -46,6 +47,7 @@ Config start_process(const std::string& role, const ProcessOptions& o) {
   if (!o.log_level.empty()) c.logging.level = o.log_level;
   if (c.transport.security.enabled() && c.transport.security.identity.empty())
     c.transport.security.identity = security_identity_for(role);
+  check_for_role(c, role);  // what lfh-config check --role refuses, before anything starts
   log::Options lo{role, o.id, c.logging.level, o.log_file};
   if (lo.file.empty() && !c.logging.dir.empty()) {
     std::filesystem::create_directories(c.logging.dir);

@@ -6,7 +6,17 @@
 # relink under it has broken a run (a process started from a half-written binary), so a build
 # that has work to do needs the lock alone and otherwise refuses. LFH_BUILD_ANYWAY=1 builds
 # regardless (the running processes keep their loaded binaries; only new starts are at risk).
+#
+# launch_scripts/build.sh [--prefix P]: with --prefix, then installs into P (P/bin, P/lib,
+# P/share/lfh: every data file the binaries read), for nodes that have the install and not the
+# source tree (common/data_files.hpp).
 set -euo pipefail
+prefix=""
+case "${1:-}" in
+  "") ;;
+  --prefix) [ -n "${2:-}" ] || { echo "build.sh: --prefix needs a folder" >&2; exit 2; }; prefix="$(realpath -m "$2")" ;;
+  *) echo "build.sh: unknown option '$1' (--prefix P)" >&2; exit 2 ;;
+esac
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
 mkdir -p build
@@ -29,3 +39,7 @@ if [ ! -f build/CMakeCache.txt ]; then
   cmake -S . -B build "${generator[@]}" -DCMAKE_BUILD_TYPE="${LFH_BUILD_TYPE:-RelWithDebInfo}"
 fi
 cmake --build build -j "${LFH_JOBS:-2}"
+if [ -n "$prefix" ]; then
+  cmake --install build --prefix "$prefix" > /dev/null
+  echo "build.sh: installed into $prefix (bin/, lib/, share/lfh/)"
+fi

@@ -1,7 +1,7 @@
 # Shared by run_local.sh and run_comparison.sh (sourced, not run): the setup of a run folder,
 # demonstrations and SFT, starting the processes of one training run, supervising them,
 # stopping them cleanly, evaluating checkpoints. lfh_setup sets what the rest use: run_dir, bin,
-# common (--config ... --domain ...), experiment; the caller traps INT/TERM with lfh_interrupted.
+# common (--config ... [--domain ...]), experiment; the caller traps INT/TERM with lfh_interrupted.
 
 pids=()
 names=()
@@ -36,7 +36,12 @@ lfh_setup() {
   run_dir="${LFH_RUNS:-runs}/$experiment"
   mkdir -p "$run_dir/logs"
   cp "$2" "$run_dir/config.yaml"
-  common=(--config "$2" --domain "$3")
+  # The config's transport.domain_id, unless LFH_DOMAIN (the third argument) overrides it, said.
+  common=(--config "$2")
+  if [ -n "$3" ]; then
+    common+=(--domain "$3")
+    echo "$(basename "$0" .sh): LFH_DOMAIN=$3 overrides the config's transport.domain_id ($("$bin/lfh-config" --config "$2" get transport.domain_id))"
+  fi
   # Threads: three libtorch processes and llvmpipe must not oversubscribe two cores.
   export OMP_NUM_THREADS=1 LP_NUM_THREADS=1
   # However the launcher ends (a failed command under set -e too), nothing it started outlives

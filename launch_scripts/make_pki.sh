@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # A PKI for DDS Security (transport.security): an identity CA and a separate permissions CA, one
 # identity per role (learner, actor, relabeler, observer), a governance that requires
-# authentication and encrypts discovery, liveliness, the RTPS messages and every lfh topic, and
-# per-role permissions signed by the permissions CA:
+# authentication, encrypts discovery, liveliness and every lfh topic's payloads, and (by default)
+# every submessage of the small topics, and per-role permissions signed by the permissions CA:
 #   learner    publishes PolicyWeights, WorkOrder, Status
 #   actor      publishes TrajectoryGroup, Status
 #   relabeler  publishes HindsightGroup, Status
@@ -17,18 +17,24 @@
 # Usage: launch_scripts/make_pki.sh DIR [DAYS]     (DIR holds every identity, for one host;
 #        DIR/for-<role>/ one role's files for a host of several; DIR/ca/ the CA keys, offline)
 #   LFH_PKI_DOMAINS="MIN MAX"  the DDS domain ids the governance and grants cover (default 0 230)
-#   LFH_PKI_PROTECTION=full    every RTPS message, every submessage and every payload encrypted
-#                     =data    payloads encrypted, messages and submessages not (authentication
-#                              and access control unchanged; 3-5x the throughput of full,
-#                              docs/PERFORMANCE.md)
+#   LFH_PKI_PROTECTION=bulk    (the default) every payload encrypted (AES-GCM: a forged or altered
+#                              one is refused); the small topics (Status, HindsightGroup,
+#                              WorkOrder) also their submessages; the bulk topics (TrajectoryGroup,
+#                              PolicyWeights) not, nor any RTPS message: 0.3-0.5x plain where
+#                              full is 0.1x (docs/SECURITY.md, docs/PERFORMANCE.md)
+#                     =full    every RTPS message, every submessage and every payload encrypted
+#                     =data    payloads encrypted, messages and submessages of no topic
 set -euo pipefail
 dir="${1:?usage: make_pki.sh DIR [DAYS]}"
 days="${2:-365}"
 read -r dmin dmax <<< "${LFH_PKI_DOMAINS:-0 230}"
-case "${LFH_PKI_PROTECTION:-full}" in
-  full) wire=ENCRYPT ;;
-  data) wire=NONE ;;
-  *) echo "make_pki: LFH_PKI_PROTECTION must be full or data, not '$LFH_PKI_PROTECTION'" >&2; exit 2 ;;
+# wire: the RTPS messages' protection and the small topics' submessages'; bulk: the submessages'
+# of TrajectoryGroup and PolicyWeights, the samples of tens of MiB.
+case "${LFH_PKI_PROTECTION:-bulk}" in
+  bulk) wire=NONE small=ENCRYPT bulk=NONE ;;
+  full) wire=ENCRYPT small=ENCRYPT bulk=ENCRYPT ;;
+  data) wire=NONE small=NONE bulk=NONE ;;
+  *) echo "make_pki: LFH_PKI_PROTECTION must be bulk, full or data, not '$LFH_PKI_PROTECTION'" >&2; exit 2 ;;
 esac
 roles="learner actor relabeler observer"
 command -v openssl > /dev/null || { echo "make_pki: openssl is not installed (apt-get install openssl)" >&2; exit 2; }
@@ -69,15 +75,20 @@ cat > governance.xml << XML
       <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
       <rtps_protection_kind>$wire</rtps_protection_kind>
       <topic_access_rules>
+$(for t in lfh/TrajectoryGroup lfh/PolicyWeights "lfh/*"; do
+  [ "$t" = "lfh/*" ] && meta=$small || meta=$bulk
+  cat << RULE
         <topic_rule>
-          <topic_expression>lfh/*</topic_expression>
+          <topic_expression>$t</topic_expression>
           <enable_discovery_protection>true</enable_discovery_protection>
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>$wire</metadata_protection_kind>
+          <metadata_protection_kind>$meta</metadata_protection_kind>
           <data_protection_kind>ENCRYPT</data_protection_kind>
         </topic_rule>
+RULE
+done)
       </topic_access_rules>
     </domain_rule>
   </domain_access_rules>

@@ -8,13 +8,13 @@
 #
 # Usage: launch_scripts/pretrain.sh [experiment] [config]
 #   LFH_DEMO_GROUPS (1800: 100 per pretraining task), LFH_EVAL_EPISODES (16 per task),
-#   LFH_DOMAIN (0), LFH_SKIP_INSTALL=1, LFH_BIN (prebuilt binaries), LFH_RUNS (runs/)
+#   LFH_DOMAIN (the config's domain), LFH_SKIP_INSTALL=1, LFH_BIN (prebuilt binaries), LFH_RUNS (runs/)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
 experiment="${1:-base}"
 config="${2:-launch_scripts/configs/local.yaml}"
-domain="${LFH_DOMAIN:-0}"
+domain="${LFH_DOMAIN:-}"  # empty: the config's transport.domain_id
 demo_groups="${LFH_DEMO_GROUPS:-1800}"
 eval_episodes="${LFH_EVAL_EPISODES:-16}"
 

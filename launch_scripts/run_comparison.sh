@@ -28,7 +28,7 @@
 #   LFH_PARALLEL (1) runs side by side: that many workers (this script again, with LFH_WORKER),
 #                each taking every LFH_PARALLEL-th run, worker 0 evaluating the initial policy
 #                first; this launcher waits for them and writes the reports
-#   LFH_EVAL_EPISODES (8 per task), LFH_DEMO_GROUPS (600), LFH_DOMAIN (0), LFH_SKIP_INSTALL=1,
+#   LFH_EVAL_EPISODES (8 per task), LFH_DEMO_GROUPS (600), LFH_DOMAIN (the config's domain), LFH_SKIP_INSTALL=1,
 #   LFH_BIN (prebuilt binaries; nothing built), LFH_RUNS (the folder of run folders, runs/)
 # The whole body is one compound command, read before it runs: editing this file during an
 # hours-long run cannot change what the run does.
@@ -44,7 +44,7 @@ suites="${LFH_SUITES:-heldout_push heldout_position}"
 init_kind="${LFH_INIT:-sft}"
 eval_episodes="${LFH_EVAL_EPISODES:-8}"
 demo_groups="${LFH_DEMO_GROUPS:-600}"
-domain="${LFH_DOMAIN:-0}"
+domain="${LFH_DOMAIN:-}"  # empty: the config's transport.domain_id
 parallel="${LFH_PARALLEL:-1}"
 worker="${LFH_WORKER:-}"  # set in a worker: its index, 0 .. parallel - 1
 if ! [[ "$parallel" =~ ^[1-9][0-9]*$ ]]; then

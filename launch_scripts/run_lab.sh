@@ -54,7 +54,7 @@ case "$mode" in
   learner | rehearse) roles=learner,relabeler ;;
   robot) roles=robot ;;
 esac
-lfh_setup "$experiment" "$config" "${LFH_DOMAIN:-0}" "$roles"
+lfh_setup "$experiment" "$config" "${LFH_DOMAIN:-}" "$roles"
 common+=("${user_sets[@]}")
 trap lfh_interrupted INT TERM
 init="${LFH_INIT:-data/base_policy}"

@@ -19,7 +19,7 @@
 # Usage: launch_scripts/run_local.sh [experiment] [config]
 #   LFH_INIT (data/base_policy, or sft), LFH_METHODS ("grpo lfh-dec-fade"; any of
 #   run_comparison.sh's method names), LFH_SEEDS ("1"), LFH_PARALLEL (2 runs side by side),
-#   LFH_EVAL_EPISODES (24 per task), LFH_DEMO_GROUPS (600; LFH_INIT=sft), LFH_DOMAIN (0),
+#   LFH_EVAL_EPISODES (24 per task), LFH_DEMO_GROUPS (600; LFH_INIT=sft), LFH_DOMAIN (the config's domain),
 #   LFH_SKIP_INSTALL=1 to skip install_deps.sh, LFH_BIN (prebuilt binaries; nothing built),
 #   LFH_RUNS (the folder of run folders, runs/).
 set -euo pipefail
@@ -27,7 +27,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
 experiment="${1:-local}"
 config="${2:-launch_scripts/configs/local.yaml}"
-domain="${LFH_DOMAIN:-0}"
+domain="${LFH_DOMAIN:-}"  # empty: the config's transport.domain_id
 demo_groups="${LFH_DEMO_GROUPS:-600}"
 eval_episodes="${LFH_EVAL_EPISODES:-24}"
 init_kind="${LFH_INIT:-data/base_policy}"

@@ -12,6 +12,7 @@
 #include <iostream>
 #include <memory>
 
+#include "common/data_files.hpp"
 #include "common/video.hpp"
 #include "common/dds.hpp"
 #include "common/error.hpp"
@@ -34,7 +35,7 @@ using namespace std::chrono_literals;
 std::unique_ptr<relabeler::Backend> make_backend(const Config& c) {
   if (c.relabeler.backend == "oracle")
     return std::make_unique<relabeler::OracleBackend>(
-        tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml"), c.relabeler.oracle, c.relabeler.seed,
+        tasks::load_thresholds(data_dir(DataKind::Tasks) + "/predicates.yaml"), c.relabeler.oracle, c.relabeler.seed,
         c.relabeler.prompt);
   if (c.relabeler.backend == "openai")
     return std::make_unique<relabeler::OpenAiBackend>(c.relabeler.openai, c.relabeler.prompt);
@@ -145,7 +146,7 @@ int body(int argc, char** argv) {
   const Config config = start_process("relabeler", po);
   if (*ev) {
     auto backend = make_backend(config);
-    relabeler::OracleBackend truth(tasks::load_thresholds(std::string(LFH_TASKS_DIR) + "/predicates.yaml"),
+    relabeler::OracleBackend truth(tasks::load_thresholds(data_dir(DataKind::Tasks) + "/predicates.yaml"),
                                    OracleConfig{}, config.relabeler.seed);
     ReadFilter f;
     f.hindsight = false;

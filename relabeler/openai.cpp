@@ -11,6 +11,7 @@
 #include <fstream>
 #include <thread>
 
+#include "common/data_files.hpp"
 #include "common/video.hpp"
 #include "common/error.hpp"
 #include "common/file_io.hpp"
@@ -93,7 +94,7 @@ std::string prompt_sections(std::string t, const std::map<std::string, bool>& ke
 
 OpenAiBackend::OpenAiBackend(OpenAiConfig c, PromptParts parts) : config_(std::move(c)) {
   static CurlInit init;
-  const std::string dir = std::string(LFH_PROMPTS_DIR);
+  const std::string dir = data_dir(DataKind::Prompts);
   const std::string propose = config_.propose_prompt.empty() ? dir + "/propose.txt" : config_.propose_prompt;
   const std::string score = config_.score_prompt.empty() ? dir + "/score.txt" : config_.score_prompt;
   const std::map<std::string, bool> keep{

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <random>
 
+#include "common/data_files.hpp"
 #include "common/config_node.hpp"
 #include "common/error.hpp"
 #include "common/messages.hpp"
@@ -119,10 +120,10 @@ void check_layout(const Suite& suite, const std::map<std::string, double>& footp
 
 std::string suite_path(const std::string& s) {
   if (std::filesystem::is_regular_file(s)) return s;
-  const std::string named = std::string(LFH_TASKS_DIR) + "/suites/" + s + ".yaml";
+  const std::string named = data_dir(DataKind::Tasks) + "/suites/" + s + ".yaml";
   if (std::filesystem::is_regular_file(named)) return named;
   std::vector<std::string> names;
-  for (const auto& e : std::filesystem::directory_iterator(std::string(LFH_TASKS_DIR) + "/suites"))
+  for (const auto& e : std::filesystem::directory_iterator(data_dir(DataKind::Tasks) + "/suites"))
     if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
   std::sort(names.begin(), names.end());
   std::string known;

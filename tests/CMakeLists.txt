@@ -133,6 +133,9 @@ set_tests_properties(test_format PROPERTIES LABELS quick TIMEOUT 120 SKIP_RETURN
 add_test(NAME test_netns COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/test_netns.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_netns PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIMEOUT 600)
 
+# cmake --install's prefix runs every role with the source tree hidden; needs root, else skipped (77).
+add_test(NAME test_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/test_install.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_install PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIMEOUT 300)
 # launch_scripts/slurm/ on a one-node Slurm cluster the test starts; needs root, else skipped (77).
 add_test(NAME test_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/test_slurm.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_slurm PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "common/config_check.hpp"
 #include "common/config_node.hpp"
 #include "common/error.hpp"
 #include "common/process.hpp"
@@ -46,6 +47,7 @@ int body(int argc, char** argv) {
     if (po.domain_id >= 0) c.transport.domain_id = static_cast<uint32_t>(po.domain_id);
     if (get->parsed()) std::printf("%s\n", lfh::config_value(c, key).c_str());
     if (dump->parsed()) std::fputs(lfh::dump_config(c).c_str(), stdout);
+    if (check->parsed()) lfh::check_for_roles(c, roles);
     const bool robot = std::find(roles.begin(), roles.end(), "robot") != roles.end();
     if (check->parsed() && robot && c.robot.backend == "franka" && !LFH_HAVE_FRANKA)
       throw lfh::Error(c.source + ": 'robot.backend: franka', but this build of lfh has no libfranka, so " +

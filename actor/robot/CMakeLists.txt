@@ -21,7 +21,6 @@ endif()
 add_library(lfh_robot SHARED safety.cpp camera.cpp sim_robot.cpp episode_store.cpp desk.cpp page.cpp terminal.cpp
                              episode.cpp live_views.cpp teleop.cpp ${franka_source})
 target_include_directories(lfh_robot PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(lfh_robot PRIVATE LFH_ROBOT_PAGE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/page")
 target_link_libraries(lfh_robot PUBLIC lfh_actor nlohmann_json::nlohmann_json ${OpenCV_LIBS}
                                 PRIVATE PkgConfig::ROBOT_HTTPLIB spdlog::spdlog)
 if(Franka_FOUND AND Eigen3_FOUND)

@@ -23,6 +23,7 @@
 #include "actor/robot/sim_robot.hpp"
 #include "actor/robot/teleop.hpp"
 #include "actor/robot/terminal.hpp"
+#include "common/config_check.hpp"
 #include "common/dds.hpp"
 #include "common/error.hpp"
 #include "common/file_io.hpp"
@@ -180,6 +181,7 @@ int body(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   const Config config = start_process("actor", po);
+  check_for_role(config, "robot");
   const RobotConfig& rc = config.robot;
   const std::string actor_id = "robot" + po.id;
   // The words a task may use: the tabletop's objects in simulation, the lab's list on a robot.

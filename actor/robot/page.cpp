@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <random>
 
+#include "common/data_files.hpp"
 #include "common/error.hpp"
 #include "common/file_io.hpp"
 
@@ -101,7 +102,7 @@ Page::Page(Desk& desk, const std::string& bind, int port, std::string token)
       server_(std::make_unique<httplib::Server>()),
       address_(resolve_bind(bind)) {
   if (token_.size() < 16) throw Error("robot page: the token must have at least 16 characters");
-  const std::string html = read_file(std::string(LFH_ROBOT_PAGE_DIR) + "/index.html", "robot page");
+  const std::string html = read_file(data_dir(DataKind::Page) + "/index.html", "robot page");
   httplib::Server& s = *server_;
   s.set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
     if (req.path.rfind("/api/", 0) != 0 || req.path == "/api/estop") return httplib::Server::HandlerResponse::Unhandled;

@@ -10,7 +10,7 @@ experiment: compose
 transport:
   domain_id: 0
   interface: 127.0.0.1
-  peers: [127.0.0.1]
+  # peers: the hosts, or 127.0.0.1 without them (transport.hosts makes a multi-host run)
 
 policy:                       # as local.yaml (the base policy's own architecture is what runs)
   image_size: 64

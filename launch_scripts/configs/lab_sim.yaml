@@ -7,7 +7,7 @@ experiment: lab-sim
 transport:
   domain_id: 0
   interface: 127.0.0.1
-  peers: [127.0.0.1]
+  # peers: the hosts, or 127.0.0.1 without them (transport.hosts makes a multi-host run)
 
 learner:
   algorithm: lfh

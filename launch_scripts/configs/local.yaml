@@ -4,7 +4,7 @@
 # its LfH defaults (as compose.yaml): c the 85th percentile of the first steps' hindsight
 # losses, lambda so that the two terms' gradients pull equally, random selection of 70 % of the
 # groups, an oracle that abstains ("unsure", R~ = 0.5) within 5 mm of a threshold. Every
-# process binds to loopback and finds the others through explicit unicast peers, so nothing
+# process binds to loopback and finds the others through unicast peers (127.0.0.1), so nothing
 # needs multicast and nothing leaks onto a LAN; each run has its own partition.
 experiment: local
 
@@ -12,7 +12,7 @@ transport:
   domain_id: 0
   cyclone_config: ""          # "" = built from the keys below; "env" = CYCLONEDDS_URI; or a file
   interface: 127.0.0.1
-  peers: [127.0.0.1]
+  # peers: the hosts, or 127.0.0.1 without them (transport.hosts makes a multi-host run)
   max_participant_index: 64   # processes per host on this domain
   max_message_size: 65500     # bytes of UDP payload
   fragment_size: 64000

@@ -6,7 +6,7 @@ transport:
   domain_id: 0
   cyclone_config: ""          # "" = built from the keys below; "env" = CYCLONEDDS_URI; or a file
   interface: 127.0.0.1
-  peers: [127.0.0.1]
+  # peers: the hosts, or 127.0.0.1 without them (transport.hosts makes a multi-host run)
   max_participant_index: 64   # processes per host on this domain
   max_message_size: 65500     # bytes of UDP payload
   fragment_size: 64000

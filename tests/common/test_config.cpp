@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "common/config.hpp"
+#include "common/config_check.hpp"
 #include "common/config_node.hpp"
 #include "common/dds.hpp"
 #include "tests/support/process.hpp"
@@ -165,11 +166,11 @@ actor:
 TEST_CASE("--set assignments apply on top of the file and are validated like it", "[config][set]") {
   const std::string file = "learner:\n  steps: 30\n  lr: 0.001\nactor:\n  suite: train\n";
   const Config c = parse_config(file, "base.yaml",
-                                {"learner.steps=7", "transport.peers=[10.0.0.1, 10.0.0.2]",
+                                {"learner.steps=7", "transport.peers=[127.0.0.2, 127.0.0.3]",
                                  "relabeler.oracle.unsure_band=0.1", "actor.suite=heldout_push", "policy.encoder=bag"});
   CHECK(c.learner.steps == 7);
   CHECK(c.learner.lr == 0.001);  // untouched
-  CHECK(c.transport.peers == std::vector<std::string>{"10.0.0.1", "10.0.0.2"});
+  CHECK(c.transport.peers == std::vector<std::string>{"127.0.0.2", "127.0.0.3"});
   CHECK(c.relabeler.oracle.unsure_band == 0.1);  // a section the file does not have
   CHECK(c.actor.suite == "heldout_push");
   CHECK(c.policy.encoder == "bag");
@@ -198,8 +199,9 @@ TEST_CASE("--set assignments apply on top of the file and are validated like it"
 }
 
 TEST_CASE("dump_config writes every setting and reads back to the same config", "[config][set]") {
-  const Config c = parse_config("learner:\n  lr: 0.0003\n  hindsight_cap: 1.0e9\n", "d.yaml",
-                                {"transport.peers=[a, b]", "relabeler.eta=0.5", "policy.stem_channels=[8, 16]"});
+  const Config c =
+      parse_config("learner:\n  lr: 0.0003\n  hindsight_cap: 1.0e9\n", "d.yaml",
+                   {"transport.peers=[127.0.0.2, 127.0.0.3]", "relabeler.eta=0.5", "policy.stem_channels=[8, 16]"});
   const std::string text = dump_config(c);
   CHECK(text.find("lr: 0.0003") != std::string::npos);  // shortest round-trip text, not 0.00029999…
   const Config back = parse_config(text, "dump.yaml");
@@ -212,7 +214,7 @@ TEST_CASE("dump_config writes every setting and reads back to the same config", 
   // A default that no file mentions is in the dump too.
   CHECK(config_value(c, "learner.epochs") == "2");
   CHECK(config_value(c, "relabeler.eta") == "0.5");
-  CHECK(config_value(c, "transport.peers") == "[a, b]");
+  CHECK(config_value(c, "transport.peers") == "[127.0.0.2, 127.0.0.3]");
   CHECK(config_value(c, "learner.sft.epochs") == std::to_string(SftConfig{}.epochs));
   CHECK_THROWS_WITH(config_value(c, "learner.stepz"), Contains("no setting 'learner.stepz'"));
   CHECK_THROWS_WITH(config_value(c, "learner.steps.x"), Contains("no setting 'learner.steps.x'"));
@@ -259,8 +261,12 @@ TEST_CASE("transport.hosts: the peers by default, and interface auto from the ro
   const Config c = parse_config("transport:\n  hosts: [10.0.0.1, 10.0.0.2]\n  interface: auto\n", "h.yaml");
   CHECK(c.transport.peers == std::vector<std::string>{"10.0.0.1", "10.0.0.2"});
   CHECK(c.transport.interface == "auto");  // resolved per host when the process joins the domain
-  const Config own = parse_config("transport:\n  hosts: [10.0.0.1]\n  peers: [10.0.0.9]\n", "h.yaml");
-  CHECK(own.transport.peers == std::vector<std::string>{"10.0.0.9"});  // explicit peers stay
+  // Explicit peers that leave a host out would never find it: refused (peers may add to them).
+  CHECK_THROWS_WITH(parse_config("transport:\n  hosts: [10.0.0.1]\n  peers: [10.0.0.9]\n  interface: auto\n", "h.yaml"),
+                    Catch::Contains("leaves out '10.0.0.1'"));
+  const Config own =
+      parse_config("transport:\n  hosts: [10.0.0.1]\n  peers: [10.0.0.1, 10.0.0.9]\n  interface: auto\n", "h.yaml");
+  CHECK(own.transport.peers == std::vector<std::string>{"10.0.0.1", "10.0.0.9"});
   CHECK_THROWS_WITH(parse_config("transport:\n  interface: auto\n", "a.yaml"),
                     Catch::Contains("a.yaml") && Catch::Contains("transport.hosts"));
   // The dump reads back to the same settings (what a run folder's config.yaml holds).
@@ -315,4 +321,77 @@ TEST_CASE("transport.security: the pki folder or every file, a missing file name
   t.security.identity = "actor";
   CHECK_THROWS_WITH(Domain(t), Contains("transport.security.identity_ca") && Contains("/nowhere/pki/identity_ca.pem") &&
                                    Contains("make_pki.sh"));
+}
+
+TEST_CASE("what a process refuses at start is refused by the config check, naming the key", "[config][check]") {
+  using Catch::Contains;
+  const std::string dir = test::scratch_dir();
+  // A file of comments only, an empty section: not the defaults without a word.
+  std::ofstream(dir + "/comments.yaml") << "# learner: {steps: 40}\n# nothing else\n";
+  CHECK_THROWS_WITH(load_config(dir + "/comments.yaml"), Contains("comments.yaml") && Contains("holds no settings"));
+  CHECK_THROWS_WITH(parse_config("policy: ~\n", "p.yaml"), Contains("p.yaml:1") && Contains("'policy' is empty"));
+  // A --set of an unknown section names the --set, not the file.
+  CHECK_THROWS_WITH(parse_config("", "f.yaml", {"nosuch.key=1"}),
+                    Contains("--set nosuch.key=1") && Contains("unknown key 'nosuch'"));
+  const auto refused = [](const std::vector<std::string>& sets, const std::string& role) {
+    try {
+      check_for_role(parse_config("experiment: x\n", "c.yaml", sets), role);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CHECK(refused({}, "learner").empty());
+  CHECK(refused({}, "actor").empty());
+  CHECK(refused({}, "relabeler").empty());
+  CHECK_THAT(refused({"learner.micro_batch=2048"}, "learner"),
+             Contains("c.yaml") && Contains("'learner.micro_batch' (2048) is above 'learner.global_batch' (1024)"));
+  CHECK_THAT(refused({"actor.k=1"}, "learner"), Contains("'actor.k' is 1"));
+  CHECK(refused({"actor.k=1"}, "actor").empty());  // --demos and --eval roll K = 1
+  CHECK_THAT(refused({"actor.suite=nosuch"}, "actor"), Contains("'actor.suite' is 'nosuch'"));
+  CHECK_THAT(refused({"relabeler.backend=openai", "relabeler.openai.base_url=localhost:8000"}, "relabeler"),
+             Contains("'relabeler.openai.base_url' is 'localhost:8000': expected http(s)://host"));
+  CHECK(
+      refused({"relabeler.backend=openai", "relabeler.openai.base_url=http://127.0.0.1:8000/v1"}, "relabeler").empty());
+  CHECK_THAT(refused({"relabeler.backend=openai", "relabeler.openai.cassette=replay",
+                      "relabeler.openai.cassette_path=" + dir + "/none.jsonl"},
+                     "relabeler"),
+             Contains("'relabeler.openai.cassette_path'") && Contains("does not exist"));
+  CHECK_THAT(refused({"transport.cyclone_config=" + dir + "/none.xml"}, "actor"),
+             Contains("'transport.cyclone_config'") && Contains("does not exist"));
+  CHECK_THAT(refused({"transport.security.pki=" + dir + "/nopki"}, "learner"),
+             Contains("transport.security.identity_ca") && Contains("identity 'learner'"));
+  CHECK_THAT(refused({"transport.hosts=[no-such-host.invalid]", "transport.interface=auto"}, "actor"),
+             Contains("'transport.peers' names 'no-such-host.invalid', which does not resolve"));
+  CHECK_THAT(refused({"transport.peers=[127.0.0.1, no-such-host.invalid]", "transport.interface=localhost"}, "actor"),
+             Contains("names 'no-such-host.invalid', which does not resolve"));
+  CHECK_THAT(refused({"robot.backend=franka", "robot.scene_objects=[red cube]", "robot.cameras.wrist=sim"}, "robot"),
+             Contains("'robot.cameras.third_person' is 'sim'"));
+  CHECK_THAT(refused({"robot.page_token_file=" + dir + "/none"}, "robot"), Contains("'robot.page_token_file'"));
+}
+
+TEST_CASE("a multi-host transport that could not hear itself is refused, naming the keys", "[config][transport]") {
+  using Catch::Contains;
+  // The shipped configs' loopback peers with the hosts a Slurm job sets: deaf, and said so.
+  CHECK_THROWS_WITH(parse_config("transport: {peers: [127.0.0.1]}", "c.yaml",
+                                 {"transport.hosts=[10.0.0.11,10.0.0.12]", "transport.interface=auto"}),
+                    Contains("'transport.peers' leaves out '10.0.0.11' of 'transport.hosts'"));
+  // Without peers they default to the hosts: taken.
+  const Config ok =
+      parse_config("experiment: x\n", "c.yaml", {"transport.hosts=[10.0.0.11,10.0.0.12]", "transport.interface=auto"});
+  CHECK(ok.transport.peers == std::vector<std::string>{"10.0.0.11", "10.0.0.12"});
+  // Peers may add to the hosts (an observer), not leave one out.
+  CHECK_NOTHROW(
+      parse_config("transport: {hosts: [10.0.0.11], peers: [10.0.0.11, 10.0.0.99], interface: auto}", "c.yaml"));
+  CHECK_THROWS_WITH(parse_config("transport: {hosts: [127.0.0.1, 10.0.0.12], interface: auto}", "c.yaml"),
+                    Contains("'transport.hosts' mixes loopback and other addresses"));
+  CHECK_THROWS_WITH(parse_config("transport: {interface: 127.0.0.1, peers: [10.0.0.12]}", "c.yaml"),
+                    Contains("'transport.interface' is 127.0.0.1 (loopback) but '10.0.0.12'"));
+  CHECK_NOTHROW(parse_config("transport: {interface: 127.0.0.1, peers: [127.0.0.1, 127.0.0.2]}", "c.yaml"));
+  // A name that resolves to loopback beside real hosts (Debian's 127.0.1.1 line): the check.
+  CHECK_THROWS_WITH(check_for_role(parse_config("experiment: x\n", "c.yaml",
+                                                {"transport.hosts=[localhost,10.0.0.12]", "transport.interface=auto",
+                                                 "transport.peers=[localhost,10.0.0.12]"}),
+                                   "actor"),
+                    Contains("'transport.hosts' names 'localhost', which resolves to 127.0.0.1 (loopback)"));
 }

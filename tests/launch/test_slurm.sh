@@ -103,8 +103,9 @@ job=$(submit "$dir/run1" --wait) || fail "the job failed: $(cat "$dir"/job-*.out
 for l in learner relabeler actor0; do [ -s "$dir/run1/logs/$l.log" ] || fail "no $l log"; done
 grep -q "transport: interface 127.0.0.1" "$dir/run1/logs/learner.log" || fail "the learner did not take the route to the hosts list's first"
 
-# 2. scancel in the middle, then the same submission again: it resumes.
-extra=(--set learner.steps=6)
+# 2. scancel in the middle, then the same submission again: it resumes. 20 steps, cancelled at
+# the second: however fast a step runs, the cancel lands long before the last.
+extra=(--set learner.steps=20)
 job=$(submit "$dir/run2")
 for _ in $(seq 1 120); do
   [ "$(lines "$dir/run2/metrics.jsonl")" -ge 2 ] && break
@@ -115,12 +116,12 @@ scancel "$job"
 for _ in $(seq 1 90); do gone "$job" && break; sleep 1; done
 gone "$job" || fail "job 2 still in the queue 90 s after scancel"
 done_steps=$(lines "$dir/run2/metrics.jsonl")
-[ "$done_steps" -lt 6 ] || fail "job 2 finished before the scancel took effect; nothing to resume"
+[ "$done_steps" -lt 20 ] || fail "job 2 finished before the scancel took effect; nothing to resume"
 ls "$dir/run2/checkpoints" | grep -q step_ || fail "no checkpoint after scancel: $(tail -n 5 "$dir/run2/logs/learner.log")"
 if pgrep -f "$dir/run2/config.yaml" > /dev/null; then fail "processes of job 2 outlived scancel: $(pgrep -af "$dir/run2/config.yaml")"; fi
 submit "$dir/run2" --wait > /dev/null || fail "the resubmission failed: $(tail -n 5 "$dir/run2/logs/learner.log")"
-[ "$(metric_steps "$dir/run2")" = "1 2 3 4 5 6 " ] ||
-  fail "after scancel at step $done_steps and resubmission the steps are '$(metric_steps "$dir/run2")', not 1..6 once each"
+[ "$(metric_steps "$dir/run2")" = "$(seq -s ' ' 1 20) " ] ||
+  fail "after scancel at step $done_steps and resubmission the steps are '$(metric_steps "$dir/run2")', not 1..20 once each"
 grep -q "resumed from" "$dir/run2/logs/learner.log" || fail "the resubmission did not resume"
 
 # 3. The comparison as a job array (one method x one seed here): trained, then every checkpoint
@@ -136,4 +137,4 @@ for s in 1 2 3; do
   [ "$(jq -r .suite "$rd/eval/step_00000$s.json" 2> /dev/null)" = heldout_compose ] ||
     fail "no evaluation of checkpoint $s: $(ls "$rd/eval" 2>&1; cat "$dir"/cmp-*.out)"
 done
-echo "test_slurm: passed (cancelled after $done_steps steps, resumed to 6; a comparison array trained and evaluated)"
+echo "test_slurm: passed (cancelled after $done_steps steps, resumed to 20; a comparison array trained and evaluated)"

@@ -5,7 +5,7 @@
 experiment: tiny
 transport:
   interface: 127.0.0.1
-  peers: [127.0.0.1]
+  # peers: the hosts, or 127.0.0.1 without them (transport.hosts makes a multi-host run)
 policy: {image_size: 32, stem_channels: [8, 16], film_blocks: 1, hidden: 32, log_std: -1.2, log_std_min: -3.0}
 learner:
   algorithm: lfh
