@@ -83,6 +83,7 @@ add_subdirectory(actor/robot)
 add_subdirectory(learner)
 add_subdirectory(relabeler)
 add_subdirectory(tools)
+add_subdirectory(runner)
 add_subdirectory(bench)
 add_subdirectory(tests)
 
@@ -90,7 +91,7 @@ add_subdirectory(tests)
 # files (tasks and suites, the scene, the relabeler's prompts, the robot page) and the shipped
 # base policy.
 install(TARGETS lfh-actor lfh-eval lfh-render-scene lfh-robot-actor lfh-learner lfh-relabeler lfh-record
-                lfh-replay lfh-status lfh-config lfh-upgrade lfh-vlm-stub lfh-compare lfh-bench
+                lfh-replay lfh-status lfh-config lfh-upgrade lfh-vlm-stub lfh-compare lfh-bench lfh-experiment
         RUNTIME DESTINATION bin)
 install(TARGETS lfh_common lfh_video lfh_tasks lfh_policy lfh_sim lfh_actor lfh_robot lfh_learner lfh_relabel
         LIBRARY DESTINATION lib)
@@ -98,4 +99,5 @@ install(DIRECTORY tasks/ DESTINATION share/lfh/tasks FILES_MATCHING PATTERN "*.y
 install(DIRECTORY actor/sim/assets/ DESTINATION share/lfh/assets)
 install(DIRECTORY relabeler/prompts/ DESTINATION share/lfh/prompts)
 install(DIRECTORY actor/robot/page/ DESTINATION share/lfh/page)
+install(DIRECTORY experiments/ DESTINATION share/lfh/experiments FILES_MATCHING PATTERN "*.yaml")
 install(DIRECTORY data/base_policy DESTINATION share/lfh)

@@ -51,7 +51,8 @@ struct ActorOptions {
 
 // Demand mode: the next draw the learner gives this actor, once weights of at least its
 // version are here. Nullopt on shutdown.
-std::optional<actor::Job> next_job(actor::WorkQueue& queue, actor::PolicySource& source) {
+std::optional<actor::Job> next_job(actor::WorkQueue& queue, actor::PolicySource& source,
+                                   actor::LearnerVerdict& verdict) {
   const auto t0 = std::chrono::steady_clock::now();
   auto last_log = t0;
   for (;;) {
@@ -61,6 +62,7 @@ std::optional<actor::Job> next_job(actor::WorkQueue& queue, actor::PolicySource&
     if (shutdown::requested()) return std::nullopt;
     queue.poll(100ms);
     source.take(100ms);
+    verdict.check();  // a refused actor waits for no draw; a learner gone silent is said
     if (std::chrono::steady_clock::now() - last_log > 5s) {
       last_log = std::chrono::steady_clock::now();
       const double waited = std::chrono::duration<double>(last_log - t0).count();
@@ -186,7 +188,7 @@ int body(int argc, char** argv) {
     heartbeat.set_state(ProcessState::Waiting);
     if (!o.demos && !o.eval) verdict.check();
     if (queue) {
-      job = next_job(*queue, *source);
+      job = next_job(*queue, *source, verdict);
       if (!job) break;
       const work::Draw d = work::draw(o.seed, job->draw, suite.tasks.size(), suite.initial_states);
       task = &suite.tasks[d.task];

@@ -375,6 +375,12 @@ Config load_config(const std::string& path, const std::vector<std::string>& sets
   return parse(root);
 }
 
+Config load_config(const std::string& path, const std::vector<Assignment>& sets) {
+  config::Node root = config::Node::load_file(path);
+  for (const auto& s : sets) root.set(s.text, s.origin);
+  return parse(root);
+}
+
 Config parse_config(const std::string& text, const std::string& name, const std::vector<std::string>& sets) {
   config::Node root = config::Node::parse(text, name);
   for (const auto& s : sets) root.set(s);

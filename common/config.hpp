@@ -297,6 +297,15 @@ Config load_config(const std::string& path, const std::vector<std::string>& sets
 // Validates YAML text (`name` stands for the file in messages).
 Config parse_config(const std::string& text, const std::string& name, const std::vector<std::string>& sets = {});
 
+// One `key.path=value` assignment and where it came from, for errors ("" : the command line's
+// --set): the overlays a method or an experiment plan lays on a config.
+struct Assignment {
+  std::string text;
+  std::string origin;
+};
+// load_config with assignments from several places, applied in order.
+Config load_config(const std::string& path, const std::vector<Assignment>& sets);
+
 // Every setting of `c`, defaults included, as YAML that parse_config reads back to the same
 // Config: what `lfh-config dump` prints.
 std::string dump_config(const Config& c);

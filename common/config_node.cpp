@@ -61,16 +61,17 @@ Node Node::parse(const std::string& text, const std::string& name) {
   return Node(root, name, "", std::make_shared<Sets>());
 }
 
-void Node::set(const std::string& assignment) {
+void Node::set(const std::string& assignment, const std::string& origin) {
+  const std::string label = origin.empty() ? "--set " + assignment : origin;
   const auto eq = assignment.find('=');
   const std::string key = assignment.substr(0, eq);
   if (eq == std::string::npos || key.empty())
-    throw ConfigError("--set " + assignment + ": expected key.path=value (e.g. learner.lr=1e-4)");
+    throw ConfigError(label + ": expected key.path=value (e.g. learner.lr=1e-4)");
   std::vector<std::string> parts;
   for (size_t start = 0;;) {
     const size_t dot = key.find('.', start);
     parts.push_back(key.substr(start, dot - start));
-    if (parts.back().empty()) throw ConfigError("--set " + assignment + ": '" + key + "' has an empty key part");
+    if (parts.back().empty()) throw ConfigError(label + ": '" + key + "' has an empty key part");
     if (dot == std::string::npos) break;
     start = dot + 1;
   }
@@ -79,7 +80,7 @@ void Node::set(const std::string& assignment) {
   try {
     value = text.empty() ? YAML::Node(std::string()) : YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw ConfigError("--set " + assignment + ": the value is not YAML: " + e.msg);
+    throw ConfigError(label + ": the value is not YAML: " + e.msg);
   }
   YAML::Node cur;
   cur.reset(node_);
@@ -93,12 +94,12 @@ void Node::set(const std::string& assignment) {
       cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
       next.reset(cur[parts[i]]);
     } else if (!next.IsMap()) {
-      throw ConfigError("--set " + assignment + ": '" + walked + "' is not a mapping in " + file_);
+      throw ConfigError(label + ": '" + walked + "' is not a mapping in " + file_);
     }
     cur.reset(next);
   }
   cur[parts.back()] = value;
-  (*sets_)[key] = assignment;
+  (*sets_)[key] = label;
 }
 
 std::string Node::key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
@@ -108,14 +109,14 @@ std::string Node::where(const std::string& key, const YAML::Node& n) const {
   // mapping on its way to a key below it (--set nosuch.key=1 makes 'nosuch').
   for (std::string k = key_path(key);;) {
     const auto it = sets_->find(k);
-    if (it != sets_->end()) return "--set " + it->second;
+    if (it != sets_->end()) return it->second;
     const auto dot = k.rfind('.');
     if (dot == std::string::npos) break;
     k.resize(dot);
   }
   const std::string below = key_path(key) + ".";
-  for (const auto& [k, assignment] : *sets_)
-    if (k.rfind(below, 0) == 0) return "--set " + assignment;
+  for (const auto& [k, label] : *sets_)
+    if (k.rfind(below, 0) == 0) return label;
   const auto m = n.Mark();
   if (m.line < 0) return file_;
   return file_ + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
@@ -243,6 +244,41 @@ std::vector<std::string> Node::keys() {
     asked_->insert(k.back());
   }
   return k;
+}
+
+namespace {
+
+void collect_leaves(const YAML::Node& n, const std::string& prefix,
+                    std::vector<std::pair<std::string, YAML::Node>>& out) {
+  for (const auto& kv : n) {
+    const std::string k = prefix.empty() ? kv.first.Scalar() : prefix + "." + kv.first.Scalar();
+    if (kv.second.IsMap() && kv.second.size() > 0)
+      collect_leaves(kv.second, k, out);
+    else
+      out.emplace_back(k, kv.second);
+  }
+}
+
+}  // namespace
+
+std::vector<Node::Leaf> Node::leaves() {
+  std::vector<Leaf> out;
+  if (!node_.IsMap()) return out;
+  for (const auto& kv : node_) asked_->insert(kv.first.Scalar());
+  std::vector<std::pair<std::string, YAML::Node>> found;
+  collect_leaves(node_, "", found);
+  for (const auto& [key, value] : found) {
+    std::string text;
+    if (value.IsScalar()) {
+      text = value.Scalar();
+    } else if (!value.IsNull()) {
+      YAML::Emitter e;
+      e << YAML::Flow << value;
+      text = e.c_str();
+    }
+    out.push_back({key, text, where(key, value)});
+  }
+  return out;
 }
 
 void Node::finish() const {

@@ -31,8 +31,9 @@ class Node {
   // Applies one command-line `--set key.path=value` on top of this (top-level) mapping. The
   // value is YAML: a scalar, a list `[a, b]` or a mapping `{k: v}`; an empty value is the empty
   // string. Every later error about that key (type, range, unknown key) names the --set
-  // instead of the file. Throws ConfigError for a malformed assignment.
-  void set(const std::string& assignment);
+  // instead of the file, or `origin` when given (e.g. "experiments/methods.yaml:12 (method
+  // 'lfh-eta0.1')": an overlay read from a file). Throws ConfigError for a malformed assignment.
+  void set(const std::string& assignment, const std::string& origin = "");
 
   // A nested mapping; a missing key gives an empty mapping (all defaults).
   Node section(const std::string& key);
@@ -53,6 +54,14 @@ class Node {
   // count as asked for.
   std::vector<std::string> keys();
 
+  // Every leaf below this mapping as a key path relative to it ("learner.lr": nested mappings
+  // and dotted keys alike), its value as YAML text, and where it came from (file:line or the
+  // --set): a mapping of settings to lay on another config. Its keys count as asked for.
+  struct Leaf {
+    std::string key, value, where;
+  };
+  std::vector<Leaf> leaves();
+
   // Throws ConfigError on the first key in this mapping that no getter or section() asked for.
   void finish() const;
 
@@ -60,7 +69,7 @@ class Node {
   const std::string& file() const { return file_; }
 
  private:
-  using Sets = std::map<std::string, std::string>;  // key path -> the --set that wrote it
+  using Sets = std::map<std::string, std::string>;  // key path -> where the assignment that wrote it came from
   Node(YAML::Node node, std::string file, std::string path, std::shared_ptr<Sets> sets);
   std::string key_path(const std::string& key) const;
   // Where a key's value came from: "--set k=v" when a --set wrote it (or a mapping above

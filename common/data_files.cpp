@@ -29,6 +29,8 @@ Where where(DataKind k) {
       return {"prompts", LFH_SOURCE_TREE "/relabeler/prompts"};
     case DataKind::Page:
       return {"page", LFH_SOURCE_TREE "/actor/robot/page"};
+    case DataKind::Experiments:
+      return {"experiments", LFH_SOURCE_TREE "/experiments"};
   }
   return {"?", ""};
 }
@@ -55,7 +57,8 @@ std::string data_dir(DataKind kind) {
   std::string list;
   for (const auto& d : tried) list += (list.empty() ? "" : ", ") + d;
   throw Error(std::string("lfh's data files (") + w.name + ") are in none of " + list +
-              ": set LFH_DATA to a folder holding tasks/, assets/, prompts/ and page/ (cmake --install puts them in "
+              ": set LFH_DATA to a folder holding tasks/, assets/, prompts/, page/ and experiments/ (cmake --install "
+              "puts them in "
               "<prefix>/share/lfh)");
 }
 

@@ -72,11 +72,17 @@ UpgradeResult upgrade(const std::string& in, const std::string& out) {
       const auto id = topic_from_name(ch.topic);
       auto& c = channels[m.channel_id];
       if (c == 0) {
-        const auto& s = reader.schemas().at(ch.schema_id);
         auto meta = ch.metadata;
         if (id) meta["schema_version"] = std::to_string(kSchemaVersion);
-        c = 1 + w.add_channel(w.add_schema(s.name, s.encoding, id ? std::string(kIdlText) : s.data), ch.topic,
-                              ch.message_encoding, meta);
+        // Schema id 0 is MCAP's "no schema" (a recorder that stores none); an lfh topic gets this
+        // build's IDL, any other channel stays without one.
+        const auto s = reader.schemas().find(ch.schema_id);
+        uint16_t schema = 0;
+        if (id)
+          schema = w.add_schema(topic_info(*id).type_name, "omgidl", kIdlText);
+        else if (s != reader.schemas().end())
+          schema = w.add_schema(s->second.name, s->second.encoding, s->second.data);
+        c = 1 + w.add_channel(schema, ch.topic, ch.message_encoding, meta);
       }
       const uint32_t v = id ? cdr::schema_version(m.data.data(), m.data.size()) : kSchemaVersion;
       const std::string where = in + ": message " + std::to_string(m.sequence) + " on " + ch.topic;
@@ -183,8 +189,13 @@ ReplayResult replay(Participant& p, const ReplayOptions& o, Heartbeat* heartbeat
     if (!id) {
       spdlog::warn("replay: skipping channel '{}': not an lfh topic", ch.topic);
     } else if (std::find(wanted.begin(), wanted.end(), *id) != wanted.end()) {
-      const auto& schema = file.schemas().at(ch.schema_id);
-      if (schema.data != kIdlText)
+      const auto schema = file.schemas().find(ch.schema_id);
+      if (schema == file.schemas().end())
+        spdlog::warn(
+            "replay: the recording holds no schema for {} (schema id {}); its samples go out as they are, and "
+            "readers refuse any of another schema version",
+            ch.topic, ch.schema_id);
+      else if (schema->second.data != kIdlText)
         spdlog::warn(
             "replay: the recording's IDL for {} differs from this build's; samples of another schema "
             "version will be refused by readers",

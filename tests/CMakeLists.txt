@@ -42,6 +42,8 @@ lfh_add_test(test_cdr_decode quick SOURCES common/test_cdr_decode.cpp)
 lfh_add_test(test_work quick SOURCES common/test_work.cpp)
 target_include_directories(test_messages PRIVATE ${PROJECT_BINARY_DIR}/idl)
 add_dependencies(test_messages lfh_idl_generate)
+target_include_directories(test_cdr_decode PRIVATE ${PROJECT_BINARY_DIR}/idl)  # the IDL text a recording holds
+add_dependencies(test_cdr_decode lfh_idl_generate)
 lfh_add_test(test_transport slow SOURCES common/test_transport.cpp DEPENDS lfh-test-peer)
 lfh_add_test(test_record_replay slow SOURCES tools/test_record_replay.cpp
   DEPENDS lfh-record lfh-replay lfh-status)
@@ -61,6 +63,11 @@ lfh_add_test(test_sim quick SOURCES actor/test_sim.cpp)
 target_link_libraries(test_sim PRIVATE lfh_sim)
 lfh_add_test(test_expert slow SOURCES actor/test_expert.cpp)
 target_link_libraries(test_expert PRIVATE lfh_actor)
+lfh_add_test(test_learner_verdict quick SOURCES actor/test_learner_verdict.cpp)
+target_link_libraries(test_learner_verdict PRIVATE lfh_actor)
+
+lfh_add_test(test_runner quick SOURCES runner/test_runner.cpp)
+target_link_libraries(test_runner PRIVATE lfh_runner)
 
 lfh_add_test(test_rules quick SOURCES relabeler/test_rules.cpp)
 target_link_libraries(test_rules PRIVATE lfh_relabel)

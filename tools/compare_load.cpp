@@ -74,15 +74,33 @@ void read_metrics(const fs::path& path, int k, RunData& r) {
   }
 }
 
-RunData load_run(const fs::path& sd, int seed, const std::map<int, Eval>& init) {
-  RunData r;
-  r.run.seed = seed;
+// `dir`'s step_NNNNNN.json evaluations into `run`, after its step 0 from `init` (by seed, or -1).
+void load_evals(const fs::path& dir, int seed, const std::map<int, Eval>& init, SeedRun& run) {
+  run.seed = seed;
   const auto i = init.count(seed) ? init.find(seed) : init.find(-1);
-  if (i != init.end()) r.run.evals[0] = i->second;
-  if (fs::is_directory(sd / "eval"))
-    for (const auto& f : fs::directory_iterator(sd / "eval"))
+  if (i != init.end()) run.evals[0] = i->second;
+  if (fs::is_directory(dir))
+    for (const auto& f : fs::directory_iterator(dir))
       if (f.path().extension() == ".json" && step_of(f.path()) > 0 && fs::file_size(f.path()) > 0)
-        r.run.evals[step_of(f.path())] = eval_of(f.path());
+        run.evals[step_of(f.path())] = eval_of(f.path());
+}
+
+// `dir`'s init.json / init_seedK.json into `init`; the suite they name into `suite`.
+void load_inits(const fs::path& dir, std::map<int, Eval>& init, std::string* suite = nullptr) {
+  if (!fs::is_directory(dir)) return;
+  for (const auto& f : fs::directory_iterator(dir)) {
+    const std::string n = f.path().stem().string();
+    if (f.path().extension() != ".json" || fs::file_size(f.path()) == 0) continue;
+    if (n == "init") init[-1] = eval_of(f.path());
+    if (n.rfind("init_seed", 0) == 0) init[std::stoi(n.substr(9))] = eval_of(f.path());
+    if (suite && (n == "init" || n.rfind("init_seed", 0) == 0)) *suite = read_json(f.path()).value("suite", "");
+  }
+}
+
+RunData load_run(const fs::path& sd, int seed, const Comparison& c) {
+  RunData r;
+  load_evals(sd / "eval", seed, c.init, r.run);
+  if (!c.retain_suite.empty()) load_evals(sd / "eval" / "retain", seed, c.retain_init, r.retain);
   int k = 0;
   if (fs::exists(sd / "config.yaml")) k = load_config((sd / "config.yaml").string()).actor.k;
   if (fs::exists(sd / "metrics.jsonl")) read_metrics(sd / "metrics.jsonl", k, r);
@@ -104,13 +122,8 @@ Comparison load_comparison(const std::string& run_dir, const std::string& suite,
   c.suite_name = suite;
   c.suite = tasks::load_suite(tasks::suite_path(suite), actor::Env::tabletop_vocabulary());
   const fs::path sdir = fs::path(run_dir) / suite;
-  if (fs::is_directory(sdir / "eval"))
-    for (const auto& f : fs::directory_iterator(sdir / "eval")) {
-      const std::string n = f.path().stem().string();
-      if (f.path().extension() != ".json" || fs::file_size(f.path()) == 0) continue;
-      if (n == "init") c.init[-1] = eval_of(f.path());
-      if (n.rfind("init_seed", 0) == 0) c.init[std::stoi(n.substr(9))] = eval_of(f.path());
-    }
+  load_inits(sdir / "eval", c.init);
+  load_inits(sdir / "eval" / "retain", c.retain_init, &c.retain_suite);
   for (const auto& m : methods) {
     MethodData d;
     d.name = m;
@@ -125,7 +138,7 @@ Comparison load_comparison(const std::string& run_dir, const std::string& suite,
       }
     std::sort(seeds.begin(), seeds.end());
     for (const auto& [seed, path] : seeds) {
-      RunData r = load_run(path, seed, c.init);
+      RunData r = load_run(path, seed, c);
       if (r.run.evals.size() > 1 || (r.run.evals.size() == 1 && !r.run.evals.count(0))) d.runs.push_back(std::move(r));
     }
     c.methods.push_back(std::move(d));

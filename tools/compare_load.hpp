@@ -4,6 +4,9 @@
 //   RUN_DIR/SUITE/METHOD/seedK/metrics.jsonl          per learner step: rollouts, groups kept,
 //                                                     what the relabels named, the hindsight ratio
 //   RUN_DIR/SUITE/METHOD/seedK/config.yaml            the run's config (its K), read as processes do
+//   RUN_DIR/SUITE/eval/retain/init*.json, RUN_DIR/SUITE/METHOD/seedK/eval/retain/step_NNNNNN.json
+//                                                     the same on the plan's retention suite
+//                                                     (pretrained goals: forgetting), when there
 // and the suite's tasks through tasks::load_suite. A file that is there but broken is an error
 // naming it; a run without evaluations after step 0 is not a seed yet.
 #pragma once
@@ -20,6 +23,7 @@ namespace lfh::compare {
 
 struct RunData {
   SeedRun run;                                 // evaluations by step (0: the initial policy's)
+  SeedRun retain;                              // the same on the retention suite (empty without one)
   std::map<int, int64_t> rollouts;             // learner step -> rollouts collected by then
   std::map<int, double> kept;                  // learner step -> share of groups with gradient
   std::vector<std::array<double, 3>> ratio_q;  // the hindsight ratio's q10/q50/q90, per step with hindsight
@@ -36,6 +40,8 @@ struct Comparison {
   std::string run_dir, suite_name;
   tasks::Suite suite;
   std::map<int, Eval> init;  // seed -> the initial policy's evaluation; -1: the one of every seed
+  std::string retain_suite;  // the retention suite the evaluations name ("" : none)
+  std::map<int, Eval> retain_init;
   std::vector<MethodData> methods;
   const MethodData* find(const std::string& m) const;
 };

@@ -334,6 +334,79 @@ std::string task_table(const Comparison& c, int last) {
   return s;
 }
 
+// The runs of `d` finished at `last` that were also evaluated on the retention suite after step 0.
+std::vector<SeedRun> retained(const MethodData* d, int last) {
+  std::vector<SeedRun> out;
+  if (!d) return out;
+  for (const auto& r : d->runs)
+    if (r.run.evals.count(last) && r.retain.evals.size() > (r.retain.evals.count(0) ? 1u : 0u)) out.push_back(r.retain);
+  return out;
+}
+
+MeanSe retention_final(const MethodData* d, int last, int n_last) {
+  std::vector<double> finals;
+  for (const auto& r : retained(d, last)) finals.push_back(final_success(r, n_last));
+  return mean_se(finals);
+}
+
+std::pair<int, int> retain_init(const Comparison& c, const std::string& task = "") {
+  int k = 0, n = 0;
+  for (const auto& [seed, e] : c.retain_init) {
+    const auto kn = task.empty() ? std::make_pair(e.successes, e.episodes)
+                                 : (e.tasks.count(task) ? e.tasks.at(task) : std::make_pair(0, 0));
+    k += kn.first;
+    n += kn.second;
+  }
+  return {k, n};
+}
+
+// A sentence for the headline: the headline method's and its reference's retention.
+std::string retention_headline(const Comparison& c, const ReportOptions& o, int last) {
+  if (c.retain_suite.empty()) return "";
+  const std::string h = headline_method(o), ref = reference_for(h, c);
+  const MeanSe mh = retention_final(c.find(h), last, o.last), mr = retention_final(c.find(ref), last, o.last);
+  if (mh.n == 0) return "";
+  const auto [k, n] = retain_init(c);
+  return fmt::format(" Retention on {} (pretrained goals): {} {}{}, the initial policy {}.", c.retain_suite, h, pm(mh),
+                     mr.n && ref != h ? fmt::format(" against {} {}", ref, pm(mr)) : "", f3(rate({k, n})));
+}
+
+// What each method kept of the pretrained goals: final success on the retention suite (the same
+// definition as the suite's), its change from the initial policy, per task at the last evaluation.
+std::string retention_table(const Comparison& c, const ReportOptions& o, int last) {
+  if (c.retain_suite.empty()) return "";
+  std::set<std::string> task_ids;
+  for (const auto& [seed, e] : c.retain_init)
+    for (const auto& [id, kn] : e.tasks) task_ids.insert(id);
+  const auto [ik, in] = retain_init(c);
+  std::string s = fmt::format(
+      "Retention on {} (pretrained goals evaluated beside every checkpoint: what the update keeps; a method that "
+      "learns the held-out goals by erasing these has not won). Initial policy {} ({}/{}):\n\n"
+      "| method | seeds | final retention | Δ vs initial | paired Δ vs reference |",
+      c.retain_suite, f3(rate({ik, in})), ik, in);
+  for (const auto& t : task_ids) s += " " + t + " |";
+  s += "\n|---|---|---|---|---|";
+  for (size_t i = 0; i < task_ids.size(); ++i) s += "---|";
+  s += "\n";
+  bool any = false;
+  for (const auto& m : o.methods) {
+    const MethodData* d = c.find(m);
+    const auto runs = retained(d, last);
+    if (runs.empty()) continue;
+    any = true;
+    const MeanSe f = retention_final(d, last, o.last);
+    const std::string ref = reference_for(m, c);
+    const auto ref_runs = retained(c.find(ref), last);
+    const std::string paired =
+        ref != m && !ref_runs.empty() ? paired_text(paired_difference(runs, ref_runs, o.last)) : "-";
+    s += fmt::format("| {} | {} | {} | {} | {} |", m, f.n, pm(f),
+                     in ? fmt::format("{:+.3f}", f.mean - rate({ik, in})) : "-", paired);
+    for (const auto& t : task_ids) s += " " + f3(rate(pooled_last(runs, t))) + " |";
+    s += "\n";
+  }
+  return any ? s : "";
+}
+
 std::string step_table(const Comparison& c) {
   std::set<int> steps;
   std::map<std::string, std::map<int, MeanSe>> per;
@@ -454,7 +527,7 @@ std::string summary(const Comparison& c, const ReportOptions& o) {
   }
   const auto [ik, in] = init_of(c);
   std::string s = "# " + fs::path(c.run_dir).filename().string() + " / " + c.suite_name + "\n\n";
-  s += headline(c, o, rows) + "\n\n" + definitions(c, o) + "\n";
+  s += headline(c, o, rows) + retention_headline(c, o, last) + "\n\n" + definitions(c, o) + "\n";
   s += in ? fmt::format("Initial policy on {}: {:.3f} ({}/{} episodes).\n\n", c.suite_name, rate({ik, in}), ik, in)
           : "No evaluation of the initial policy yet.\n\n";
   if (in_progress)
@@ -466,6 +539,7 @@ std::string summary(const Comparison& c, const ReportOptions& o) {
   const std::string ref = headline_method(o) == "" ? "grpo" : reference_for(headline_method(o), c);
   if (const std::string r = resolution(c, ref, last); !r.empty()) s += r + "\n";
   s += task_table(c, last) + "\n" + step_table(c);
+  if (const std::string t = retention_table(c, o, last); !t.empty()) s += "\n" + t;
   if (const std::string t = transfer_table(c, last); !t.empty()) s += "\n" + t;
   s += "\nPlots: success.png (against rollouts, min–max over seeds), success_se.png (against the learner step, ± SE), "
        "groups_kept.png.\n";

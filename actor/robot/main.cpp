@@ -299,8 +299,8 @@ int body(int argc, char** argv) {
         heartbeat.set_counter("episodes_aborted", aborted);
         store.abort_episode(i, e.trajectory, e.why);
         desk.note("episode " + std::to_string(i + 1) + " aborted (" + e.why + "): it is rolled again");
-        spdlog::warn("episode {} of {} aborted: {} (kept in {}/aborted, never trained on)", i + 1, g->group_id, e.why,
-                     dir);
+        spdlog::warn("episode {} of {} aborted: {}, the arm {} (kept in {}/aborted, never trained on)", i + 1,
+                     g->group_id, e.why, rig.arm->at_home() ? "at its home pose" : "away from its home pose", dir);
         if (shutdown::requested()) stopped = true;
         continue;
       }

@@ -16,6 +16,7 @@
 #include "common/read_recording.hpp"
 #include "common/recording.hpp"
 #include "common/topics.hpp"
+#include "lfh_idl_text.hpp"
 #include "tests/support/process.hpp"
 #include "tests/support/samples.hpp"
 
@@ -150,5 +151,69 @@ TEST_CASE("a recording of another schema version is refused by name; a mixed one
   CHECK_THROWS_WITH(recording::upgrade(future, none),
                     Contains("schema version " + std::to_string(kSchemaVersion + 1)) && Contains("cannot upgrade"));
   CHECK_FALSE(std::filesystem::exists(none));
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("a channel without a schema (MCAP's schema id 0) is upgraded and replayed", "[cdr]") {
+  Domain d(test::on_domain(16));
+  Participant p(d, "cdr0");
+  TrajectoryGroup old = test::make_group(2, 2, 3, 1002);
+  old.schema_version = 2;
+  old.incarnation.clear();
+  old.settings.clear();
+  for (auto& t : old.trajectories)
+    for (auto& s : t.steps) s.human = false;
+  const auto old_bytes = cdr::encode(old, 2);
+  const auto dir = std::filesystem::temp_directory_path() / ("lfh-schema0-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string in = (dir / "noschema.mcap").string();
+  {
+    mcap::Writer w(in);
+    const uint16_t g = w.add_channel(0, topic_info(TopicId::TrajectoryGroup).name, "cdr", {});
+    const uint16_t o = w.add_channel(0, "/camera/notes", "json", {});
+    const std::string note = "{}";
+    w.write(g, 1, 1, old_bytes.data(), old_bytes.size());
+    w.write(o, 2, 2, reinterpret_cast<const uint8_t*>(note.data()), note.size());
+    w.close();
+  }
+  const std::string out = (dir / "upgraded.mcap").string();
+  const auto u = recording::upgrade(in, out);
+  CHECK(u.upgraded == 1);
+  CHECK(u.unchanged == 1);
+  {
+    mcap::Reader r(out);
+    mcap::Message m;
+    while (r.next(m)) {
+    }
+    REQUIRE(r.channels().size() == 2);
+    for (const auto& [id, ch] : r.channels()) {
+      if (ch.topic == "/camera/notes") {
+        CHECK(ch.schema_id == 0);  // stays without one
+      } else {
+        REQUIRE(r.schemas().count(ch.schema_id) == 1);  // an lfh topic gets this build's IDL
+        CHECK(r.schemas().at(ch.schema_id).data == kIdlText);
+      }
+    }
+  }
+  const Recorded back = read_recording(out);
+  REQUIRE(back.groups.size() == 1);
+  CHECK(back.groups[0].group_id == old.group_id);
+  CHECK(back.skipped == 1);
+
+  // Replayed: the upgraded group goes out (no reader is waited for), the other channel is skipped.
+  recording::ReplayOptions ro;
+  ro.path = out;
+  ro.rate = 0;
+  ro.wait_readers = 0;
+  const auto res = recording::replay(p, ro, nullptr, {});
+  CHECK(res.messages == 1);
+  CHECK(res.skipped == 1);
+  CHECK_FALSE(res.problem);
+  // And the file as it was (a schema-less lfh channel of an old version): each message published
+  // or skipped by name (Cyclone may refuse the old layout), never an exception.
+  recording::ReplayResult raw;
+  ro.path = in;
+  REQUIRE_NOTHROW(raw = recording::replay(p, ro, nullptr, {}));
+  CHECK(raw.messages + raw.skipped == 2);
   std::filesystem::remove_all(dir);
 }

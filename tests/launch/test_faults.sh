@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Faults as a tested property: a tiny LfH run launched through lib.sh's lfh_train_run with
-# supervision on (LFH_RESTART=1) while a seeded schedule kills (SIGKILL) and stops (SIGSTOP: a
+# Faults as a tested property: a tiny LfH run of a plan run by lfh-experiment with its
+# supervision restarting (supervision.restart) while a seeded schedule kills (SIGKILL) and stops (SIGSTOP: a
 # hung process, found from its heartbeat) the learner, the actor and the relabeler, each both
 # ways, at points the seed draws. The run must finish with every step's metrics line exactly
 # once, version = step, and no process of it left behind. Checkpoints are kept only at the end
@@ -21,26 +21,25 @@ learner: {algorithm: lfh, groups_per_step: 2, epochs: 1, micro_batch: 64, global
 actor: {suite: heldout_compose, k: 2, groups_per_version: 2, max_steps: 6, seed: 3}
 relabeler: {mode: lfh, selection: all, backend: oracle}
 YAML
-# The launcher: lib.sh's run of one method, supervised with restarts.
-cat > "$dir/run.sh" << 'RUN'
-set -euo pipefail
-cd "$SRC"
-source launch_scripts/lib.sh
-lfh_setup faults "$CONFIG" 59
-trap lfh_interrupted INT TERM
-lfh_method lfh
-RUN_SETS=()
-lfh_train_run lfh "$RUN_DIR" "$PART" "$SRC/data/base_policy" "$STEPS" "$RUN_DIR/logs"
-RUN
-SRC="$src" CONFIG="$dir/c.yaml" RUN_DIR="$dir/run" PART="$part" STEPS=$steps LFH_BIN="$bin" LFH_SKIP_INSTALL=1 \
-  LFH_RUNS="$dir/runs" LFH_RESTART=1 LFH_STALE_S=8 LFH_RESTART_CAP_S=2 LFH_TORCH_THREADS=1 LFH_STOP_S=20 \
-  bash "$dir/run.sh" > "$dir/launcher.log" 2>&1 &
+# The launcher: a plan of one run, supervised with restarts, no evaluations.
+cat > "$dir/plan.yaml" << YAML
+config: $dir/c.yaml
+init: $src/data/base_policy
+suites: [heldout_compose]
+seeds: [3]
+methods: [lfh]
+evaluate: false
+torch_threads: 1
+supervision: {restart: true, stale_s: 8, restart_cap_s: 2, stop_s: 20}
+YAML
+rd="$dir/runs/faults/heldout_compose/lfh/seed3"
+"$bin/lfh-experiment" run "$dir/plan.yaml" --experiment faults --runs "$dir/runs" --no-report > "$dir/launcher.log" 2>&1 &
 launcher=$!
 pids+=($launcher)
 on_fail() { tail -n 20 "$dir/launcher.log"; }
 
-steps_done() { [ -s "$dir/run/metrics.jsonl" ] && wc -l < "$dir/run/metrics.jsonl" || echo 0; }
-pid_of() { pgrep -f "lfh-$1 .*--experiment $part( |$)" | head -n 1; }
+steps_done() { [ -s "$rd/metrics.jsonl" ] && wc -l < "$rd/metrics.jsonl" || echo 0; }
+pid_of() { pgrep -f "lfh-$1 --config $rd/config.yaml" | head -n 1; }
 injected=0 recovered=0
 : > "$dir/faults.tsv"
 while [ "$injected" -lt "$faults" ] && kill -0 "$launcher" 2> /dev/null; do
@@ -72,13 +71,13 @@ for _ in $(seq 1 600); do kill -0 "$launcher" 2> /dev/null || break; sleep 0.5; 
 kill -0 "$launcher" 2> /dev/null && fail "the run did not finish"
 wait "$launcher" || fail "the launcher exited with code $?"
 [ "$injected" -ge 3 ] || fail "only $injected faults were injected (the run was too quick for the schedule)"
-jq -se --argjson n $steps '[.[].step] == [range(1; $n + 1)]' "$dir/run/metrics.jsonl" > /dev/null ||
-  fail "steps not exactly once: $(jq -c .step "$dir/run/metrics.jsonl" | tr '\n' ' ')"
-jq -se 'all(.version == .step)' "$dir/run/metrics.jsonl" > /dev/null ||
-  fail "version != step: $(jq -c '[.step, .version]' "$dir/run/metrics.jsonl" | tr '\n' ' ')"
-left=$(pgrep -f -- "--experiment $part( |$)" || true)
+jq -se --argjson n $steps '[.[].step] == [range(1; $n + 1)]' "$rd/metrics.jsonl" > /dev/null ||
+  fail "steps not exactly once: $(jq -c .step "$rd/metrics.jsonl" | tr '\n' ' ')"
+jq -se 'all(.version == .step)' "$rd/metrics.jsonl" > /dev/null ||
+  fail "version != step: $(jq -c '[.step, .version]' "$rd/metrics.jsonl" | tr '\n' ' ')"
+left=$(pgrep -f -- "$rd/config.yaml" || true)
 [ -z "$left" ] || fail "processes left behind: $left"
-restarts=$(grep -c "starting it again\|resuming it in\|killing it to start it again" "$dir/launcher.log" || true)
+restarts=$(grep -c "starting it again" "$dir/launcher.log" || true)
 times=$(paste <(cut -f1 "$dir/faults.tsv") "$dir/recovered.txt" | awk '{ printf "%.0f ", $2 - $1 }')
 echo "test_faults: ok (seed $seed: $injected faults injected: $(cut -f2,3 "$dir/faults.tsv" | tr '\t\n' ' ;'), $recovered recovered," \
   "$restarts restarts by the supervision; seconds from each fault to the next step: $times; $steps steps exactly once, version = step)"

@@ -4,7 +4,8 @@
 # per seed (the mean of its last 3 evaluations), mean ± SE over seeds (one seed says so), groups
 # kept, the area, paired differences, each method's GRPO reference (like for like in dual clip
 # and noise), the ratio, the share of relabels that name a goal of the suite, the hindsight
-# ratio's quantiles, the per-task table, what the relabels reach, runs in progress, the plots.
+# ratio's quantiles, the per-task table, what the relabels reach, runs in progress, the plots,
+# and retention (the pretrained goals evaluated beside every checkpoint) in the headline and its table.
 # Usage: test_report.sh SOURCE_DIR BIN_DIR
 set -euo pipefail
 src="$1"
@@ -127,4 +128,35 @@ grep -q "^1 run(s) not yet evaluated at step 10" "$dir/out2.md" || fail "runs in
 "$src/launch_scripts/report_comparison.sh" "$dir/cmp" "$suite" grpo lfh-dual3 > "$dir/out3.md" 2> "$dir/err"
 [ "$(grep -m1 '^| lfh-dual3 |' "$dir/out3.md" | cut -d'|' -f7 | tr -d ' ')" = grpo ] ||
   fail "lfh-dual3 without grpo-dual3: $(grep '^| lfh-dual3 |' "$dir/out3.md")"
+! grep -q "Retention" "$dir/out.md" || fail "a retention section without retention evaluations"
+
+# Retention: two pretrained goals evaluated beside every checkpoint (RUN/eval/retain/). Initial
+# 18/20; GRPO's runs end 0.8 and 0.7 (0.750 ± 0.050, −0.150), LfH's 0.2 and 0.2 (−0.700), paired
+# against GRPO −0.6 and −0.5.
+retain() {  # retain OUT RATE_PICK_GREEN RATE_PUSH_BLUE_FWD
+  mkdir -p "$(dirname "$1")"
+  jq -n --argjson a "$2" --argjson b "$3" '{suite: "retain", result: {success_rate: (($a + $b) / 2), episodes: 20,
+    tasks: {pick_green: {successes: ($a * 10 | round), episodes: 10}, push_blue_fwd: {successes: ($b * 10 | round), episodes: 10}}}}' > "$1"
+}
+retain "$sdir/eval/retain/init.json" 0.8 1.0
+retain "$sdir/grpo/seed1/eval/retain/step_000005.json" 0.8 1.0
+retain "$sdir/grpo/seed1/eval/retain/step_000010.json" 0.6 0.8
+retain "$sdir/grpo/seed2/eval/retain/step_000005.json" 0.8 0.8
+retain "$sdir/grpo/seed2/eval/retain/step_000010.json" 0.6 0.6
+for s in 1 2; do
+  retain "$sdir/lfh/seed$s/eval/retain/step_000005.json" 0.2 0.4
+  retain "$sdir/lfh/seed$s/eval/retain/step_000010.json" 0 0.2
+done
+"$src/launch_scripts/report_comparison.sh" "$dir/cmp" "$suite" grpo lfh > "$dir/out4.md" 2> "$dir/err" ||
+  fail "the report with retention failed: $(cat "$dir/err")"
+grep -q "Retention on retain (pretrained goals): lfh 0.200 ± 0.000 against grpo 0.750 ± 0.050, the initial policy 0.900." \
+  "$dir/out4.md" || fail "no retention in the headline: $(grep -m1 Headline "$dir/out4.md")"
+grep -q "^Retention on retain .*Initial policy 0.900 (18/20):" "$dir/out4.md" || fail "retention table head: $(grep -m1 '^Retention' "$dir/out4.md")"
+grep -qx "| method | seeds | final retention | Δ vs initial | paired Δ vs reference | pick_green | push_blue_fwd |" "$dir/out4.md" ||
+  fail "retention columns: $(grep -m1 'final retention' "$dir/out4.md")"
+grep -qx "| grpo | 2 | 0.750 ± 0.050 | -0.150 | - | 0.600 | 0.700 |" "$dir/out4.md" || fail "grpo retention: $(grep '^| grpo | 2 | 0.750' "$dir/out4.md")"
+grep -q "^| lfh | 2 | 0.200 ± 0.000 | -0.700 | -0.550 ± 0.050 \[.*\] | 0.000 | 0.200 |$" "$dir/out4.md" ||
+  fail "lfh retention: $(grep '^| lfh | 2 | 0.200' "$dir/out4.md")"
+# The suite's own figures are unchanged by it.
+[ "$(row grpo)" = "$(grep -m1 '^| grpo |' "$dir/out4.md")" ] || fail "retention changed the main table"
 echo "test_report: passed"

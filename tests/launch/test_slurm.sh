@@ -124,11 +124,21 @@ submit "$dir/run2" --wait > /dev/null || fail "the resubmission failed: $(tail -
   fail "after scancel at step $done_steps and resubmission the steps are '$(metric_steps "$dir/run2")', not 1..20 once each"
 grep -q "resumed from" "$dir/run2/logs/learner.log" || fail "the resubmission did not resume"
 
-# 3. The comparison as a job array (one method x one seed here): trained, then every checkpoint
-# evaluated, in run_comparison.sh's layout.
-(cd "$src" && LFH_METHODS=grpo LFH_SEEDS=1 LFH_EVAL_EPISODES=1 sbatch --parsable --wait --array=0 \
-  --export=ALL,LFH_BIN="$bin",LFH_SRC="$src",LFH_TORCH_THREADS=1 -o "$dir/cmp-%A_%a.out" \
-  launch_scripts/slurm/comparison.sbatch "$dir/tiny.yaml" "$dir/cmp" heldout_compose > /dev/null) ||
+# 3. A plan's runs as a job array (one method x one seed here): trained, then every checkpoint
+# evaluated, in lfh-experiment's layout.
+cat > "$dir/plan.yaml" << EOF
+experiment: cmp
+config: $dir/tiny.yaml
+init: $src/data/base_policy
+suites: [heldout_compose]
+seeds: [1]
+methods: [grpo]
+eval_episodes: 1
+torch_threads: 1
+EOF
+[ "$("$bin/lfh-experiment" runs "$dir/plan.yaml" --runs "$dir" | wc -l)" = 1 ] || fail "lfh-experiment runs: not one run"
+(cd "$src" && sbatch --parsable --wait --array=0 --export=ALL,LFH_BIN="$bin",LFH_SRC="$src" \
+  -o "$dir/cmp-%A_%a.out" launch_scripts/slurm/comparison.sbatch "$dir/plan.yaml" --runs "$dir" > /dev/null) ||
   fail "the comparison array failed: $(cat "$dir"/cmp-*.out)"
 rd="$dir/cmp/heldout_compose/grpo/seed1"
 [ "$(metric_steps "$rd")" = "1 2 3 " ] || fail "comparison run steps: '$(metric_steps "$rd")' $(cat "$dir"/cmp-*.out)"

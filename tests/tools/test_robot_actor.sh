@@ -92,6 +92,7 @@ await "$ready" 2 30
 # Emergency stop mid-episode: aborted, kept aside, rolled again after release and homing.
 press r
 await "episode 2 running" 1 30
+sleep 1  # (the arm has moved, most often: the prompt after the release says where it is either way)
 press e
 await "EMERGENCY STOP engaged" 1 30
 await "aborted (emergency stop)" 1 30
@@ -99,15 +100,24 @@ await "aborted (emergency stop)" 1 30
 press r  # refused while the stop is engaged
 await "release it first" 1 10
 press x
-await "$away" 2 30  # released: still where the stop left it
+# Released: the arm stays where the stop left it, and the prompt says so (on a loaded host the
+# stop may come before the arm left its home pose).
+if grep -q "aborted: emergency stop, the arm away from its home pose" "$dir/actor.log"; then
+  await "$away" 2 30
+else
+  grep -q "aborted: emergency stop, the arm at its home pose" "$dir/actor.log" ||
+    fail "the abort's log line does not say where the arm is"
+  await "$ready" 3 30
+fi
 
 # The actor dies mid-group; a restart resumes the same group at episode 2.
 kill -KILL "$actor"
 wait "$actor" 2> /dev/null || true
 exec 7>&-
+ready_before=$(count "$ready")
 start_actor
 await "resuming group $group (1 of 2 episodes on disk" 1 120
-await "$ready" 3 60
+await "$ready" $((ready_before + 1)) 60
 press r
 await "episode 2 over" 1 60
 press f
