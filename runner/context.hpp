@@ -21,12 +21,21 @@ struct Context {
   int torch_threads = 2;
   std::unique_ptr<Domain> domain;
   std::map<int, std::string> inits;  // by seed: the initial checkpoint, made before the lanes start
+  // The build a run is trained by: a hash of the binaries its processes run (build_id). A run
+  // records it (RUN/build.json); one trained by another build is not continued, and lfh-compare
+  // pairs only runs of one build.
+  std::string build;
 
   std::string tool(const std::string& name) const { return bin + "/" + name; }
   // The environment of every process: its torch threads, and one thread for OpenMP and
   // llvmpipe (several libtorch processes and the renderer share the cores).
   std::vector<std::string> env() const;
 };
+
+// A hash (FNV-1a, 64 bits, hex) of the contents of lfh-learner, lfh-actor, lfh-relabeler and
+// lfh-eval in `bin`: two runs with the same id ran the same code. Throws lfh::Error naming a
+// binary it cannot read.
+std::string build_id(const std::string& bin);
 
 // Thrown by a stage that stopped because SIGINT/SIGTERM asked the runner to (its processes
 // stopped cleanly first).

@@ -64,6 +64,8 @@ void set_up(Context& ctx) {
   std::ofstream(ctx.config) << dump_config(c);
   fs::copy_file(ctx.plan.file, ctx.run_dir + "/plan.yaml", fs::copy_options::overwrite_existing);
   ctx.bin = own_folder();
+  ctx.build = build_id(ctx.bin);
+  say("build " + ctx.build + " (" + ctx.bin + ")");
   const bool side_by_side = ctx.plan.lanes > 1 && cells(ctx.plan).size() > 1;
   ctx.torch_threads = ctx.plan.torch_threads > 0 ? ctx.plan.torch_threads : side_by_side ? 1 : 2;
   ctx.domain = std::make_unique<Domain>(c.transport);

@@ -206,6 +206,27 @@ void train_run(const Context& ctx, const Cell& cell, const std::string& init) {
     say(fmt::format("{} already has {} steps", cell.label, done));
     return;
   }
+  // One run, one build: steps of another build's code after these would be a second run under
+  // the first one's name (and its pairing with the other methods' runs would mix builds).
+  const fs::path build_file = rdir / "build.json";
+  const bool started = has_checkpoint(rdir / "checkpoints") || non_empty(metrics);
+  if (started && non_empty(build_file)) {
+    std::string had;
+    try {
+      had = nlohmann::json::parse(std::ifstream(build_file)).value("build", "");
+    } catch (const nlohmann::json::exception& e) {
+      throw Error(build_file.string() + ": not JSON (" + e.what() + ")");
+    }
+    if (!ctx.build.empty() && had != ctx.build)
+      throw Error(
+          fmt::format("{} was trained to step {} by build {}; these binaries are build {}: continuing it would mix two "
+                      "builds in one run. Finish it with that build's binaries (LFH_BIN), or move the run folder away",
+                      cell.label, done, had, ctx.build));
+  }
+  if (!ctx.build.empty()) {
+    nlohmann::json b = {{"build", ctx.build}, {"bin", ctx.bin}};
+    std::ofstream(build_file) << b.dump(2) << "\n";
+  }
   if (has_checkpoint(rdir / "checkpoints"))
     say(fmt::format("{} resumed from its newest checkpoint ({} steps in its metrics)", cell.label, done));
   const std::string config = (rdir / "config.yaml").string();

@@ -101,6 +101,12 @@ RunData load_run(const fs::path& sd, int seed, const Comparison& c) {
   RunData r;
   load_evals(sd / "eval", seed, c.init, r.run);
   if (!c.retain_suite.empty()) load_evals(sd / "eval" / "retain", seed, c.retain_init, r.retain);
+  if (fs::exists(sd / "build.json")) {
+    const auto j = read_json(sd / "build.json");
+    if (!j.is_object() || !j.contains("build") || !j["build"].is_string())
+      throw Error("lfh-compare: " + (sd / "build.json").string() + ": no \"build\" string in it");
+    r.run.build = r.retain.build = j["build"].get<std::string>();
+  }
   int k = 0;
   if (fs::exists(sd / "config.yaml")) k = load_config((sd / "config.yaml").string()).actor.k;
   if (fs::exists(sd / "metrics.jsonl")) read_metrics(sd / "metrics.jsonl", k, r);

@@ -172,7 +172,28 @@ struct Row {
   Paired paired;
   Efficiency eff;
   bool against_ref = false;
+  std::vector<std::string> unpaired;  // "s2 (build a / build b)": seeds left out of the pairing
 };
+
+// The runs of `method` and `reference` that may be set against each other: a seed whose two runs
+// were trained by different builds is left out of both (a seed does not reproduce across builds),
+// and said in `unpaired`. Runs without a recorded build pair with each other only.
+void same_build(std::vector<SeedRun>& method, std::vector<SeedRun>& reference, std::vector<std::string>& unpaired) {
+  std::map<int, std::string> ref_build;
+  for (const auto& r : reference) ref_build[r.seed] = r.build;
+  std::set<int> drop;
+  for (const auto& r : method) {
+    const auto it = ref_build.find(r.seed);
+    if (it != ref_build.end() && it->second != r.build) {
+      drop.insert(r.seed);
+      unpaired.push_back(fmt::format("s{} (build {} / {})", r.seed, r.build.empty() ? "unrecorded" : r.build,
+                                     it->second.empty() ? "unrecorded" : it->second));
+    }
+  }
+  const auto gone = [&](const SeedRun& r) { return drop.count(r.seed) > 0; };
+  method.erase(std::remove_if(method.begin(), method.end(), gone), method.end());
+  reference.erase(std::remove_if(reference.begin(), reference.end(), gone), reference.end());
+}
 
 Row row_of(const Comparison& c, const ReportOptions& o, const std::string& m, int last) {
   Row r;
@@ -184,11 +205,15 @@ Row row_of(const Comparison& c, const ReportOptions& o, const std::string& m, in
   r.final = mean_se(finals);
   r.area = area(runs);
   r.kept = mean_kept(*c.find(m));
-  const auto ref = finished(c.find(r.reference), last);
+  auto ref = finished(c.find(r.reference), last);
   if (r.reference != m && !ref.empty()) {
-    r.against_ref = true;
-    r.paired = paired_difference(runs, ref, o.last);
-    r.eff = efficiency(runs, ref, o.last, o.resamples, 1, o.redraw);
+    auto mine = runs;
+    same_build(mine, ref, r.unpaired);
+    r.against_ref = !mine.empty() && !ref.empty();
+    if (r.against_ref) {
+      r.paired = paired_difference(mine, ref, o.last);
+      r.eff = efficiency(mine, ref, o.last, o.resamples, 1, o.redraw);
+    }
   }
   return r;
 }
@@ -220,8 +245,8 @@ std::string headline(const Comparison& c, const ReportOptions& o, const std::vec
   if (it == rows.end()) return "**Headline**: no finished run of " + h + " yet.";
   const Row& r = *it;
   if (!r.against_ref)
-    return "**Headline**: " + h + ": final success " + pm(r.final) + "; no " + r.reference +
-           " run to set it against yet.";
+    return "**Headline**: " + h + ": final success " + pm(r.final) + "; no " + r.reference + " run " +
+           (r.unpaired.empty() ? "to set it against yet." : "of the same build to set it against.");
   const auto ref_row = std::find_if(rows.begin(), rows.end(), [&](const Row& x) { return x.method == r.reference; });
   int above = 0;
   for (double d : r.paired.diffs) above += d > 0;
@@ -284,6 +309,14 @@ std::string main_table(const Comparison& c, const ReportOptions& o, const std::v
   std::set<std::string> refs;
   for (const Row& r : rows) refs.insert(r.reference);
   s += "\n";
+  for (const Row& r : rows) {
+    if (r.unpaired.empty()) continue;
+    s += r.method + ": not paired with " + r.reference +
+         " where the two runs of a seed were trained by different "
+         "builds (a seed does not reproduce across builds):";
+    for (const auto& u : r.unpaired) s += " " + u;
+    s += ".\n";
+  }
   for (const auto& ref : refs) {
     const auto runs = finished(c.find(ref), last);
     if (runs.empty()) {
@@ -396,9 +429,11 @@ std::string retention_table(const Comparison& c, const ReportOptions& o, int las
     any = true;
     const MeanSe f = retention_final(d, last, o.last);
     const std::string ref = reference_for(m, c);
-    const auto ref_runs = retained(c.find(ref), last);
+    auto ref_runs = retained(c.find(ref), last), mine = runs;
+    std::vector<std::string> unpaired;
+    same_build(mine, ref_runs, unpaired);
     const std::string paired =
-        ref != m && !ref_runs.empty() ? paired_text(paired_difference(runs, ref_runs, o.last)) : "-";
+        ref != m && !ref_runs.empty() && !mine.empty() ? paired_text(paired_difference(mine, ref_runs, o.last)) : "-";
     s += fmt::format("| {} | {} | {} | {} | {} |", m, f.n, pm(f),
                      in ? fmt::format("{:+.3f}", f.mean - rate({ik, in})) : "-", paired);
     for (const auto& t : task_ids) s += " " + f3(rate(pooled_last(runs, t))) + " |";

@@ -22,6 +22,7 @@ struct Eval {
 struct SeedRun {
   int seed = 0;
   std::map<int, Eval> evals;
+  std::string build;  // the build that trained it (RUN/build.json; "" : not recorded)
 };
 
 struct MeanSe {

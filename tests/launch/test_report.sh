@@ -159,4 +159,19 @@ grep -q "^| lfh | 2 | 0.200 ± 0.000 | -0.700 | -0.550 ± 0.050 \[.*\] | 0.000 |
   fail "lfh retention: $(grep '^| lfh | 2 | 0.200' "$dir/out4.md")"
 # The suite's own figures are unchanged by it.
 [ "$(row grpo)" = "$(grep -m1 '^| grpo |' "$dir/out4.md")" ] || fail "retention changed the main table"
+
+# Seed 2's runs were trained by two builds: left out of every pairing (the paired Δ, the ratio's
+# bootstrap, retention's), and said; seed 1's pair is of one build.
+for m in grpo lfh; do echo '{"build": "00000000000000aa"}' > "$sdir/$m/seed1/build.json"; done
+echo '{"build": "00000000000000aa"}' > "$sdir/grpo/seed2/build.json"
+echo '{"build": "00000000000000bb"}' > "$sdir/lfh/seed2/build.json"
+"$src/launch_scripts/report_comparison.sh" "$dir/cmp" "$suite" grpo lfh > "$dir/out5.md" 2> "$dir/err" ||
+  fail "the report with builds failed: $(cat "$dir/err")"
+grep -qx "lfh: not paired with grpo where the two runs of a seed were trained by different builds (a seed does not reproduce across builds): s2 (build 00000000000000bb / 00000000000000aa)." "$dir/out5.md" ||
+  fail "the unpaired seed is not said: $(cat "$dir/out5.md")"
+[[ "$(grep -m1 '^| lfh |' "$dir/out5.md")" == *"| +0.200 (1 seed) | s1: +0.200 |"* ]] || fail "lfh paired over builds: $(grep -m1 '^| lfh |' "$dir/out5.md")"
+grep -q "^| lfh | 2 | 0.200 ± 0.000 | -0.700 | -0.600 (1 seed) |" "$dir/out5.md" || fail "retention paired over builds: $(grep '^| lfh | 2 | 0.200' "$dir/out5.md")"
+echo '{"bulid": 1}' > "$sdir/lfh/seed2/build.json"
+said="$("$src/launch_scripts/report_comparison.sh" "$dir/cmp" "$suite" grpo lfh 2>&1)" && fail "a broken build.json was taken"
+[[ "$said" == *"$sdir/lfh/seed2/build.json: no \"build\" string in it"* ]] || fail "unclear refusal of a broken build.json: '$said'"
 echo "test_report: passed"

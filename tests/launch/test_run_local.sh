@@ -70,6 +70,11 @@ done
 lines=$(wc -l < "$out")
 [ "$lines" -lt 150 ] || fail "$lines terminal lines for a two-step job (a log flood)"
 grep -q "lfh-experiment: done; see $sd/summary.md" "$out" || fail "no final line: $(tail -3 "$out")"
+# Every run records the build that trained it (what lfh-compare pairs by), the one the runner said.
+build=$(jq -r .build "$sd/grpo/seed1/build.json")
+[[ "$build" =~ ^[0-9a-f]{16}$ ]] && [ "$(jq -r .build "$sd/lfh-dec-fade/seed1/build.json")" = "$build" ] ||
+  fail "no build id in the runs: $(cat "$sd"/*/seed1/build.json)"
+grep -q "lfh-experiment: build $build " "$out" || fail "the runner did not say its build $build: $(head -5 "$out")"
 
 # Nothing it started outlives it.
 ! pgrep -f -- "$dir/runs" > /dev/null || fail "processes left running: $(pgrep -af -- "$dir/runs")"

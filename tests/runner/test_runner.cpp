@@ -385,3 +385,36 @@ echo "{\"suite\": \"$suite\", \"result\": {\"success_rate\": 0.5}}" > "$out"
   const std::string calls = read(bin + "/calls");
   CHECK(std::count(calls.begin(), calls.end(), '\n') == 6);
 }
+
+TEST_CASE("a run is continued only by the build that trained it", "[runner]") {
+  const std::string bin = test::scratch_dir() + "/buildbin";
+  fs::create_directories(bin);
+  for (const char* b : {"lfh-learner", "lfh-actor", "lfh-relabeler", "lfh-eval"})
+    write_script(bin + "/" + b, "exit 0\n");
+  const std::string id = build_id(bin);
+  CHECK(id.size() == 16);
+  CHECK(build_id(bin) == id);
+  write_script(bin + "/lfh-relabeler", "exit 1\n");  // one binary changed: another build
+  CHECK(build_id(bin) != id);
+  fs::remove(bin + "/lfh-eval");
+  CHECK_THROWS_WITH(build_id(bin), Contains(bin + "/lfh-eval"));
+
+  const std::string cfg = write("bd.yaml", "learner: {steps: 3}\nactor: {suite: heldout_push}\n");
+  Context ctx;
+  ctx.plan =
+      load_plan(write("bd_plan.yaml", "config: " + cfg + "\ninit: " + kBase + "\nmethods: [grpo]\n"), {}, book());
+  ctx.bin = bin;
+  ctx.build = "00000000000000aa";
+  ctx.run_dir = test::scratch_dir() + "/bd_run";
+  ctx.domain = std::make_unique<Domain>(test::on_domain(69));
+  const Cell cell = cells(ctx.plan).at(0);
+  const std::string rdir = ctx.run_dir + "/" + cell.label;
+  fs::create_directories(rdir);
+  std::ofstream(rdir + "/metrics.jsonl") << "{\"step\": 1}\n";
+  std::ofstream(rdir + "/build.json") << "{\"build\": \"00000000000000bb\"}\n";
+  CHECK_THROWS_WITH(train_run(ctx, cell, kBase),
+                    Contains("was trained to step 1 by build 00000000000000bb; these binaries are build "
+                             "00000000000000aa") &&
+                        Contains("LFH_BIN"));
+  CHECK_THAT(read(rdir + "/build.json"), Contains("00000000000000bb"));  // the record is left as it was
+}
