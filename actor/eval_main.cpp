@@ -1,6 +1,9 @@
 // lfh-eval: a frozen checkpoint on a task suite, in-process: N episodes per task from the
 // suite's seeded initial states, mean action (no exploration noise), success per task and
 // overall; with --baseline, the same for the baseline checkpoint and Gain = SR / SR_0 - 1.
+// --states held-out takes the initial states after the suite's first initial_states, which an
+// actor never trains on (it draws below initial_states): an evaluation that is not of states
+// the policy was trained from.
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
 
@@ -27,7 +30,8 @@ struct EvalResult {
 };
 
 EvalResult evaluate(const std::string& checkpoint, const std::string& device, const tasks::Suite& suite,
-                    actor::EnvPool& pool, int episodes, bool explore, uint64_t seed, const std::string& video_dir) {
+                    actor::EnvPool& pool, int episodes, bool explore, uint64_t seed, const std::string& video_dir,
+                    bool held_out) {
   auto inference = policy::Inference::from_checkpoint(checkpoint, device);
   EvalResult r;
   const auto t0 = std::chrono::steady_clock::now();
@@ -36,7 +40,7 @@ EvalResult evaluate(const std::string& checkpoint, const std::string& device, co
     auto& [ok, n] = r.per_task[task.id];
     for (int e = 0; e < episodes && !shutdown::requested(); ++e) {
       TrajectoryGroup g;
-      const int init = e % suite.initial_states;
+      const int init = held_out ? suite.initial_states + e : e % suite.initial_states;
       // No relabeler frames: nobody relabels an evaluation (the video is of the policy frames).
       pool.rollout(task, suite.initial_state(task, init),
                    actor::network_policy(*inference, task.instruction, seed + 1000003ull * e, explore),
@@ -84,7 +88,12 @@ int body(int argc, char** argv) {
   app.add_flag("--explore", explore, "sample actions as the actors do instead of the mean action");
   app.add_option("--out", out, "write the result as JSON here");
   app.add_option("--video-dir", video_dir, "one captioned mp4 per task");
+  std::string states = "training";
+  app.add_option("--states", states,
+                 "initial states: training (the suite's, which actors train from) or held-out (the ones after them)")
+      ->check(CLI::IsMember({"training", "held-out"}));
   CLI11_PARSE(app, argc, argv);
+  const bool held_out = states == "held-out";
   const Config config = start_process("eval", po);
   if (!video_dir.empty()) std::filesystem::create_directories(video_dir);
 
@@ -93,16 +102,24 @@ int body(int argc, char** argv) {
   spec.image_size = policy::Inference::from_checkpoint(checkpoint, config.actor.device)->image_size();
   actor::EnvPool pool(scene.model, spec, scene.thresholds, 1);
   const tasks::Suite suite = tasks::load_suite(tasks::suite_path(suite_name), pool.env(0).vocabulary());
-  spdlog::info("evaluating {} on '{}': {} tasks x {} episodes, {} action", checkpoint, suite.name, suite.tasks.size(),
-               episodes, explore ? "sampled" : "mean");
+  spdlog::info("evaluating {} on '{}': {} tasks x {} episodes, {} action, {} initial states", checkpoint, suite.name,
+               suite.tasks.size(), episodes, explore ? "sampled" : "mean", states);
   nlohmann::ordered_json j;
   j["checkpoint"] = checkpoint;
   j["suite"] = suite.name;
-  const EvalResult r = evaluate(checkpoint, config.actor.device, suite, pool, episodes, explore, seed, video_dir);
+  j["states"] = states;
+  // The initial-state indices every task's episodes started from (an actor trains below
+  // initial_states).
+  j["initial_states"] = {
+      {"first", held_out ? suite.initial_states : 0},
+      {"last", held_out ? suite.initial_states + episodes - 1 : std::min(episodes, suite.initial_states) - 1},
+      {"trained_below", suite.initial_states}};
+  const EvalResult r =
+      evaluate(checkpoint, config.actor.device, suite, pool, episodes, explore, seed, video_dir, held_out);
   j["result"] = to_json(r);
   std::printf("success %.3f (%d/%d) on %s\n", r.rate(), r.successes, r.episodes, suite.name.c_str());
   if (!baseline.empty()) {
-    const EvalResult b = evaluate(baseline, config.actor.device, suite, pool, episodes, explore, seed, "");
+    const EvalResult b = evaluate(baseline, config.actor.device, suite, pool, episodes, explore, seed, "", held_out);
     j["baseline"] = to_json(b);
     // Gain only where SR_0 is measurable at this number of episodes.
     if (b.successes > 0) {

@@ -64,6 +64,9 @@ Plan load_plan(const std::string& path, const std::vector<std::string>& sets, co
   p.lanes = static_cast<int>(root.get_int("lanes", p.lanes, 1, 64));
   p.evaluate = root.get_bool("evaluate", p.evaluate);
   p.eval_episodes = static_cast<int>(root.get_int("eval_episodes", p.eval_episodes, 1, 100000));
+  p.eval_states = root.get_string("eval_states", p.eval_states);
+  if (p.eval_states != "held-out" && p.eval_states != "training")
+    throw ConfigError(path + ": 'eval_states' is '" + p.eval_states + "': held-out or training");
   p.retention = root.get_string("retention", "");
   p.retention_episodes = static_cast<int>(root.get_int("retention_episodes", p.eval_episodes, 1, 100000));
   p.torch_threads = static_cast<int>(root.get_int("torch_threads", p.torch_threads, 0, 256));

@@ -47,6 +47,9 @@ struct Plan {
   int lanes = 1;                // runs side by side
   bool evaluate = true;         // the initial policy and every checkpoint, frozen (false: training only)
   int eval_episodes = 8;        // per task, for every frozen evaluation
+  // Which initial states evaluations start from: "held-out" (ones no actor trains from) or
+  // "training" (the suite's, as before 2026-12-22).
+  std::string eval_states = "held-out";
   // Pretrained goals evaluated beside the initial policy and every checkpoint (forgetting), with
   // this many episodes per task ("" : none).
   std::string retention;

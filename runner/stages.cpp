@@ -156,19 +156,25 @@ void evaluate(const Context& ctx, const std::string& checkpoint, const std::stri
   FileLock lock((fs::path(out).parent_path() / ".lock").string());
   const std::string want = fs::path(suite).stem().string();
   if (fs::exists(out) && fs::file_size(out) > 0) {
-    std::string had = "?";
+    std::string had = "?", states = "?";
     try {
-      had = nlohmann::json::parse(std::ifstream(out)).value("suite", "?");
+      const auto j = nlohmann::json::parse(std::ifstream(out));
+      had = j.value("suite", "?");
+      states = j.value("states", "training");  // (lfh-eval before --states: the suite's)
     } catch (const nlohmann::json::exception&) {
     }
     if (had != want)
       throw Error(out + " is an evaluation on '" + had + "', not on '" + suite +
                   "': move it away or use another experiment");
+    if (states != ctx.plan.eval_states)
+      throw Error(out + " is an evaluation from " + states + " initial states, and the plan's are " +
+                  ctx.plan.eval_states + " (eval_states): move it away or use another experiment");
     return;
   }
   say(fmt::format("evaluating {} on '{}' ({} episodes per task)", checkpoint, suite, episodes));
-  std::vector<std::string> argv = {ctx.tool("lfh-eval"), "--checkpoint",           checkpoint, "--suite",    suite,
-                                   "--episodes",         std::to_string(episodes), "--out",    out + ".part"};
+  std::vector<std::string> argv = {
+      ctx.tool("lfh-eval"),     "--checkpoint", checkpoint,           "--suite", suite,        "--episodes",
+      std::to_string(episodes), "--states",     ctx.plan.eval_states, "--out",   out + ".part"};
   argv.insert(argv.end(), extra.begin(), extra.end());
   const std::string result = out + ".out";
   Child c("lfh-eval", argv, log, ctx.env(), result);

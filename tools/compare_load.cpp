@@ -24,9 +24,13 @@ nlohmann::json read_json(const fs::path& p) {
   }
 }
 
-Eval eval_of(const fs::path& p) {
+// An evaluation; the initial states it started from into `states` (files of lfh-eval before
+// --states: the suite's, "training").
+Eval eval_of(const fs::path& p, std::set<std::string>& states) {
   const auto j = read_json(p);
   Eval e;
+  states.insert(j.is_object() && j.contains("states") && j["states"].is_string() ? j["states"].get<std::string>()
+                                                                                 : "training");
   try {
     for (const auto& [id, t] : j.at("result").at("tasks").items()) {
       const int k = t.at("successes").get<int>(), n = t.at("episodes").get<int>();
@@ -75,32 +79,35 @@ void read_metrics(const fs::path& path, int k, RunData& r) {
 }
 
 // `dir`'s step_NNNNNN.json evaluations into `run`, after its step 0 from `init` (by seed, or -1).
-void load_evals(const fs::path& dir, int seed, const std::map<int, Eval>& init, SeedRun& run) {
+void load_evals(const fs::path& dir, int seed, const std::map<int, Eval>& init, SeedRun& run,
+                std::set<std::string>& states) {
   run.seed = seed;
   const auto i = init.count(seed) ? init.find(seed) : init.find(-1);
   if (i != init.end()) run.evals[0] = i->second;
   if (fs::is_directory(dir))
     for (const auto& f : fs::directory_iterator(dir))
       if (f.path().extension() == ".json" && step_of(f.path()) > 0 && fs::file_size(f.path()) > 0)
-        run.evals[step_of(f.path())] = eval_of(f.path());
+        run.evals[step_of(f.path())] = eval_of(f.path(), states);
 }
 
 // `dir`'s init.json / init_seedK.json into `init`; the suite they name into `suite`.
-void load_inits(const fs::path& dir, std::map<int, Eval>& init, std::string* suite = nullptr) {
+void load_inits(const fs::path& dir, std::map<int, Eval>& init, std::set<std::string>& states,
+                std::string* suite = nullptr) {
   if (!fs::is_directory(dir)) return;
   for (const auto& f : fs::directory_iterator(dir)) {
     const std::string n = f.path().stem().string();
     if (f.path().extension() != ".json" || fs::file_size(f.path()) == 0) continue;
-    if (n == "init") init[-1] = eval_of(f.path());
-    if (n.rfind("init_seed", 0) == 0) init[std::stoi(n.substr(9))] = eval_of(f.path());
+    if (n == "init") init[-1] = eval_of(f.path(), states);
+    if (n.rfind("init_seed", 0) == 0) init[std::stoi(n.substr(9))] = eval_of(f.path(), states);
     if (suite && (n == "init" || n.rfind("init_seed", 0) == 0)) *suite = read_json(f.path()).value("suite", "");
   }
 }
 
-RunData load_run(const fs::path& sd, int seed, const Comparison& c) {
+RunData load_run(const fs::path& sd, int seed, Comparison& c) {
   RunData r;
-  load_evals(sd / "eval", seed, c.init, r.run);
-  if (!c.retain_suite.empty()) load_evals(sd / "eval" / "retain", seed, c.retain_init, r.retain);
+  load_evals(sd / "eval", seed, c.init, r.run, c.states);
+  std::set<std::string> retain_states;  // (the suite's are what the definitions speak of)
+  if (!c.retain_suite.empty()) load_evals(sd / "eval" / "retain", seed, c.retain_init, r.retain, retain_states);
   if (fs::exists(sd / "build.json")) {
     const auto j = read_json(sd / "build.json");
     if (!j.is_object() || !j.contains("build") || !j["build"].is_string())
@@ -128,8 +135,9 @@ Comparison load_comparison(const std::string& run_dir, const std::string& suite,
   c.suite_name = suite;
   c.suite = tasks::load_suite(tasks::suite_path(suite), actor::Env::tabletop_vocabulary());
   const fs::path sdir = fs::path(run_dir) / suite;
-  load_inits(sdir / "eval", c.init);
-  load_inits(sdir / "eval" / "retain", c.retain_init, &c.retain_suite);
+  load_inits(sdir / "eval", c.init, c.states);
+  std::set<std::string> retain_states;
+  load_inits(sdir / "eval" / "retain", c.retain_init, retain_states, &c.retain_suite);
   for (const auto& m : methods) {
     MethodData d;
     d.name = m;

@@ -13,6 +13,7 @@
 
 #include <array>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -39,8 +40,9 @@ struct MethodData {
 struct Comparison {
   std::string run_dir, suite_name;
   tasks::Suite suite;
-  std::map<int, Eval> init;  // seed -> the initial policy's evaluation; -1: the one of every seed
-  std::string retain_suite;  // the retention suite the evaluations name ("" : none)
+  std::map<int, Eval> init;      // seed -> the initial policy's evaluation; -1: the one of every seed
+  std::set<std::string> states;  // the initial states the evaluations started from (lfh-eval --states)
+  std::string retain_suite;      // the retention suite the evaluations name ("" : none)
   std::map<int, Eval> retain_init;
   std::vector<MethodData> methods;
   const MethodData* find(const std::string& m) const;

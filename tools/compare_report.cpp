@@ -262,6 +262,16 @@ std::string headline(const Comparison& c, const ReportOptions& o, const std::vec
   return s;
 }
 
+// Where the evaluations started: the states runs train from, others, or a mix (which is said).
+std::string states_text(const Comparison& c) {
+  if (c.states == std::set<std::string>{"held-out"})
+    return "seeded initial states no run trains from (the suite's after its first initial_states)";
+  if (c.states.size() > 1)
+    return "a mix of initial states (some evaluations from the ones runs train from, some not: their figures are "
+           "not alike)";
+  return "the suite's seeded initial states, the ones runs also train from";
+}
+
 std::string definitions(const Comparison& c, const ReportOptions& o) {
   int per_task = 0;
   for (const auto& d : c.methods)
@@ -270,7 +280,7 @@ std::string definitions(const Comparison& c, const ReportOptions& o) {
         if (step > 0 && !e.tasks.empty()) per_task = e.tasks.begin()->second.second;
   return fmt::format(
       "How every figure below is defined (lfh-compare computes them all):\n\n"
-      "- Evaluation: the frozen policy's mean action, {} episode(s) per task from the suite's seeded initial states.\n"
+      "- Evaluation: the frozen policy's mean action, {} episode(s) per task from {}.\n"
       "- A run's final success: the mean of its last {} evaluations after step 0 (fewer where it has fewer).\n"
       "- A method's final success: the mean over its seeds ± the standard error over seeds (a spread needs two "
       "seeds: one seed says so). Only runs evaluated at the last step any run reached count; runs in progress are "
@@ -289,7 +299,7 @@ std::string definitions(const Comparison& c, const ReportOptions& o) {
       "to a goal of the suite.\n"
       "- Hindsight r~ q10 / q50 / q90: the hindsight ratio's quantiles, each the median over the steps with "
       "hindsight groups.\n",
-      per_task, o.last, o.resamples,
+      per_task, states_text(c), o.last, o.resamples,
       o.redraw ? ", each also redrawing every evaluation's per-task successes from a binomial at the measured rate"
                : "");
 }

@@ -174,4 +174,12 @@ grep -q "^| lfh | 2 | 0.200 ± 0.000 | -0.700 | -0.600 (1 seed) |" "$dir/out5.md
 echo '{"bulid": 1}' > "$sdir/lfh/seed2/build.json"
 said="$("$src/launch_scripts/report_comparison.sh" "$dir/cmp" "$suite" grpo lfh 2>&1)" && fail "a broken build.json was taken"
 [[ "$said" == *"$sdir/lfh/seed2/build.json: no \"build\" string in it"* ]] || fail "unclear refusal of a broken build.json: '$said'"
+# The definitions say where the evaluations started: files without `states` are of the suite's
+# (training) initial states; one made from held-out states among them is a mix, said.
+grep -q "per task from the suite's seeded initial states, the ones runs also train from" "$dir/out.md" ||
+  fail "the evaluations' states are not said: $(grep -m1 '^- Evaluation' "$dir/out.md")"
+echo '{"build": "00000000000000bb"}' > "$sdir/lfh/seed2/build.json"
+jq '. + {states: "held-out"}' "$sdir/grpo/seed1/eval/step_000005.json" > "$dir/x.json" && mv "$dir/x.json" "$sdir/grpo/seed1/eval/step_000005.json"
+"$src/launch_scripts/report_comparison.sh" "$dir/cmp" "$suite" grpo lfh > "$dir/out6.md" 2> "$dir/err" || fail "report 6: $(cat "$dir/err")"
+grep -q "per task from a mix of initial states" "$dir/out6.md" || fail "a mix of states not said: $(grep -m1 '^- Evaluation' "$dir/out6.md")"
 echo "test_report: passed"

@@ -47,6 +47,8 @@ for m in $methods; do
   [ "$(ls "$sd/$m/seed1/eval/retain")" = "$(cd "$sd/$m/seed1/eval" && ls step_*.json)" ] ||
     fail "$m: retention evaluations $(ls "$sd/$m/seed1/eval/retain" | tr '\n' ' ') beside $(ls "$sd/$m/seed1/eval")"
   [ "$(jq -r .suite "$sd/$m/seed1/eval/retain/step_000002.json")" = retain ] || fail "$m: a retention evaluation not on 'retain'"
+  # Evaluations start from initial states no run trains from (the plan's default eval_states).
+  [ "$(jq -r .states "$sd/$m/seed1/eval/step_000002.json")" = held-out ] || fail "$m: an evaluation not from held-out states"
   grep -q "^| $m | 1 | .* |" <(sed -n '/^Retention on retain/,/^$/p;/^| method | seeds | final retention/,/^$/p' "$sd/summary.md") ||
     fail "$m: no retention row: $(cat "$sd/summary.md")"
   grep -q "^| $m |" "$sd/summary.md" || fail "summary.md has no $m row: $(cat "$sd/summary.md")"

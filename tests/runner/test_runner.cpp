@@ -281,14 +281,14 @@ TEST_CASE("an evaluation is made once, never taken from another suite, and a fai
   const std::string bin = test::scratch_dir() + "/evalbin";
   fs::create_directories(bin);
   // A stand-in lfh-eval: counts its calls, takes a while, writes its --out.
-  write_script(bin + "/lfh-eval", R"SH(out=""; suite=""
-while [ $# -gt 0 ]; do case "$1" in --out) out="$2"; shift;; --suite) suite="$2"; shift;; esac; shift; done
-echo run >> "$(dirname "$0")/calls"
+  write_script(bin + "/lfh-eval", R"SH(out=""; suite=""; states=""
+while [ $# -gt 0 ]; do case "$1" in --out) out="$2"; shift;; --suite) suite="$2"; shift;; --states) states="$2"; shift;; esac; shift; done
+echo "run $states" >> "$(dirname "$0")/calls"
 echo "[eval:0] task_a: 1/1 (100 %)" >&2
 [ -e "$(dirname "$0")/fail" ] && { echo "lfh-eval: the checkpoint is unreadable" >&2; exit 4; }
 sleep 0.5
 echo "success 0.500 (1/2) on $suite"
-echo "{\"suite\": \"$suite\", \"result\": {\"success_rate\": 0.5}}" > "$out"
+echo "{\"suite\": \"$suite\", \"states\": \"$states\", \"result\": {\"success_rate\": 0.5}}" > "$out"
 )SH");
   const std::string cfg = write("ev.yaml", "learner: {steps: 3}\nactor: {suite: heldout_push}\n");
   Context ctx;
@@ -301,12 +301,17 @@ echo "{\"suite\": \"$suite\", \"result\": {\"success_rate\": 0.5}}" > "$out"
   auto other = std::async(std::launch::async, [&] { evaluate(ctx, kBase, "heldout_push", out, log); });
   evaluate(ctx, kBase, "heldout_push", out, log);
   other.get();
-  CHECK(read(bin + "/calls") == "run\n");
+  CHECK(read(bin + "/calls") == "run held-out\n");  // once, from states no actor trains from
   CHECK_THAT(read(out), Contains("\"success_rate\": 0.5"));
   CHECK_THAT(read(log), Contains("task_a: 1/1"));  // the per-task progress goes to the log
   CHECK_FALSE(fs::exists(out + ".out"));
   CHECK_THROWS_WITH(evaluate(ctx, kBase, "heldout_position", out, log),
                     Contains("is an evaluation on 'heldout_push', not on 'heldout_position'"));
+  // One made from other initial states is not taken for the plan's either.
+  Context training = {ctx.plan, ctx.bin, ctx.run_dir};
+  training.plan.eval_states = "training";
+  CHECK_THROWS_WITH(evaluate(training, kBase, "heldout_push", out, log),
+                    Contains("is an evaluation from held-out initial states, and the plan's are training"));
   std::ofstream(bin + "/fail") << "";
   const std::string out_b = ctx.run_dir + "/eval/b.json";
   CHECK_THROWS_WITH(evaluate(ctx, kBase, "heldout_push", out_b, log),
@@ -354,10 +359,10 @@ TEST_CASE("with a retention suite every checkpoint is also evaluated on the pret
   CHECK_THAT(plan_error(head + "retention: heldout_push\n"), Contains("one of the suites trained on"));
   const std::string bin = test::scratch_dir() + "/rtbin";
   fs::create_directories(bin);
-  write_script(bin + "/lfh-eval", R"SH(out=""; suite=""; n=""
-while [ $# -gt 0 ]; do case "$1" in --out) out="$2"; shift;; --suite) suite="$2"; shift;; --episodes) n="$2"; shift;; esac; shift; done
+  write_script(bin + "/lfh-eval", R"SH(out=""; suite=""; n=""; states=""
+while [ $# -gt 0 ]; do case "$1" in --out) out="$2"; shift;; --suite) suite="$2"; shift;; --episodes) n="$2"; shift;; --states) states="$2"; shift;; esac; shift; done
 echo "$suite $n" >> "$(dirname "$0")/calls"
-echo "{\"suite\": \"$suite\", \"result\": {\"success_rate\": 0.5}}" > "$out"
+echo "{\"suite\": \"$suite\", \"states\": \"$states\", \"result\": {\"success_rate\": 0.5}}" > "$out"
 )SH");
   Context ctx;
   ctx.plan = load_plan(write("rt_plan.yaml", head + "retention: retain\nretention_episodes: 3\neval_episodes: 5\n"), {},

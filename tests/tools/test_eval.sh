@@ -24,6 +24,15 @@ jq -e '.suite == "close_start" and (.result.tasks | length) == 4 and .result.epi
 ev --out "$dir/b.json" > /dev/null
 cmp -s <(jq -S .result "$dir/a.json") <(jq -S .result "$dir/b.json") || fail "two mean-action evaluations differ"
 
+# From held-out initial states: the ones after the suite's initial_states, which actors train
+# below; the default is the suite's own, said so in the result.
+n=$(sed -n 's/^initial_states: *\([0-9]*\).*/\1/p' "$src/tasks/suites/close_start.yaml")
+jq -e --argjson n "$n" '.states == "training" and .initial_states == {first: 0, last: 1, trained_below: $n}' \
+  "$dir/a.json" > /dev/null || fail "training states: $(jq -c '{states, initial_states}' "$dir/a.json")"
+ev --states held-out --out "$dir/h.json" > /dev/null || fail "lfh-eval --states held-out: $(tail -3 "$dir/eval.log")"
+jq -e --argjson n "$n" '.states == "held-out" and .initial_states == {first: $n, last: ($n + 1), trained_below: $n}
+       and .result.episodes == 8' "$dir/h.json" > /dev/null || fail "held-out states: $(jq -c '{states, initial_states}' "$dir/h.json")"
+
 # Refusals: each names what was wrong; none leaves a result.
 refused() {  # refused WHAT ARGS...
   local what="$1"
@@ -37,4 +46,5 @@ refused "no_such_suite" --checkpoint "$dir/init" --suite no_such_suite --episode
 refused "$dir/missing" --checkpoint "$dir/missing" --suite close_start --episodes 1
 refused "--suite" --checkpoint "$dir/init" --episodes 1
 refused "--episodes" --checkpoint "$dir/init" --suite close_start --episodes 0
+refused "--states" --checkpoint "$dir/init" --suite close_start --episodes 1 --states all
 echo "test_eval: passed"
