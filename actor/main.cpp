@@ -50,14 +50,32 @@ struct ActorOptions {
 };
 
 // Demand mode: the next draw the learner gives this actor, once weights of at least its
-// version are here. Nullopt on shutdown.
-std::optional<actor::Job> next_job(actor::WorkQueue& queue, actor::PolicySource& source,
-                                   actor::LearnerVerdict& verdict) {
+// version are here. Nullopt on shutdown. Time with an order that holds no draw for this actor
+// is idle (more actors than a step has draws): the heartbeat's idle_s counts it, and the log
+// says it every 30 s of it.
+std::optional<actor::Job> next_job(actor::WorkQueue& queue, actor::PolicySource& source, actor::LearnerVerdict& verdict,
+                                   Heartbeat& heartbeat, double& idle_s) {
   const auto t0 = std::chrono::steady_clock::now();
-  auto last_log = t0;
+  auto last_log = t0, last = t0;
+  double idle_here = 0;
   for (;;) {
     source.take(0ms);
     const auto job = queue.next();
+    const auto now = std::chrono::steady_clock::now();
+    if (!job && queue.has_order()) {
+      const double dt = std::chrono::duration<double>(now - last).count();
+      idle_s += dt;
+      idle_here += dt;
+      heartbeat.set_counter("idle_s", idle_s);
+      if (idle_here >= 30) {
+        spdlog::info(
+            "idle for {:.0f} s: the learner's orders hold no draw for this actor (more actors on demand "
+            "than a step has draws)",
+            idle_here);
+        idle_here = 0;
+      }
+    }
+    last = now;
     if (job && source.has_version(job->min_version, job->learner_started_ns)) return job;
     if (shutdown::requested()) return std::nullopt;
     queue.poll(100ms);
@@ -152,7 +170,7 @@ int body(int argc, char** argv) {
   for (const auto& [k, v] : actor_shared_settings(config, false)) settings.push_back({k, v});
   std::unique_ptr<actor::PolicySource> source;
   if (!o.demos) {
-    actor::PolicySourceOptions so{o.device, o.checkpoint, o.groups_per_version, o.eval_every};
+    actor::PolicySourceOptions so{o.device, o.checkpoint, o.groups_per_version, o.eval_every, {}};
     if (!o.eval) so.while_waiting = [&verdict] { verdict.check(); };  // a refused actor waits for no version
     source = std::make_unique<actor::PolicySource>(participant, heartbeat, so, config.experiment);
   }
@@ -180,6 +198,7 @@ int body(int argc, char** argv) {
 
   std::mt19937_64 rng(o.seed);
   int successes = 0, episodes = 0, g = 0;
+  double idle_s = 0;  // demand mode: waiting with no draw of the current order
   for (; (o.groups == 0 || g < o.groups) && !shutdown::requested(); ++g) {
     const tasks::Task* task = nullptr;
     int init = 0;
@@ -188,7 +207,7 @@ int body(int argc, char** argv) {
     heartbeat.set_state(ProcessState::Waiting);
     if (!o.demos && !o.eval) verdict.check();
     if (queue) {
-      job = next_job(*queue, *source, verdict);
+      job = next_job(*queue, *source, verdict, heartbeat, idle_s);
       if (!job) break;
       const work::Draw d = work::draw(o.seed, job->draw, suite.tasks.size(), suite.initial_states);
       task = &suite.tasks[d.task];

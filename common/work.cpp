@@ -46,14 +46,15 @@ std::vector<uint64_t> draws_for(const WorkOrder& order, const std::string& actor
   return {};
 }
 
-void assign(std::vector<WorkItem>& items, const std::vector<uint64_t>& draws, const std::vector<std::string>& actors) {
+void assign(std::vector<WorkItem>& items, const std::vector<uint64_t>& draws, const std::vector<std::string>& actors,
+            size_t first) {
   if (actors.empty()) return;
   const auto find = [&](const std::string& a) {
     return std::find_if(items.begin(), items.end(), [&](const WorkItem& w) { return w.actor_id == a; });
   };
   for (const auto& a : actors)
     if (find(a) == items.end()) items.push_back(WorkItem{a, {}});
-  for (size_t i = 0; i < draws.size(); ++i) find(actors[i % actors.size()])->draws.push_back(draws[i]);
+  for (size_t i = 0; i < draws.size(); ++i) find(actors[(first + i) % actors.size()])->draws.push_back(draws[i]);
 }
 
 }  // namespace lfh::work

@@ -34,8 +34,11 @@ std::optional<uint64_t> draw_of(const std::string& group_id);
 // The draws `order` gives `actor_id`, in order (empty when none).
 std::vector<uint64_t> draws_for(const WorkOrder& order, const std::string& actor_id);
 
-// Spreads `draws` over `actors` round-robin, appending to what `items` already holds for each
-// (an actor missing from `items` gets an item). Nothing when `actors` is empty.
-void assign(std::vector<WorkItem>& items, const std::vector<uint64_t>& draws, const std::vector<std::string>& actors);
+// Spreads `draws` over `actors` round-robin from actors[first % size] on, appending to what
+// `items` already holds for each (an actor missing from `items` gets an item). Nothing when
+// `actors` is empty. A caller that moves `first` on by the draws it dealt deals every actor the
+// same share over time, whatever their number and names.
+void assign(std::vector<WorkItem>& items, const std::vector<uint64_t>& draws, const std::vector<std::string>& actors,
+            size_t first = 0);
 
 }  // namespace lfh::work

@@ -37,7 +37,17 @@ void WorkPlanner::open(uint64_t step, uint64_t min_version, PeerWatch& peers) {
   for (int i = 0; i < groups_per_step_; ++i) draws.push_back(work::first_draw(step) + static_cast<uint64_t>(i));
   open_.insert(draws.begin(), draws.end());
   const auto actors = live_actors(peers);
-  work::assign(order_.items, draws, actors);
+  // Each step's deal starts where the last one ended: with more actors than draws every actor
+  // gets its turn (a deal from the first each time would leave the same ones idle for good).
+  work::assign(order_.items, draws, actors, actors.empty() ? 0 : dealt_ % actors.size());
+  if (!actors.empty()) dealt_ += draws.size();
+  if (actors.size() > draws.size() && !said_too_many_) {
+    said_too_many_ = true;
+    spdlog::info(
+        "step {}: {} actors on demand for {} draws a step: each step {} of them wait (they take turns); "
+        "learner.groups_per_step sets the draws",
+        step, actors.size(), draws.size(), actors.size() - draws.size());
+  }
   if (actors.empty())
     spdlog::info("step {}: no actor on actor.work: demand heard yet; its {} draws go to the first ones heard", step,
                  draws.size());
@@ -72,7 +82,8 @@ void WorkPlanner::refresh(const PeerWatch& peers) {
   reassigned_ += left;
   if (orphaned.empty() || live.empty()) return;
   std::sort(orphaned.begin(), orphaned.end());
-  work::assign(order_.items, orphaned, live);
+  work::assign(order_.items, orphaned, live, dealt_ % live.size());
+  dealt_ += orphaned.size();
   publish();
 }
 

@@ -42,6 +42,8 @@ class WorkPlanner {
   WorkOrder order_;
   std::set<uint64_t> open_;  // draws of the order not yet received
   uint64_t unwanted_ = 0, reassigned_ = 0;
+  uint64_t dealt_ = 0;          // draws dealt so far: where the next deal starts (every actor in turn)
+  bool said_too_many_ = false;  // more live actors than a step's draws, said once
 };
 
 }  // namespace lfh::learner

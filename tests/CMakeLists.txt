@@ -157,6 +157,8 @@ set_tests_properties(test_two_learners PROPERTIES LABELS slow TIMEOUT 120)
 # actor.work: demand: actors joining and one killed mid-run fill the learner's steps.
 add_test(NAME test_demand COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_demand.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_demand PROPERTIES LABELS slow TIMEOUT 300)
+add_test(NAME test_many_actors COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_many_actors.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_many_actors PROPERTIES LABELS slow TIMEOUT 480)
 
 # A relabeler killed mid-run: the learner stops waiting for it at once, says so, counts the
 # unanswered groups, and takes answers again from a restarted relabeler.

@@ -61,3 +61,28 @@ TEST_CASE("draws go round-robin to the actors, appended to what they hold", "[wo
   CHECK(work::draws_for(o, "actor3") == std::vector<uint64_t>{21});
   CHECK(work::draws_for(o, "actor9").empty());
 }
+
+TEST_CASE("deals that start where the last one ended give every actor its turn", "[work]") {
+  // Eight actors, four draws a step, names that sort out of numeric order: over two steps each
+  // actor gets one draw (a deal from the first each time would give actor1..actor4 all of them).
+  const std::vector<std::string> actors = {"actor1", "actor10", "actor2", "actor3",
+                                           "actor4", "actor5",  "actor6", "actor7"};
+  std::map<std::string, int> got;
+  size_t dealt = 0;
+  for (uint64_t step = 1; step <= 4; ++step) {
+    std::vector<WorkItem> items;
+    std::vector<uint64_t> draws;
+    for (uint64_t i = 0; i < 4; ++i) draws.push_back(work::first_draw(step) + i);
+    work::assign(items, draws, actors, dealt % actors.size());
+    dealt += draws.size();
+    for (const auto& it : items) got[it.actor_id] += static_cast<int>(it.draws.size());
+  }
+  REQUIRE(got.size() == actors.size());
+  for (const auto& [a, n] : got) {
+    INFO(a);
+    CHECK(n == 2);
+  }
+  std::vector<WorkItem> items;
+  work::assign(items, {1, 2, 3}, {"a", "b"}, 5);  // first wraps around the actors
+  CHECK(work::draws_for(WorkOrder{.items = items}, "b") == std::vector<uint64_t>{1, 3});
+}
