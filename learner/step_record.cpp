@@ -1,5 +1,6 @@
 #include "learner/step_record.hpp"
 
+#include <cmath>
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -145,6 +146,10 @@ nlohmann::ordered_json StepRecord::to_json() const {
   j["grad_norm"] = us.grad_norm;
   j["grad_norm_grpo"] = us.grad_norm_grpo;
   j["grad_norm_hindsight"] = us.grad_norm_hindsight;
+  if (std::isfinite(us.grad_cosine))
+    j["grad_cosine"] = us.grad_cosine;
+  else
+    j["grad_cosine"] = nullptr;  // a term without samples this step
   j["optimizer_steps"] = us.optimizer_steps;
   j["time_wait_s"] = wait_s;
   j["time_compute_s"] = compute_s;

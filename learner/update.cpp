@@ -184,13 +184,18 @@ MicroTerms forward_micro(policy::PolicyNet& net, const StepBatch& b, const torch
   return m;
 }
 
-double grad_norm_of(const torch::Tensor& loss, const std::vector<torch::Tensor>& params) {
-  if (!loss.requires_grad()) return 0;
-  const auto grads = torch::autograd::grad({loss}, params, {}, /*retain_graph=*/true, false, /*allow_unused=*/true);
-  double ss = 0;
-  for (const auto& g : grads)
-    if (g.defined()) ss += g.pow(2).sum().item<double>();
-  return std::sqrt(ss);
+// The gradient of one term alone (the graph kept for the micro batch's backward); empty for a
+// term that does not depend on the parameters (no samples of its kind).
+std::vector<torch::Tensor> grads_of(const torch::Tensor& loss, const std::vector<torch::Tensor>& params) {
+  if (!loss.requires_grad()) return {};
+  return torch::autograd::grad({loss}, params, {}, /*retain_graph=*/true, false, /*allow_unused=*/true);
+}
+
+double dot(const std::vector<torch::Tensor>& a, const std::vector<torch::Tensor>& b) {
+  double s = 0;
+  for (size_t i = 0; i < a.size() && i < b.size(); ++i)
+    if (a[i].defined() && b[i].defined()) s += (a[i] * b[i]).sum().item<double>();
+  return s;
 }
 
 // Rows cut into consecutive spans of at most `limit` samples (a row counts its samples).
@@ -278,8 +283,13 @@ UpdateStats update(policy::PolicyNet& net, torch::optim::Optimizer& optimizer, c
             torch::tensor(std::vector<int64_t>(order.begin() + mb, order.begin() + me)).to(b.frames.device());
         MicroTerms m = forward_micro(net, b, rows, o, ob, hb, reference, value);
         if (first) {
-          st.grad_norm_grpo = grad_norm_of(m.grpo, params);
-          st.grad_norm_hindsight = grad_norm_of(m.hindsight_capped, params);
+          const auto gg = grads_of(m.grpo, params), gh = grads_of(m.hindsight_capped, params);
+          st.grad_norm_grpo = std::sqrt(dot(gg, gg));
+          st.grad_norm_hindsight = std::sqrt(dot(gh, gh));
+          // Whether the hindsight term pulls the way the original one does (1), across it (0)
+          // or against it (-1): where the two disagree, hindsight costs the original goals.
+          if (st.grad_norm_grpo > 0 && st.grad_norm_hindsight > 0)
+            st.grad_cosine = dot(gg, gh) / (st.grad_norm_grpo * st.grad_norm_hindsight);
           if (m.n_orig) st.ratio_grpo_max_dev_first = (m.g.ratio - 1.0).abs().max().item<double>();
           first = false;
         }

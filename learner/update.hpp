@@ -12,6 +12,7 @@
 #include <torch/nn/module.h>
 #include <torch/optim/optimizer.h>
 
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -53,7 +54,8 @@ struct UpdateStats {
   double weight_cap_frac = 0;
   double grad_norm = 0;                                // mean pre-clip norm over optimizer steps
   double grad_norm_grpo = 0, grad_norm_hindsight = 0;  // of each term alone, first micro batch
-  std::vector<double> hindsight_losses;                // uncapped, per micro batch with hindsight samples
+  double grad_cosine = NAN;              // cos(grad L_GRPO, grad lambda min(L_H, c)) there; NaN without both
+  std::vector<double> hindsight_losses;  // uncapped, per micro batch with hindsight samples
   // PPO only: the value loss (mean over micro batches) and how much of the returns' variance
   // the critic explained before the update, 1 - Var(return - V) / Var(return).
   double loss_value = 0, value_explained_variance = 0;

@@ -69,9 +69,11 @@ void read_metrics(const fs::path& path, int k, RunData& r) {
     if (j.value("groups_hindsight", 0) > 0 && j.contains("ratio_hindsight_q") && j["ratio_hindsight_q"].size() == 3)
       r.ratio_q.push_back({j["ratio_hindsight_q"][0].get<double>(), j["ratio_hindsight_q"][1].get<double>(),
                            j["ratio_hindsight_q"][2].get<double>()});
+    if (j.contains("grad_cosine") && j["grad_cosine"].is_number()) r.grad_cosine[step] = j["grad_cosine"].get<double>();
     if (j.contains("hindsight"))
       for (const auto& h : j["hindsight"]) {
         r.relabels.push_back(h.value("hindsight", ""));
+        r.relabels_at[step].push_back(r.relabels.back());
         r.unsure += h.value("unsure", 0);
         r.relabeled_rewards += k;
       }

@@ -23,13 +23,15 @@
 namespace lfh::compare {
 
 struct RunData {
-  SeedRun run;                                 // evaluations by step (0: the initial policy's)
-  SeedRun retain;                              // the same on the retention suite (empty without one)
-  std::map<int, int64_t> rollouts;             // learner step -> rollouts collected by then
-  std::map<int, double> kept;                  // learner step -> share of groups with gradient
-  std::vector<std::array<double, 3>> ratio_q;  // the hindsight ratio's q10/q50/q90, per step with hindsight
-  std::vector<std::string> relabels;           // every g' its relabeler named
-  int unsure = 0, relabeled_rewards = 0;       // hindsight rewards that were "unsure", of all given
+  SeedRun run;                                          // evaluations by step (0: the initial policy's)
+  SeedRun retain;                                       // the same on the retention suite (empty without one)
+  std::map<int, int64_t> rollouts;                      // learner step -> rollouts collected by then
+  std::map<int, double> kept;                           // learner step -> share of groups with gradient
+  std::vector<std::array<double, 3>> ratio_q;           // the hindsight ratio's q10/q50/q90, per step with hindsight
+  std::vector<std::string> relabels;                    // every g' its relabeler named
+  std::map<int, std::vector<std::string>> relabels_at;  // the same by learner step
+  std::map<int, double> grad_cosine;                    // learner step -> cos(grad original, grad hindsight)
+  int unsure = 0, relabeled_rewards = 0;                // hindsight rewards that were "unsure", of all given
 };
 
 struct MethodData {

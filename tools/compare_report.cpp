@@ -541,6 +541,51 @@ std::string transfer_table(const Comparison& c, int last) {
   return any ? s : "";
 }
 
+// Why hindsight pays early and stops : per learner step, seed means
+// of the original groups kept, the hindsight gradient's cosine with the original one's, and the
+// share of that step's relabels that name a goal of the suite or share two parts with one (what
+// can carry to it). Every `every`-th step, for methods with hindsight.
+std::string why_table(const Comparison& c, const ReportOptions& o, int every = 5) {
+  std::string s;
+  for (const auto& m : o.methods) {
+    const MethodData* d = c.find(m);
+    if (!d) continue;
+    std::map<int, std::vector<double>> kept, cosv, near;
+    for (const auto& r : d->runs) {
+      for (const auto& [step, k] : r.kept) kept[step].push_back(k);
+      for (const auto& [step, v] : r.grad_cosine) cosv[step].push_back(v);
+      for (const auto& [step, labels] : r.relabels_at) {
+        if (labels.empty()) continue;
+        int n = 0;
+        for (const auto& l : labels) {
+          const auto g = parsed(l);
+          bool close = false;
+          for (const auto& t : c.suite.tasks)
+            if (g && (*g == t.goal || tasks::shared_parts(*g, t.goal).count() >= 2)) close = true;
+          n += close;
+        }
+        near[step].push_back(double(n) / labels.size());
+      }
+    }
+    if (cosv.empty()) continue;
+    if (s.empty())
+      s = "Why hindsight pays or stops, per learner step (seed means): the share of groups GRPO learns from, "
+          "cos(∇ original term, ∇ hindsight term) on the step's first micro batch (1: the same pull, 0: unrelated, "
+          "−1: against), and the share of the step's relabels that name a goal of the suite or share two parts "
+          "(verb and object, or verb and relation) with one:\n\n"
+          "| method | step | groups kept | gradient cosine | relabels near the suite |\n|---|---|---|---|---|\n";
+    const auto mean = [](const std::vector<double>& v) {
+      return v.empty() ? std::string("-") : fmt::format("{:.2f}", mean_se(v).mean);
+    };
+    for (const auto& [step, v] : cosv) {
+      if (step != cosv.begin()->first && step % every != 0 && step != cosv.rbegin()->first) continue;
+      s += fmt::format("| {} | {} | {} | {} | {} |\n", m, step, kept.count(step) ? mean(kept[step]) : "-", mean(v),
+                       near.count(step) ? mean(near[step]) : "-");
+    }
+  }
+  return s;
+}
+
 }  // namespace
 
 std::string reference_for(const std::string& method, const Comparison& c) {
@@ -586,6 +631,7 @@ std::string summary(const Comparison& c, const ReportOptions& o) {
   s += task_table(c, last) + "\n" + step_table(c);
   if (const std::string t = retention_table(c, o, last); !t.empty()) s += "\n" + t;
   if (const std::string t = transfer_table(c, last); !t.empty()) s += "\n" + t;
+  if (const std::string t = why_table(c, o); !t.empty()) s += "\n" + t;
   s += "\nPlots: success.png (against rollouts, min–max over seeds), success_se.png (against the learner step, ± SE), "
        "groups_kept.png.\n";
   return s;

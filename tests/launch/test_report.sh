@@ -182,4 +182,17 @@ echo '{"build": "00000000000000bb"}' > "$sdir/lfh/seed2/build.json"
 jq '. + {states: "held-out"}' "$sdir/grpo/seed1/eval/step_000005.json" > "$dir/x.json" && mv "$dir/x.json" "$sdir/grpo/seed1/eval/step_000005.json"
 "$src/launch_scripts/report_comparison.sh" "$dir/cmp" "$suite" grpo lfh > "$dir/out6.md" 2> "$dir/err" || fail "report 6: $(cat "$dir/err")"
 grep -q "per task from a mix of initial states" "$dir/out6.md" || fail "a mix of states not said: $(grep -m1 '^- Evaluation' "$dir/out6.md")"
+# Why the lead fades: LfH's steps with a gradient cosine (1 − 0.2 step), the first, every fifth and
+# the last; its groups kept (0.5 and 1.0); the share of relabels near the suite at step 1 (seed 1:
+# all three name a suite goal or share verb and object with one; seed 2's "pick up the bowl" does
+# not). GRPO has no hindsight term: no rows.
+! grep -q "^Why hindsight pays" "$dir/out.md" || fail "a why table without gradient cosines"
+for s in 1 2; do
+  jq -c '. + {grad_cosine: (1 - 0.2 * .step)}' "$sdir/lfh/seed$s/metrics.jsonl" > "$dir/m.jsonl"
+  mv "$dir/m.jsonl" "$sdir/lfh/seed$s/metrics.jsonl"
+done
+"$src/launch_scripts/report_comparison.sh" "$dir/cmp" "$suite" grpo lfh > "$dir/out7.md" 2> "$dir/err" || fail "report 7: $(cat "$dir/err")"
+why=$(sed -n '/^| method | step | groups kept | gradient cosine | relabels near the suite |/,/^$/p' "$dir/out7.md" | grep '^| [a-z]' | grep -v '^| method ')
+[ "$why" = "$(printf '| lfh | 1 | 0.75 | 0.80 | 0.50 |\n| lfh | 5 | 0.75 | 0.00 | - |\n| lfh | 10 | 0.75 | -1.00 | - |')" ] ||
+  fail "the why table: $(sed -n '/^Why hindsight/,$p' "$dir/out7.md")"
 echo "test_report: passed"

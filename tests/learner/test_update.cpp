@@ -364,3 +364,32 @@ TEST_CASE("hindsight_pull aims the auto lambda at a fraction of the original ter
   CHECK_THROWS_WITH(parse_config("learner: {auto_lambda: true, hindsight_pull: 0}", "f.yaml"),
                     Catch::Contains("hindsight_pull"));
 }
+
+TEST_CASE("the gradient cosine: 1 when the relabel repeats the original group, -1 when it inverts it", "[update]") {
+  torch::manual_seed(13);
+  policy::PolicyNet net(test::tiny_architecture());
+  const std::string g = "pick up the red cube";
+  const auto group = test::sampled_group(net, "z", g, {1, 0, 0, 0}, 6, 3);
+  const policy::Tokenizer tok(net->architecture());
+  const auto cosine = [&](const std::vector<float>& hindsight_rewards) {
+    policy::PolicyNet copy(test::tiny_architecture());  // the same weights each time
+    {
+      torch::NoGradGuard ng;
+      for (size_t i = 0; i < net->parameters().size(); ++i) copy->parameters()[i].copy_(net->parameters()[i]);
+    }
+    auto opt = make_optimizer(copy);
+    std::mt19937_64 rng(1);
+    const StepBatch b =
+        build_batch({group}, {{"z", test::relabeled(group, g, hindsight_rewards)}}, tok, copy->architecture());
+    return update(copy, opt, b, small_update(), rng, nullptr).grad_cosine;
+  };
+  // The same instruction and rewards: the hindsight term is the original term again.
+  CHECK(cosine({1, 0, 0, 0}) == Approx(1.0).margin(1e-4));
+  // The rewards inverted: every advantage's sign flips, and so does the gradient.
+  CHECK(cosine({0, 1, 1, 1}) == Approx(-1.0).margin(1e-4));
+  // Without a hindsight term there is no cosine.
+  auto opt = make_optimizer(net);
+  std::mt19937_64 rng(1);
+  const StepBatch plain = build_batch({group}, {}, tok, net->architecture());
+  CHECK(std::isnan(update(net, opt, plain, small_update(), rng, nullptr).grad_cosine));
+}
