@@ -123,6 +123,7 @@ nlohmann::ordered_json StepRecord::to_json() const {
   if (on_demand) {
     j["work_unwanted"] = work_unwanted;
     j["work_reassigned"] = work_reassigned;
+    j["work_open"] = work_open;
   }
   j["loss"] = us.loss;
   j["loss_grpo"] = us.loss_grpo;

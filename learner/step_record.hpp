@@ -43,6 +43,7 @@ struct StepRecord {
   std::map<std::string, std::pair<int, int>> success_by_actor;
   bool on_demand = false;  // actor.work: demand (the two counts below, cumulative)
   uint64_t work_unwanted = 0, work_reassigned = 0;
+  uint64_t work_open = 0;  // the most draws out at once since the last step's record
   UpdateStats update;
   double cap = 0;
   double lambda = 1;  // the hindsight weight in force

@@ -492,13 +492,15 @@ int train(const Config& config, const TrainOptions& opt) {
   RelabelerWatch relabelers;              // which relabelers can answer (LfH)
   std::optional<WorkPlanner> planner;     // actor.work: demand
   if (config.actor.work == "demand") {
-    planner.emplace(participant, config.experiment, opt.learner_id, lc.groups_per_step);
+    planner.emplace(participant, config.experiment, opt.learner_id, lc.groups_per_step, 5.0, lc.max_version_lag);
     inbox.set_filter([&planner](const TrajectoryGroup& g) { return planner->want(g); });
   }
-  // The next step's draws: at lag 0 for the version just published; with a lag, as soon as a
-  // step has its groups, so the actors roll the next step's while this one updates.
+  // The draws in flight. At lag 0, the next step's for the version just published. With a lag
+  // L, every step up to L ahead is open: the draws of a step opened at version v train at most
+  // L versions later, so the actors roll the next steps' while this one waits and updates
+  // ((L + 1) x B draws in flight, not B).
   const auto open_next = [&](int64_t step) {
-    if (planner) planner->open(static_cast<uint64_t>(step), st.version, peers);
+    if (planner) planner->open(static_cast<uint64_t>(step), st.version, peers, lc.max_version_lag);
   };
   std::ofstream metrics(paths.metrics, std::ios::app);
   if (!metrics) throw Error("learner: cannot open metrics file " + paths.metrics);
@@ -543,7 +545,6 @@ int train(const Config& config, const TrainOptions& opt) {
     const std::vector<TrajectoryGroup> groups =
         wait_for_groups(inbox, peers, planner ? &*planner : nullptr, relabelers, warned_learners, st, lc, heartbeat);
     if (groups.empty()) break;
-    if (lc.max_version_lag > 0) open_next(st.step + 2);
     const auto answers = use_hindsight
                              ? collect_answers(inbox, peers, relabelers, groups, st, config, seconds_since(run_start))
                              : std::map<std::string, HindsightGroup>{};
@@ -564,7 +565,7 @@ int train(const Config& config, const TrainOptions& opt) {
     // 5. Publish the next version.
     const auto t_pub = Clock::now();
     publish();
-    if (lc.max_version_lag == 0) open_next(st.step + 1);
+    open_next(st.step + 1);
     const double publish_s = seconds_since(t_pub);
 
     // 6. Record the step.
@@ -594,6 +595,7 @@ int train(const Config& config, const TrainOptions& opt) {
       rec.on_demand = true;
       rec.work_unwanted = planner->unwanted();
       rec.work_reassigned = planner->reassigned();
+      rec.work_open = planner->take_peak_open();
     }
     rec.update = us;
     rec.cap = st.cap;

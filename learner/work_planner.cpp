@@ -10,8 +10,8 @@
 namespace lfh::learner {
 
 WorkPlanner::WorkPlanner(Participant& p, std::string experiment, std::string learner_id, int groups_per_step,
-                         double silent_s)
-    : writer_(p), groups_per_step_(groups_per_step), silent_s_(silent_s) {
+                         double silent_s, int max_lag)
+    : writer_(p), groups_per_step_(groups_per_step), silent_s_(silent_s), max_lag_(max_lag) {
   order_.experiment = std::move(experiment);
   order_.learner_id = std::move(learner_id);
   order_.learner_started_ns = dds_time();
@@ -27,26 +27,44 @@ std::vector<std::string> WorkPlanner::live_actors(const PeerWatch& peers) const 
   return out;
 }
 
-void WorkPlanner::open(uint64_t step, uint64_t min_version, PeerWatch& peers) {
+void WorkPlanner::open(uint64_t step, uint64_t min_version, PeerWatch& peers, int ahead) {
+  // With a lag the steps up to `ahead` later are out too, each opened once, beside what is
+  // still open; without, the order is the one step's.
+  const uint64_t first = ahead > 0 ? std::max(step, opened_through_ + 1) : step;
+  const uint64_t last = step + static_cast<uint64_t>(std::max(ahead, 0));
+  if (first > last) return;
+  opened_through_ = std::max(opened_through_, last);
   peers.poll();
-  order_.step = step;
+  order_.step = last;
+  // (an actor starts a draw only with weights this new: the kept draws' older bound is met too)
   order_.min_version = min_version;
-  order_.items.clear();
-  open_.clear();
+  if (ahead > 0) {  // the order keeps what is still open, and nothing already received or too old
+    for (auto it = open_.begin(); it != open_.end();)
+      it = *it / work::kDrawsPerStep + static_cast<uint64_t>(max_lag_) < last ? open_.erase(it) : std::next(it);
+    for (auto& item : order_.items)
+      item.draws.erase(
+          std::remove_if(item.draws.begin(), item.draws.end(), [&](uint64_t d) { return !open_.count(d); }),
+          item.draws.end());
+  } else {
+    order_.items.clear();
+    open_.clear();
+  }
   std::vector<uint64_t> draws;
-  for (int i = 0; i < groups_per_step_; ++i) draws.push_back(work::first_draw(step) + static_cast<uint64_t>(i));
+  for (uint64_t s = first; s <= last; ++s)
+    for (int i = 0; i < groups_per_step_; ++i) draws.push_back(work::first_draw(s) + static_cast<uint64_t>(i));
   open_.insert(draws.begin(), draws.end());
+  peak_open_ = std::max(peak_open_, open_.size());
   const auto actors = live_actors(peers);
-  // Each step's deal starts where the last one ended: with more actors than draws every actor
-  // gets its turn (a deal from the first each time would leave the same ones idle for good).
+  // Each deal starts where the last one ended: with more actors than draws every actor gets its
+  // turn (a deal from the first each time would leave the same ones idle for good).
   work::assign(order_.items, draws, actors, actors.empty() ? 0 : dealt_ % actors.size());
   if (!actors.empty()) dealt_ += draws.size();
-  if (actors.size() > draws.size() && !said_too_many_) {
+  if (actors.size() > open_.size() && !said_too_many_) {
     said_too_many_ = true;
     spdlog::info(
-        "step {}: {} actors on demand for {} draws a step: each step {} of them wait (they take turns); "
-        "learner.groups_per_step sets the draws",
-        step, actors.size(), draws.size(), actors.size() - draws.size());
+        "step {}: {} actors on demand for {} draws open: {} of them wait at a time (they take turns); "
+        "learner.groups_per_step and learner.max_version_lag set the draws in flight",
+        step, actors.size(), open_.size(), actors.size() - open_.size());
   }
   if (actors.empty())
     spdlog::info("step {}: no actor on actor.work: demand heard yet; its {} draws go to the first ones heard", step,
