@@ -87,14 +87,9 @@ void transport(const Config& c, const std::string& role) {
   }
 }
 
-// actor.suite: a name in the tasks' suites folder or a YAML path, as tasks::suite_path resolves it.
 void suite(const Config& c) {
-  const std::string& s = c.actor.suite;
-  std::error_code ec;
-  if (fs::is_regular_file(s, ec)) return;
-  const std::string named = data_dir(DataKind::Tasks) + "/suites/" + s + ".yaml";
-  if (!fs::is_regular_file(named, ec))
-    refuse(c, "actor.suite", "is '" + s + "': neither a suite of " + data_dir(DataKind::Tasks) + "/suites nor a file");
+  if (const std::string why = suite_missing(c.actor.suite); !why.empty())
+    refuse(c, "actor.suite", "is '" + c.actor.suite + "': " + why);
 }
 
 void learner(const Config& c) {
@@ -155,6 +150,14 @@ void check_for_role(const Config& c, const std::string& role) {
 
 void check_for_roles(const Config& c, const std::vector<std::string>& roles) {
   for (const auto& r : roles) check_for_role(c, r);
+}
+
+std::string suite_missing(const std::string& name_or_path) {
+  std::error_code ec;
+  if (fs::is_regular_file(name_or_path, ec)) return "";
+  const std::string dir = data_dir(DataKind::Tasks) + "/suites";
+  if (fs::is_regular_file(dir + "/" + name_or_path + ".yaml", ec)) return "";
+  return "neither a suite of " + dir + " nor a file";
 }
 
 }  // namespace lfh

@@ -19,4 +19,8 @@ namespace lfh {
 void check_for_role(const Config& c, const std::string& role);
 void check_for_roles(const Config& c, const std::vector<std::string>& roles);
 
+// "" when `name_or_path` is a suite (a name in the tasks' suites folder or a YAML path, as
+// tasks::suite_path resolves it), else what it is not: "neither a suite of DIR nor a file".
+std::string suite_missing(const std::string& name_or_path);
+
 }  // namespace lfh

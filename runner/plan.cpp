@@ -5,7 +5,6 @@
 
 #include "common/config_check.hpp"
 #include "common/config_node.hpp"
-#include "common/data_files.hpp"
 #include "common/error.hpp"
 
 namespace lfh::runner {
@@ -134,11 +133,8 @@ Plan load_plan(const std::string& path, const std::vector<std::string>& sets, co
   }
 
   if (!p.retention.empty()) {
-    std::error_code ec;
-    const std::string named = data_dir(DataKind::Tasks) + "/suites/" + p.retention + ".yaml";
-    if (!fs::is_regular_file(p.retention, ec) && !fs::is_regular_file(named, ec))
-      throw ConfigError(path + ": 'retention' is '" + p.retention + "': neither a suite of " +
-                        data_dir(DataKind::Tasks) + "/suites nor a file");
+    if (const std::string why = suite_missing(p.retention); !why.empty())
+      throw ConfigError(path + ": 'retention' is '" + p.retention + "': " + why);
     if (std::count(p.suites.begin(), p.suites.end(), p.retention))
       throw ConfigError(path + ": 'retention' is '" + p.retention + "', one of the suites trained on");
   }

@@ -26,8 +26,9 @@ nlohmann::json read_json(const fs::path& p) {
 
 // An evaluation; the initial states it started from into `states` (files of lfh-eval before
 // --states: the suite's, "training").
-Eval eval_of(const fs::path& p, std::set<std::string>& states) {
+Eval eval_of(const fs::path& p, std::set<std::string>& states, std::string* suite = nullptr) {
   const auto j = read_json(p);
+  if (suite && j.is_object()) *suite = j.value("suite", "");
   Eval e;
   states.insert(j.is_object() && j.contains("states") && j["states"].is_string() ? j["states"].get<std::string>()
                                                                                  : "training");
@@ -99,9 +100,8 @@ void load_inits(const fs::path& dir, std::map<int, Eval>& init, std::set<std::st
   for (const auto& f : fs::directory_iterator(dir)) {
     const std::string n = f.path().stem().string();
     if (f.path().extension() != ".json" || fs::file_size(f.path()) == 0) continue;
-    if (n == "init") init[-1] = eval_of(f.path(), states);
-    if (n.rfind("init_seed", 0) == 0) init[std::stoi(n.substr(9))] = eval_of(f.path(), states);
-    if (suite && (n == "init" || n.rfind("init_seed", 0) == 0)) *suite = read_json(f.path()).value("suite", "");
+    if (n == "init") init[-1] = eval_of(f.path(), states, suite);
+    if (n.rfind("init_seed", 0) == 0) init[std::stoi(n.substr(9))] = eval_of(f.path(), states, suite);
   }
 }
 

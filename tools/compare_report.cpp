@@ -150,9 +150,10 @@ std::pair<int, int> pooled_last(const std::vector<SeedRun>& runs, const std::str
 
 double rate(std::pair<int, int> kn) { return kn.second ? double(kn.first) / kn.second : NAN; }
 
-std::pair<int, int> init_of(const Comparison& c, const std::string& task = "") {
+// Successes and episodes of initial-policy evaluations (by seed), of all tasks or one.
+std::pair<int, int> pooled_init(const std::map<int, Eval>& init, const std::string& task = "") {
   int k = 0, n = 0;
-  for (const auto& [seed, e] : c.init) {
+  for (const auto& [seed, e] : init) {
     if (task.empty()) {
       k += e.successes;
       n += e.episodes;
@@ -163,6 +164,8 @@ std::pair<int, int> init_of(const Comparison& c, const std::string& task = "") {
   }
   return {k, n};
 }
+
+std::pair<int, int> init_of(const Comparison& c, const std::string& task = "") { return pooled_init(c.init, task); }
 
 // One method's figures, every one of them by the definitions at the top of the summary.
 struct Row {
@@ -392,24 +395,13 @@ MeanSe retention_final(const MethodData* d, int last, int n_last) {
   return mean_se(finals);
 }
 
-std::pair<int, int> retain_init(const Comparison& c, const std::string& task = "") {
-  int k = 0, n = 0;
-  for (const auto& [seed, e] : c.retain_init) {
-    const auto kn = task.empty() ? std::make_pair(e.successes, e.episodes)
-                                 : (e.tasks.count(task) ? e.tasks.at(task) : std::make_pair(0, 0));
-    k += kn.first;
-    n += kn.second;
-  }
-  return {k, n};
-}
-
 // A sentence for the headline: the headline method's and its reference's retention.
 std::string retention_headline(const Comparison& c, const ReportOptions& o, int last) {
   if (c.retain_suite.empty()) return "";
   const std::string h = headline_method(o), ref = reference_for(h, c);
   const MeanSe mh = retention_final(c.find(h), last, o.last), mr = retention_final(c.find(ref), last, o.last);
   if (mh.n == 0) return "";
-  const auto [k, n] = retain_init(c);
+  const auto [k, n] = pooled_init(c.retain_init);
   return fmt::format(" Retention on {} (pretrained goals): {} {}{}, the initial policy {}.", c.retain_suite, h, pm(mh),
                      mr.n && ref != h ? fmt::format(" against {} {}", ref, pm(mr)) : "", f3(rate({k, n})));
 }
@@ -421,7 +413,7 @@ std::string retention_table(const Comparison& c, const ReportOptions& o, int las
   std::set<std::string> task_ids;
   for (const auto& [seed, e] : c.retain_init)
     for (const auto& [id, kn] : e.tasks) task_ids.insert(id);
-  const auto [ik, in] = retain_init(c);
+  const auto [ik, in] = pooled_init(c.retain_init);
   std::string s = fmt::format(
       "Retention on {} (pretrained goals evaluated beside every checkpoint: what the update keeps; a method that "
       "learns the held-out goals by erasing these has not won). Initial policy {} ({}/{}):\n\n"

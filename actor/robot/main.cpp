@@ -226,7 +226,7 @@ int body(int argc, char** argv) {
   actor::LearnerVerdict verdict(participant, actor_id);
   heartbeat.set_counter("robot", 1);  // a lab actor, one arm
   Writer<TrajectoryGroup> writer(participant);
-  actor::PolicySourceOptions so{config.actor.device, opt.checkpoint, 1, 0};
+  actor::PolicySourceOptions so{config.actor.device, opt.checkpoint, 1, 0, {}};
   so.while_waiting = [&verdict] { verdict.check(); };
   actor::PolicySource source(participant, heartbeat, so, config.experiment);
   robot::EpisodeSpec spec;
