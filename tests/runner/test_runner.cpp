@@ -357,6 +357,7 @@ TEST_CASE("with a retention suite every checkpoint is also evaluated on the pret
   const std::string head = "config: " + cfg + "\ninit: " + kBase + "\nmethods: [grpo]\n";
   CHECK_THAT(plan_error(head + "retention: nosuch\n"), Contains("'retention' is 'nosuch': neither a suite"));
   CHECK_THAT(plan_error(head + "retention: heldout_push\n"), Contains("one of the suites trained on"));
+  CHECK_THAT(plan_error(head + "eval_states: all\n"), Contains("'eval_states' is 'all': held-out or training"));
   const std::string bin = test::scratch_dir() + "/rtbin";
   fs::create_directories(bin);
   write_script(bin + "/lfh-eval", R"SH(out=""; suite=""; n=""; states=""
