@@ -11,33 +11,41 @@
 
 namespace lfh::actor {
 namespace {
-// The scene's movable objects and fixtures, by the generic names the grammar uses.
-const std::vector<std::string> kObjects = {"red cube", "green cube", "blue cube", "bowl", "plate", "mug"};
-const std::vector<std::string> kFixtures = {"drawer"};
+const tasks::Scene& tabletop_scene() {
+  static const tasks::Scene s = tasks::load_scene("tabletop");
+  return s;
+}
 }  // namespace
 
-const std::map<std::string, double>& Env::footprints() {
-  static const std::map<std::string, double> f = {{"red cube", 0.029}, {"green cube", 0.029}, {"blue cube", 0.029},
-                                                  {"bowl", 0.081},     {"plate", 0.075},      {"mug", 0.045}};
-  return f;
-}
+const std::map<std::string, double>& Env::footprints() { return tabletop_scene().footprints; }
 
-tasks::SceneVocabulary Env::tabletop_vocabulary() { return {kObjects, kFixtures}; }
+tasks::SceneVocabulary Env::tabletop_vocabulary() { return tabletop_scene().vocabulary(); }
 
-Tabletop load_tabletop() {
-  return {std::make_shared<const sim::Model>(data_dir(DataKind::Assets) + "/tabletop.xml"),
-          tasks::load_thresholds(data_dir(DataKind::Tasks) + "/predicates.yaml")};
+Tabletop load_tabletop(const std::string& scene_name) {
+  tasks::Scene scene = tasks::load_scene(scene_name);
+  auto model = std::make_shared<const sim::Model>(data_dir(DataKind::Assets) + "/" + scene.model);
+  for (const auto& o : scene.objects)
+    if (mj_name2id(model->get(), mjOBJ_BODY, o.c_str()) < 0 || mj_name2id(model->get(), mjOBJ_JOINT, o.c_str()) < 0)
+      throw Error(scene.file + ": object '" + o + "' is no body with a joint of that name in " + scene.model);
+  for (const auto& f : scene.fixtures)
+    if (mj_name2id(model->get(), mjOBJ_JOINT, f.c_str()) < 0)
+      throw Error(scene.file + ": fixture '" + f + "' is no joint of " + scene.model);
+  return {std::move(model), tasks::load_thresholds(data_dir(DataKind::Tasks) + "/predicates.yaml"), std::move(scene)};
 }
 
 Env::Env(std::shared_ptr<const sim::Model> model, EnvSpec spec, tasks::Thresholds thresholds)
+    : Env(std::move(model), std::move(spec), std::move(thresholds), tabletop_scene()) {}
+
+Env::Env(std::shared_ptr<const sim::Model> model, EnvSpec spec, tasks::Thresholds thresholds, tasks::Scene scene)
     : model_(std::move(model)),
+      scene_(std::move(scene)),
       spec_(std::move(spec)),
       thresholds_(std::move(thresholds)),
       sim_(model_),
       controller_(*model_, spec_.controller),
       camera_(model_->camera(spec_.camera)),
-      objects_(kObjects),
-      fixtures_(kFixtures) {
+      objects_(scene_.objects),
+      fixtures_(scene_.fixtures) {
   renderer_ = std::make_unique<sim::Renderer>(*model_, spec_.image_size, spec_.image_size);
   for (const auto& o : objects_) {
     object_bodies_.push_back(model_->body(o));

@@ -14,6 +14,7 @@
 #include "actor/sim/sim.hpp"
 #include "tasks/grammar.hpp"
 #include "tasks/predicates.hpp"
+#include "tasks/scene.hpp"
 #include "tasks/suite.hpp"
 
 namespace lfh::actor {
@@ -32,13 +33,16 @@ struct EnvSpec {
 
 using InitialState = tasks::InitialState;
 
-// The tabletop every env of a process runs: the scene's model (loaded once, const, shared by
-// every env) and the grammar's thresholds. The one place that names their files.
+// The tabletop every env of a process runs: the scene's names, its model (loaded once, const,
+// shared by every env) and the grammar's thresholds. The one place that names their files.
 struct Tabletop {
   std::shared_ptr<const sim::Model> model;
   tasks::Thresholds thresholds;
+  tasks::Scene scene;
 };
-Tabletop load_tabletop();
+// `scene`: a name in tasks/scenes (a suite's `scene:`). Throws lfh::Error naming the scene file
+// when the model lacks one of its objects or fixtures.
+Tabletop load_tabletop(const std::string& scene = "tabletop");
 
 struct Observation {
   std::vector<uint8_t> rgb;        // image_size^2 * 3, top row first
@@ -60,15 +64,19 @@ struct StepResult {
 
 class Env {
  public:
+  // Without a scene: the tabletop scene's names (the model must be tabletop.xml's).
   Env(std::shared_ptr<const sim::Model> model, EnvSpec spec, tasks::Thresholds thresholds);
+  Env(std::shared_ptr<const sim::Model> model, EnvSpec spec, tasks::Thresholds thresholds, tasks::Scene scene);
+  Env(const Tabletop& t, EnvSpec spec) : Env(t.model, std::move(spec), t.thresholds, t.scene) {}
 
   // The scene's names, in the order the privileged state lists them.
   const std::vector<std::string>& objects() const { return objects_; }
   const std::vector<std::string>& fixtures() const { return fixtures_; }
   tasks::SceneVocabulary vocabulary() const { return {objects_, fixtures_}; }
-  // The same names without an env (no renderer is made).
+  const tasks::Scene& scene() const { return scene_; }
+  // The tabletop scene's names without an env (no renderer is made).
   static tasks::SceneVocabulary tabletop_vocabulary();
-  // Radius of each object's footprint on the table, m (for layout checks).
+  // Radius of each of the tabletop scene's objects' footprint on the table, m (layout checks).
   static const std::map<std::string, double>& footprints();
   const EnvSpec& spec() const { return spec_; }
 
@@ -89,6 +97,7 @@ class Env {
   Observation observe(tasks::WorldState w);  // w: world() of the current state
 
   std::shared_ptr<const sim::Model> model_;
+  tasks::Scene scene_;
   EnvSpec spec_;
   tasks::Thresholds thresholds_;
   sim::Sim sim_;

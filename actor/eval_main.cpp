@@ -97,11 +97,12 @@ int body(int argc, char** argv) {
   const Config config = start_process("eval", po);
   if (!video_dir.empty()) std::filesystem::create_directories(video_dir);
 
-  const actor::Tabletop scene = actor::load_tabletop();
+  const std::string suite_file = tasks::suite_path(suite_name);
+  const actor::Tabletop scene = actor::load_tabletop(tasks::suite_scene(suite_file));
   actor::EnvSpec spec;
   spec.image_size = policy::Inference::from_checkpoint(checkpoint, config.actor.device)->image_size();
-  actor::EnvPool pool(scene.model, spec, scene.thresholds, 1);
-  const tasks::Suite suite = tasks::load_suite(tasks::suite_path(suite_name), pool.env(0).vocabulary());
+  actor::EnvPool pool(scene, spec, 1);
+  const tasks::Suite suite = tasks::load_suite(suite_file, scene.scene.vocabulary());
   spdlog::info("evaluating {} on '{}': {} tasks x {} episodes, {} action, {} initial states", checkpoint, suite.name,
                suite.tasks.size(), episodes, explore ? "sampled" : "mean", states);
   nlohmann::ordered_json j;

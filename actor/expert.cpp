@@ -34,7 +34,8 @@ double place_height(Pred p) { return p == Pred::In ? 0.045 : 0.045; }
 
 }  // namespace
 
-Expert::Expert(const tasks::Goal& goal) : goal_(goal) {
+Expert::Expert(const tasks::Goal& goal, const tasks::Scene& scene) : goal_(goal) {
+  if (goal.pred != Pred::Open && goal.pred != Pred::Closed) footprint_ = scene.footprint(goal.object);
   switch (goal.pred) {
     case Pred::Lifted:
     case Pred::On:
@@ -164,7 +165,7 @@ std::array<float, sim::kActionDim> Expert::act(const Observation& o, const sim::
         travel = std::max(0.0, d - 0.075) + 0.03;  // stop with ~7.5 cm between centres, short of the target
       }
       // Down beside the footprint, not onto it: a bowl or a plate is wider than a cube.
-      const double standoff = Env::footprints().at(goal_.object) + kPushClearance;
+      const double standoff = footprint_ + kPushClearance;
       anchor_ = {x[0] - standoff * u[0], x[1] - standoff * u[1], x[2]};
       push_dir_ = u;
       push_travel_ = travel;

@@ -11,8 +11,8 @@ namespace lfh::actor {
 
 class Expert {
  public:
-  // Throws lfh::Error for a goal family it has no plan for.
-  explicit Expert(const tasks::Goal& goal);
+  // Throws lfh::Error for a goal family it has no plan for, or an object the scene lacks.
+  Expert(const tasks::Goal& goal, const tasks::Scene& scene);
   // The next action for the current observation.
   std::array<float, sim::kActionDim> act(const Observation& obs, const sim::ControllerConfig& c);
   int phase() const { return phase_; }
@@ -25,6 +25,7 @@ class Expert {
   tasks::Vec3 anchor_{}, push_dir_{};
   tasks::Vec3 start_{};  // a drawer plan: where the fingers go down (anchor_: where they stop)
   double push_travel_ = 0;
+  double footprint_ = 0;  // the object's, for where a push starts
   bool anchored_ = false;
 };
 

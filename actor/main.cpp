@@ -142,14 +142,15 @@ int body(int argc, char** argv) {
     throw Error("lfh-actor: --eval-every evaluates the learner's versions: it needs --eval and no --checkpoint");
   const std::string actor_id = "actor" + po.id;
 
-  const actor::Tabletop scene = actor::load_tabletop();
+  const std::string suite_file = tasks::suite_path(o.suite);
+  const actor::Tabletop scene = actor::load_tabletop(tasks::suite_scene(suite_file));
   actor::EnvSpec spec;
   spec.image_size = o.image_size;
   // The dense baseline's reward trains; evaluations and demonstrations count successes only.
   spec.progress_reward = config.actor.reward == "progress" && !o.eval && !o.demos;
-  actor::EnvPool pool(scene.model, spec, scene.thresholds, o.k);
-  tasks::Suite suite = tasks::load_suite(tasks::suite_path(o.suite), pool.env(0).vocabulary());
-  tasks::check_layout(suite, actor::Env::footprints());
+  actor::EnvPool pool(scene, spec, o.k);
+  tasks::Suite suite = tasks::load_suite(suite_file, scene.scene.vocabulary());
+  tasks::check_layout(suite, scene.scene.footprints);
   // Relabeler frames only where a relabeler may read them: EVAL groups are never relabeled.
   actor::RolloutOptions rollout_options;
   rollout_options.relabel_every = o.eval ? 0 : config.actor.relabel_every;

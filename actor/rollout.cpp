@@ -50,6 +50,11 @@ EnvPool::EnvPool(std::shared_ptr<const sim::Model> model, const EnvSpec& spec, c
   for (int i = 0; i < k; ++i) envs_.push_back(std::make_unique<Env>(model, spec, thresholds));
 }
 
+EnvPool::EnvPool(const Tabletop& tabletop, const EnvSpec& spec, int k) {
+  if (k < 1) throw Error("env pool: K must be at least 1, got " + std::to_string(k));
+  for (int i = 0; i < k; ++i) envs_.push_back(std::make_unique<Env>(tabletop, spec));
+}
+
 void EnvPool::rollout(const tasks::Task& task, const InitialState& init, const BatchPolicy& policy,
                       const RolloutOptions& o, TrajectoryGroup& group) {
   const int k = size();
@@ -71,7 +76,7 @@ void EnvPool::rollout(const tasks::Task& task, const InitialState& init, const B
     std::vector<std::array<float, sim::kActionDim>> actions(ids.size());
     std::vector<float> logprobs(ids.size(), 0.f);
     std::vector<std::array<float, sim::kActionDim>> executed;
-    policy(PolicyInput{ids, batch, task.goal, step, &executed}, actions, logprobs);
+    policy(PolicyInput{ids, batch, task.goal, envs_[0]->scene(), step, &executed}, actions, logprobs);
     if (!executed.empty() && executed.size() != ids.size())
       throw Error("rollout: the policy filled " + std::to_string(executed.size()) + " executed actions for " +
                   std::to_string(ids.size()) + " envs");
@@ -114,7 +119,7 @@ BatchPolicy expert_policy(int k, const sim::ControllerConfig& controller, double
   return [experts, k, controller, noise, rng](const PolicyInput& in,
                                               std::vector<std::array<float, sim::kActionDim>>& actions,
                                               std::vector<float>& logprobs) {
-    if (in.step == 0) experts->assign(k, Expert(in.goal));
+    if (in.step == 0) experts->assign(k, Expert(in.goal, in.scene));
     for (size_t b = 0; b < in.obs.size(); ++b) {
       actions[b] = (*experts)[in.env_ids[b]].act(*in.obs[b], controller);
       logprobs[b] = 0.f;  // a scripted expert has no distribution

@@ -18,6 +18,7 @@ struct PolicyInput {
   const std::vector<int>& env_ids;
   const std::vector<const Observation*>& obs;
   const tasks::Goal& goal;
+  const tasks::Scene& scene;  // the envs' scene (objects' footprints for the scripted experts)
   int step;
   // A policy may fill this (one action per obs) to execute something other than the action it
   // records: the scripted experts' noise injection records the expert's action (the label)
@@ -39,7 +40,9 @@ struct RolloutOptions {
 
 class EnvPool {
  public:
+  // Without a tabletop: the tabletop scene (the model must be tabletop.xml's).
   EnvPool(std::shared_ptr<const sim::Model> model, const EnvSpec& spec, const tasks::Thresholds& thresholds, int k);
+  EnvPool(const Tabletop& tabletop, const EnvSpec& spec, int k);
   int size() const { return static_cast<int>(envs_.size()); }
   Env& env(int i) { return *envs_[i]; }
 

@@ -13,8 +13,10 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 
 #include "actor/expert.hpp"
+#include "common/video.hpp"
 #include "actor/network_policy.hpp"
 #include "actor/rollout.hpp"
 #include "learner/sft.hpp"
@@ -161,27 +163,74 @@ int run_actor(const ActorOptions& o) {
   return 0;
 }
 
-int run_experts(int states, const std::vector<std::string>& suites) {
+struct ExpertsOptions {
+  int states = 0;
+  std::vector<std::string> suites = {
+      "train",       "heldout_task", "heldout_push", "heldout_push_wide", "heldout_position",
+      "close_start", "drawer",       "pretrain",     "heldout_compose"};
+  std::vector<std::string> tasks;  // ids; empty: every task
+  bool why = false;
+  std::string video_dir;  // a captioned mp4 of each failed episode
+};
+
+// One line on a failed episode: how it ended, by how much the goal missed, where the goal's
+// object went and what else the expert moved on the way.
+void explain_failure(int k, const actor::StepResult& r, const tasks::Task& task, const tasks::WorldState& w0,
+                     const tasks::WorldState& w1, const tasks::Thresholds& th) {
+  const double margin = tasks::judge(task.goal, w0, w1, th).margin;
+  const auto& a = w0.objects.at(task.goal.object);
+  const auto& b = w1.objects.at(task.goal.object);
+  std::string moved;
+  for (const auto& [name, p0] : w0.objects) {
+    if (name == task.goal.object) continue;
+    const auto& p1 = w1.objects.at(name);
+    const double d = std::hypot(p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]);
+    if (d > 0.01) moved += fmt::format(" {} {:.3f} m", name, d);
+  }
+  std::printf("    state %d: %s, margin %.3f; %s [%.3f %.3f %.3f] -> [%.3f %.3f %.3f]; moved:%s\n", k,
+              r.termination.c_str(), margin, task.goal.object.c_str(), a[0], a[1], a[2], b[0], b[1], b[2],
+              moved.empty() ? " nothing else" : moved.c_str());
+}
+
+int run_experts(const ExpertsOptions& o) {
   log::init({"bench", "0", "warn", ""});
-  const actor::Tabletop scene = actor::load_tabletop();
-  const auto& model = scene.model;
-  const auto& thresholds = scene.thresholds;
   int all_ok = 0, all_n = 0;
   std::printf("%-18s %-18s %10s\n", "suite", "task", "success");
-  for (const auto& suite_name : suites) {
+  for (const auto& suite_name : o.suites) {
     const char* name = suite_name.c_str();
     actor::EnvSpec spec;
-    actor::Env env(model, spec, thresholds);
-    const auto suite = tasks::load_suite(std::string(LFH_TASKS_DIR) + "/suites/" + name + ".yaml", env.vocabulary());
+    const std::string file = tasks::suite_path(name);
+    const actor::Tabletop t = actor::load_tabletop(tasks::suite_scene(file));
+    actor::Env env(t, spec);
+    const auto suite = tasks::load_suite(file, t.scene.vocabulary());
     for (const auto& task : suite.tasks) {
-      const int n = states > 0 ? std::min(states, suite.initial_states) : suite.initial_states;
+      if (!o.tasks.empty() && std::find(o.tasks.begin(), o.tasks.end(), task.id) == o.tasks.end()) continue;
+      const int n = o.states > 0 ? std::min(o.states, suite.initial_states) : suite.initial_states;
       int ok = 0;
+      std::vector<std::string> why;
       for (int k = 0; k < n; ++k) {
         actor::Observation obs = env.reset(suite.initial_state(task, k), task.goal, task.max_steps);
-        actor::Expert expert(task.goal);
+        const tasks::WorldState w0 = obs.world;
+        actor::Expert expert(task.goal, env.scene());
         actor::StepResult r;
         while (!r.done) r = env.step(expert.act(obs, spec.controller).data(), &obs);
         ok += r.success;
+        if (!r.success && o.why) {
+          std::fflush(stdout);
+          explain_failure(k, r, task, w0, obs.world, t.thresholds);
+        }
+        if (!r.success && !o.video_dir.empty()) {  // the same episode again, recorded at 128 px
+          actor::EnvSpec vs = spec;
+          vs.image_size = 128;
+          actor::EnvPool one(t, vs, 1);
+          TrajectoryGroup g;
+          actor::RolloutOptions ro;
+          ro.relabel_every = 0;
+          one.rollout(task, suite.initial_state(task, k), actor::expert_policy(1, vs.controller), ro, g);
+          std::filesystem::create_directories(o.video_dir);
+          video::write_video(fmt::format("{}/{}_{}_{}.mp4", o.video_dir, suite.name, task.id, k), g.trajectories[0],
+                             {task.instruction, g.trajectories[0].termination}, 10, 384);
+        }
       }
       std::printf("%-18s %-18s %5d/%-4d %5.1f %%\n", name, task.id.c_str(), ok, n, 100.0 * ok / n);
       std::fflush(stdout);
@@ -189,7 +238,7 @@ int run_experts(int states, const std::vector<std::string>& suites) {
       all_n += n;
     }
   }
-  std::printf("all: %d/%d = %.1f %% (aim >= 90 %% per task)\n", all_ok, all_n, 100.0 * all_ok / all_n);
+  std::printf("all: %d/%d = %.1f %% (aim >= 90 %% per task)\n", all_ok, all_n, 100.0 * all_ok / std::max(1, all_n));
   return 0;
 }
 
@@ -205,14 +254,15 @@ void add_actor(CLI::App& app) {
   c->add_option("--policy", o->policy, "network (untrained, sampled) or expert")
       ->check(CLI::IsMember({"network", "expert"}));
   c->callback([o] { run_actor(*o); });
-  auto states = std::make_shared<int>(0);
+  auto eo = std::make_shared<ExpertsOptions>();
   auto* e = app.add_subcommand("experts", "scripted experts over every task and initial state of the suites");
-  e->add_option("--states", *states, "initial states per task (0: all the suite has)");
-  auto suites = std::make_shared<std::vector<std::string>>(
-      std::vector<std::string>{"train", "heldout_task", "heldout_push", "heldout_push_wide", "heldout_position",
-                               "close_start", "drawer", "pretrain", "heldout_compose"});
-  e->add_option("--suites", *suites, "the suites to sweep (default: every suite with experts)")->delimiter(',');
-  e->callback([states, suites] { run_experts(*states, *suites); });
+  e->add_option("--states", eo->states, "initial states per task (0: all the suite has)");
+  e->add_option("--suites", eo->suites, "the suites to sweep (default: every tabletop suite with experts)")
+      ->delimiter(',');
+  e->add_option("--tasks", eo->tasks, "only these task ids")->delimiter(',');
+  e->add_flag("--why", eo->why, "a line per failed episode: how it ended, the margin, what moved");
+  e->add_option("--video-dir", eo->video_dir, "a captioned mp4 of every failed episode");
+  e->callback([eo] { run_experts(*eo); });
 }
 
 }  // namespace lfh::bench

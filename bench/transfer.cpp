@@ -201,15 +201,23 @@ std::string fmt_ratio(const compare::Ratio& r) {
 void run_transfer(const TransferOptions& o) {
   torch::set_num_threads(o.threads);
   const auto t0 = Clock::now();
-  const actor::Tabletop scene = actor::load_tabletop();
+  // One scene for every suite: the first one's.
+  std::vector<std::string> files;
+  for (const auto& s : o.suites) files.push_back(tasks::suite_path(s));
+  const std::string scene_name = tasks::suite_scene(files.at(0));
+  for (size_t i = 1; i < files.size(); ++i)
+    if (tasks::suite_scene(files[i]) != scene_name)
+      throw Error("lfh-bench transfer: suite " + o.suites[i] + " is in scene '" + tasks::suite_scene(files[i]) + "', " +
+                  o.suites[0] + " in '" + scene_name + "': the goals of one pool share a scene");
+  const actor::Tabletop scene = actor::load_tabletop(scene_name);
   policy::PolicyNet base = policy::load_policy(o.checkpoint);
   actor::EnvSpec spec;
   spec.image_size = base->architecture().image_size;
-  actor::EnvPool pool(scene.model, spec, scene.thresholds, 1);
+  actor::EnvPool pool(scene, spec, 1);
 
   // The pool of goals: every task of the suites, each instruction once.
   std::vector<tasks::Suite> suites;
-  for (const auto& s : o.suites) suites.push_back(tasks::load_suite(tasks::suite_path(s), pool.env(0).vocabulary()));
+  for (const auto& f : files) suites.push_back(tasks::load_suite(f, scene.scene.vocabulary()));
   std::vector<PoolGoal> goals;
   std::map<std::string, tasks::Goal> parsed;
   std::set<std::string> seen;

@@ -9,6 +9,7 @@
 #include "common/config_node.hpp"
 #include "common/error.hpp"
 #include "common/messages.hpp"
+#include "tasks/scene.hpp"
 
 namespace lfh::tasks {
 namespace {
@@ -32,13 +33,27 @@ std::array<double, 3> three_numbers(const std::vector<std::string>& v, const std
   }
 }
 
+// A layout mapping, object name -> [x, y, yaw]; every name must be an object of the scene.
+std::map<std::string, std::array<double, 3>> read_objects(config::Node& layout, const SceneVocabulary& scene,
+                                                          const std::string& path) {
+  std::map<std::string, std::array<double, 3>> out;
+  const std::string at = layout.path();
+  for (const auto& name : layout.keys()) {
+    if (std::find(scene.objects.begin(), scene.objects.end(), name) == scene.objects.end())
+      throw config::ConfigError(path + ": '" + at + "." + name + "': not an object of the scene");
+    out[name] = three_numbers(layout.get_string_list(name, {}), path + ": '" + at + "." + name + "'", "[x, y, yaw]");
+  }
+  layout.finish();
+  return out;
+}
+
 }  // namespace
 
 InitialState Suite::initial_state(const Task& task, int k) const {
   std::mt19937_64 rng(mix(mix(seed, fnv1a64(reinterpret_cast<const uint8_t*>(task.id.data()), task.id.size())),
                           static_cast<uint64_t>(k)));
   std::uniform_real_distribution<double> xy(-jitter, jitter), yaw(-yaw_jitter, yaw_jitter);
-  InitialState s = layout;
+  InitialState s = layout_of(task);
   for (auto& [name, p] : s.objects) {  // map order: deterministic
     p[0] += xy(rng);
     p[1] += xy(rng);
@@ -60,14 +75,9 @@ Suite load_suite(const std::string& path, const SceneVocabulary& scene) {
   s.jitter = root.get_double("jitter", s.jitter, 0, 0.2);
   s.yaw_jitter = root.get_double("yaw_jitter", s.yaw_jitter, 0, 3.2);
 
+  s.scene = root.get_string("scene", s.scene);
   config::Node layout = root.section("layout");
-  for (const auto& name : layout.keys()) {
-    if (std::find(scene.objects.begin(), scene.objects.end(), name) == scene.objects.end())
-      throw config::ConfigError(path + ": 'layout." + name + "': not an object of the scene");
-    s.layout.objects[name] =
-        three_numbers(layout.get_string_list(name, {}), path + ": 'layout." + name + "'", "[x, y, yaw]");
-  }
-  layout.finish();
+  s.layout.objects = read_objects(layout, scene, path);
   const auto gripper = root.get_string_list("gripper", {});
   if (!gripper.empty()) {
     const auto g = three_numbers(gripper, path + ": 'gripper'", "[x, y, z] of the grip site");
@@ -91,6 +101,12 @@ Suite load_suite(const std::string& path, const SceneVocabulary& scene) {
     task.id = id;
     task.instruction = t.get_string("instruction", "");
     task.max_steps = static_cast<int>(t.get_int("max_steps", s.max_steps, 1, 1000));
+    if (t.has("layout")) {
+      config::Node tl = t.section("layout");
+      InitialState own = s.layout;  // the gripper and fixtures stay the suite's
+      own.objects = read_objects(tl, scene, path);
+      task.layout = own;
+    }
     t.finish();
     try {
       task.goal = parse(task.instruction, scene);
@@ -105,18 +121,29 @@ Suite load_suite(const std::string& path, const SceneVocabulary& scene) {
   return s;
 }
 
-void check_layout(const Suite& suite, const std::map<std::string, double>& footprints) {
-  const double slack = 2 * std::sqrt(2.0) * suite.jitter;  // two objects jittered toward each other
-  for (auto a = suite.layout.objects.begin(); a != suite.layout.objects.end(); ++a)
-    for (auto b = std::next(a); b != suite.layout.objects.end(); ++b) {
+namespace {
+void check_objects(const InitialState& layout, double jitter, const std::map<std::string, double>& footprints,
+                   const std::string& where) {
+  const double slack = 2 * std::sqrt(2.0) * jitter;  // two objects jittered toward each other
+  for (auto a = layout.objects.begin(); a != layout.objects.end(); ++a)
+    for (auto b = std::next(a); b != layout.objects.end(); ++b) {
       const double d = std::hypot(a->second[0] - b->second[0], a->second[1] - b->second[1]);
       const double need = footprints.at(a->first) + footprints.at(b->first) + slack;
       if (d < need)
-        throw config::ConfigError(suite.file + ": 'layout': the " + a->first + " and the " + b->first + " are " +
-                                  std::to_string(d) + " m apart; with jitter " + std::to_string(suite.jitter) +
-                                  " they need " + std::to_string(need) + " m");
+        throw config::ConfigError(where + ": the " + a->first + " and the " + b->first + " are " + std::to_string(d) +
+                                  " m apart; with jitter " + std::to_string(jitter) + " they need " +
+                                  std::to_string(need) + " m");
     }
 }
+}  // namespace
+
+void check_layout(const Suite& suite, const std::map<std::string, double>& footprints) {
+  check_objects(suite.layout, suite.jitter, footprints, suite.file + ": 'layout'");
+  for (const auto& t : suite.tasks)
+    if (t.layout) check_objects(*t.layout, suite.jitter, footprints, suite.file + ": 'tasks." + t.id + ".layout'");
+}
+
+Suite load_suite(const std::string& path) { return load_suite(path, load_scene(suite_scene(path)).vocabulary()); }
 
 std::string suite_path(const std::string& s) {
   if (std::filesystem::is_regular_file(s)) return s;

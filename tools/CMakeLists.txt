@@ -19,7 +19,12 @@ target_link_libraries(lfh-vlm-stub PRIVATE lfh_common PkgConfig::HTTPLIB nlohman
 add_library(lfh_compare STATIC compare_stats.cpp)
 target_include_directories(lfh_compare PUBLIC ${PROJECT_SOURCE_DIR})
 add_library(lfh_compare_report STATIC compare_load.cpp compare_report.cpp)
-target_link_libraries(lfh_compare_report PUBLIC lfh_compare lfh_actor lfh_common lfh_tasks nlohmann_json::nlohmann_json)
+target_link_libraries(lfh_compare_report PUBLIC lfh_compare lfh_common lfh_tasks nlohmann_json::nlohmann_json)
 add_executable(lfh-compare compare.cpp)
 lfh_front_end(lfh-compare)
 target_link_libraries(lfh-compare PRIVATE lfh_compare_report)
+
+# lfh-suite: the blocks world's suites by construction (tasks/split.hpp).
+add_executable(lfh-suite suite.cpp)
+lfh_front_end(lfh-suite)
+target_link_libraries(lfh-suite PRIVATE lfh_tasks lfh_common)

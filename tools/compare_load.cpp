@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "actor/env.hpp"
 #include "common/config.hpp"
 #include "common/error.hpp"
 #include "common/file_io.hpp"
+#include "tasks/scene.hpp"
 
 namespace fs = std::filesystem;
 
@@ -135,7 +135,9 @@ Comparison load_comparison(const std::string& run_dir, const std::string& suite,
   Comparison c;
   c.run_dir = run_dir;
   c.suite_name = suite;
-  c.suite = tasks::load_suite(tasks::suite_path(suite), actor::Env::tabletop_vocabulary());
+  const std::string suite_file = tasks::suite_path(suite);
+  c.scene = tasks::load_scene(tasks::suite_scene(suite_file)).vocabulary();
+  c.suite = tasks::load_suite(suite_file, c.scene);
   const fs::path sdir = fs::path(run_dir) / suite;
   load_inits(sdir / "eval", c.init, c.states);
   std::set<std::string> retain_states;

@@ -42,6 +42,7 @@ struct MethodData {
 struct Comparison {
   std::string run_dir, suite_name;
   tasks::Suite suite;
+  tasks::SceneVocabulary scene;  // the suite's scene's names (what a relabel is parsed against)
   std::map<int, Eval> init;      // seed -> the initial policy's evaluation; -1: the one of every seed
   std::set<std::string> states;  // the initial states the evaluations started from (lfh-eval --states)
   std::string retain_suite;      // the retention suite the evaluations name ("" : none)

@@ -8,7 +8,6 @@
 #include <regex>
 #include <set>
 
-#include "actor/env.hpp"
 #include "common/error.hpp"
 #include "common/plot.hpp"
 #include "tasks/grammar.hpp"
@@ -98,9 +97,9 @@ std::map<std::string, tasks::Goal> suite_goals(const Comparison& c) {
   return g;
 }
 
-std::optional<tasks::Goal> parsed(const std::string& instruction) {
+std::optional<tasks::Goal> parsed(const std::string& instruction, const tasks::SceneVocabulary& scene) {
   try {
-    return tasks::parse(instruction, actor::Env::tabletop_vocabulary());
+    return tasks::parse(instruction, scene);
   } catch (const Error&) {
     return std::nullopt;  // a free-text relabel (a VLM's) names no goal of the grammar
   }
@@ -112,7 +111,7 @@ std::string relabels_in_suite(const Comparison& c, const MethodData& d) {
   for (const auto& r : d.runs)
     for (const auto& g : r.relabels) {
       ++all;
-      const auto p = parsed(g);
+      const auto p = parsed(g, c.scene);
       if (p && std::any_of(goals.begin(), goals.end(), [&](const auto& kv) { return kv.second == *p; })) ++inside;
     }
   return all ? fmt::format("{}/{} ({:.0f} %)", inside, all, 100.0 * inside / all) : "-";
@@ -490,7 +489,7 @@ std::string transfer_table(const Comparison& c, int last) {
       unsure += r.unsure;
       rewards += r.relabeled_rewards;
       for (const auto& g : r.relabels)
-        if (const auto p = parsed(g)) named_goals.push_back(*p);
+        if (const auto p = parsed(g, c.scene)) named_goals.push_back(*p);
     }
     if (runs.empty() || relabels == 0) continue;
     any = true;
@@ -550,7 +549,7 @@ std::string why_table(const Comparison& c, const ReportOptions& o, int every = 5
         if (labels.empty()) continue;
         int n = 0;
         for (const auto& l : labels) {
-          const auto g = parsed(l);
+          const auto g = parsed(l, c.scene);
           bool close = false;
           for (const auto& t : c.suite.tasks)
             if (g && (*g == t.goal || tasks::shared_parts(*g, t.goal).count() >= 2)) close = true;

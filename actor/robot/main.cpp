@@ -86,7 +86,7 @@ Rig make_rig(const Config& c, const tasks::Suite& suite, const tasks::Task& task
   Rig rig;
   const RobotConfig& r = c.robot;
   if (r.backend == "sim") {
-    const actor::Tabletop scene = actor::load_tabletop();
+    const actor::Tabletop scene = actor::load_tabletop(suite.scene);
     actor::EnvSpec spec;
     spec.image_size = c.policy.image_size;
     auto sim =
@@ -185,9 +185,11 @@ int body(int argc, char** argv) {
   const RobotConfig& rc = config.robot;
   const std::string actor_id = "robot" + po.id;
   // The words a task may use: the tabletop's objects in simulation, the lab's list on a robot.
-  const tasks::SceneVocabulary vocabulary =
-      rc.backend == "sim" ? actor::Env::tabletop_vocabulary() : tasks::SceneVocabulary{rc.scene_objects, rc.fixtures};
-  tasks::Suite suite = tasks::load_suite(tasks::suite_path(config.actor.suite), vocabulary);
+  const std::string suite_file = tasks::suite_path(config.actor.suite);
+  const tasks::SceneVocabulary vocabulary = rc.backend == "sim"
+                                                ? tasks::load_scene(tasks::suite_scene(suite_file)).vocabulary()
+                                                : tasks::SceneVocabulary{rc.scene_objects, rc.fixtures};
+  tasks::Suite suite = tasks::load_suite(suite_file, vocabulary);
   const auto it = std::find_if(suite.tasks.begin(), suite.tasks.end(),
                                [&](const tasks::Task& t) { return rc.task.empty() || t.id == rc.task; });
   if (it == suite.tasks.end()) throw Error("robot.task '" + rc.task + "' is not a task of suite '" + suite.name + "'");

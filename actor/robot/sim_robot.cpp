@@ -71,7 +71,7 @@ SimRobot::SimRobot(const actor::Tabletop& scene, actor::EnvSpec spec, const task
   if (options_.episode_steps < 1) throw Error("sim robot: an episode needs at least one control period");
   spec_.end_on_success = false;  // a lab episode runs its whole length
   task_.max_steps = options_.episode_steps;
-  env_ = std::make_unique<actor::Env>(model_, spec_, scene.thresholds);
+  env_ = std::make_unique<actor::Env>(scene, spec_);
   const mjModel* m = model_->get();
   for (int j = 1; j <= 7; ++j) {
     const int id = model_->joint("joint" + std::to_string(j));

@@ -45,7 +45,7 @@ int successes(const std::string& instruction, int episodes, int max_steps) {
   int ok = 0;
   for (int e = 0; e < episodes; ++e) {
     Observation obs = env.reset(jittered(1000 + e), goal);
-    Expert expert(goal);
+    Expert expert(goal, env.scene());
     StepResult r;
     while (!r.done) {
       const auto a = expert.act(obs, env.spec().controller);
@@ -108,7 +108,7 @@ TEST_CASE("the experts solve every task of every suite from its seeded initial s
       int ok = 0;
       for (int k = 0; k < kSample; ++k) {
         Observation obs = e.reset(suite.initial_state(task, k), task.goal);
-        Expert expert(task.goal);
+        Expert expert(task.goal, e.scene());
         StepResult r;
         while (!r.done) r = e.step(expert.act(obs, spec.controller).data(), &obs);
         ok += r.success;
