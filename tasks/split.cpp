@@ -102,6 +102,22 @@ std::map<std::string, std::array<double, 3>> layout_for(const Goal& g, const std
   return layout;
 }
 
+const char* description_of(const std::string& name) {
+  if (name == "blocks_pretrain")
+    return "The blocks world's pretraining, the analogue of a VLA's: every goal of its seven pretrained\n"
+           "  objects except the held-out suites' novel pairings; three objects are never named.";
+  if (name == "blocks_validation")
+    return "Held-out goals where every method, variant and setting is chosen: the goals of one novel\n"
+           "  object and six novel pairings.";
+  if (name == "blocks_claim")
+    return "The registered claim's held-out goals (docs/RESULTS.md): the goals of one novel object and\n"
+           "  six novel pairings; run once with the claim protocol, never used to choose anything.";
+  if (name == "blocks_final")
+    return "Held-out goals that appear only in the final report: the goals of one novel object and six\n"
+           "  novel pairings.";
+  return "Pretrained goals across the verbs, evaluated beside every checkpoint to measure forgetting.";
+}
+
 }  // namespace
 
 std::vector<std::string> content_words(const Goal& g) {
@@ -242,11 +258,13 @@ std::vector<SplitSuite> make_split(const Scene& scene, const SplitSpec& spec) {
   }
   out.insert(out.begin(), std::move(pre));
   out.push_back(std::move(keep));
+  for (auto& s : out) s.description = description_of(s.name);
   return out;
 }
 
 std::string suite_yaml(const SplitSuite& s, const std::string& scene) {
-  std::string y = fmt::format("suite: {}\nscene: {}\n", s.name, scene);
+  std::string y = "# Made by `lfh-suite split` (tasks/split.hpp): change the split, not this file.\n";
+  y += fmt::format("suite: {}\nscene: {}\n", s.name, scene);
   y += "description: >\n  " + s.description + "\n";
   y += fmt::format("max_steps: 40\ninitial_states: {}\nseed: {}\njitter: 0.02\nyaw_jitter: 0.3\ntasks:\n",
                    s.initial_states, s.seed);

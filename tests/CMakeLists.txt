@@ -52,6 +52,8 @@ lfh_add_test(test_grammar quick SOURCES tasks/test_grammar.cpp)
 target_link_libraries(test_grammar PRIVATE lfh_tasks)
 lfh_add_test(test_suites quick SOURCES tasks/test_suites.cpp)
 target_link_libraries(test_suites PRIVATE lfh_tasks)
+lfh_add_test(test_split quick SOURCES tasks/test_split.cpp)
+target_link_libraries(test_split PRIVATE lfh_tasks)
 lfh_add_test(test_compare quick SOURCES tools/test_compare.cpp)
 target_link_libraries(test_compare PRIVATE lfh_compare)
 

@@ -22,22 +22,6 @@ namespace {
 
 using namespace lfh;
 
-const char* describe_suite(const std::string& name) {
-  if (name == "blocks_pretrain")
-    return "The blocks world's pretraining (made by lfh-suite split): every goal of the seven pretrained\n"
-           "  objects except the held-out suites' novel pairings; three objects are never named.";
-  if (name == "blocks_validation")
-    return "Held-out goals where every method, variant and setting is chosen: the goals of one novel\n"
-           "  object and six novel pairings (lfh-suite split).";
-  if (name == "blocks_claim")
-    return "The registered claim's held-out goals (docs/RESULTS.md): the goals of one novel object and\n"
-           "  six novel pairings; run once with the claim protocol, never used to choose anything.";
-  if (name == "blocks_final")
-    return "Held-out goals that appear only in the final report: the goals of one novel object and six\n"
-           "  novel pairings (lfh-suite split).";
-  return "Pretrained goals across the verbs, evaluated beside every checkpoint to measure forgetting.";
-}
-
 int split(uint64_t seed, const std::string& out) {
   tasks::SplitSpec spec;
   spec.seed = seed;
@@ -45,7 +29,6 @@ int split(uint64_t seed, const std::string& out) {
   auto suites = tasks::make_split(scene, spec);
   std::filesystem::create_directories(out);
   for (auto& s : suites) {
-    s.description = describe_suite(s.name);
     const std::string path = out + "/" + s.name + ".yaml";
     std::ofstream f(path);
     f << tasks::suite_yaml(s, scene.name);

@@ -1,8 +1,9 @@
+# Made by `lfh-suite split` (tasks/split.hpp): change the split, not this file.
 suite: blocks_final
 scene: blocks
 description: >
   Held-out goals that appear only in the final report: the goals of one novel object and six
-  novel pairings (lfh-suite split).
+  novel pairings.
 max_steps: 40
 initial_states: 50
 seed: 35

@@ -1,7 +1,8 @@
+# Made by `lfh-suite split` (tasks/split.hpp): change the split, not this file.
 suite: blocks_pretrain
 scene: blocks
 description: >
-  The blocks world's pretraining (made by lfh-suite split): every goal of the seven pretrained
+  The blocks world's pretraining, the analogue of a VLA's: every goal of its seven pretrained
   objects except the held-out suites' novel pairings; three objects are never named.
 max_steps: 40
 initial_states: 100

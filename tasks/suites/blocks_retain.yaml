@@ -1,3 +1,4 @@
+# Made by `lfh-suite split` (tasks/split.hpp): change the split, not this file.
 suite: blocks_retain
 scene: blocks
 description: >

@@ -1,8 +1,9 @@
+# Made by `lfh-suite split` (tasks/split.hpp): change the split, not this file.
 suite: blocks_validation
 scene: blocks
 description: >
   Held-out goals where every method, variant and setting is chosen: the goals of one novel
-  object and six novel pairings (lfh-suite split).
+  object and six novel pairings.
 max_steps: 40
 initial_states: 50
 seed: 33

@@ -2,6 +2,7 @@
 // bad actions are refused or clipped by rule.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <random>
 
 #include "actor/env.hpp"
@@ -187,4 +188,82 @@ TEST_CASE("a bad gripper start is refused at load, naming the key", "[suite]") {
   const auto far = tasks::load_suite(path, env.vocabulary());
   CHECK_THROWS_WITH(env.reset(far.initial_state(far.tasks[0], 0), far.tasks[0].goal),
                     Catch::Contains("cannot start at"));
+}
+
+TEST_CASE("the blocks world: objects a task does not place wait off the table, out of view and still",
+          "[scene][blocks]") {
+  const Tabletop blocks = load_tabletop("blocks");
+  EnvSpec spec;
+  Env env(blocks, spec);
+  const auto suite = tasks::load_suite(tasks::suite_path("blocks_claim"));
+  const auto& task = suite.tasks.at(0);
+  const InitialState init = suite.initial_state(task, 0);
+  Observation obs = env.reset(init, task.goal, task.max_steps);
+  const tasks::WorldState start = obs.world;
+  const int camera = blocks.model->camera(spec.camera);
+  int parked = 0;
+  for (const auto& o : env.objects()) {
+    INFO(o);
+    const auto& p = start.objects.at(o);
+    if (init.objects.count(o)) {
+      CHECK(std::abs(p[0] - init.objects.at(o)[0]) < 0.01);
+      continue;
+    }
+    ++parked;
+    CHECK(std::abs(p[1]) > 0.8);  // on a shelf, 30 cm beside the table
+    double col = 0, row = 0;
+    if (sim::project(blocks.model->get(), env.sim().data(), camera, p.data(), spec.image_size, spec.image_size, &col,
+                     &row))
+      CHECK((col < 0 || col >= spec.image_size || row < 0 || row >= spec.image_size));
+  }
+  CHECK(parked == static_cast<int>(env.objects().size() - init.objects.size()));
+  Expert expert(task.goal, env.scene());
+  StepResult r;
+  while (!r.done) r = env.step(expert.act(obs, spec.controller).data(), &obs);
+  for (const auto& o : env.objects())
+    if (!init.objects.count(o)) {
+      INFO(o);
+      const auto &a = start.objects.at(o), &b = obs.world.objects.at(o);
+      CHECK(std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]) < 1e-3);
+    }
+}
+
+TEST_CASE("the experts solve the blocks world's held-out and retention suites", "[expert][blocks]") {
+  // Three seeded states per task here; lfh-bench experts sweeps them (docs/PERFORMANCE.md). The
+  // experts' nears miss one in four or so (a block tipped or left short), so one miss is allowed.
+  constexpr int kSample = 3;
+  const Tabletop blocks = load_tabletop("blocks");
+  int all_ok = 0, all_n = 0;
+  for (const char* name : {"blocks_validation", "blocks_claim", "blocks_final", "blocks_retain"}) {
+    const auto suite = tasks::load_suite(tasks::suite_path(name));
+    CHECK_NOTHROW(tasks::check_layout(suite, blocks.scene.footprints));
+    for (const auto& task : suite.tasks) {
+      EnvSpec spec;
+      Env e(blocks, spec);
+      int ok = 0;
+      for (int k = 0; k < kSample; ++k) {
+        Observation obs = e.reset(suite.initial_state(task, k), task.goal, task.max_steps);
+        Expert expert(task.goal, e.scene());
+        StepResult r;
+        while (!r.done) r = e.step(expert.act(obs, spec.controller).data(), &obs);
+        ok += r.success;
+      }
+      INFO(name << "/" << task.id << ": " << ok << "/" << kSample);
+      CHECK(ok >= kSample - 1);
+      all_ok += ok;
+      all_n += kSample;
+    }
+  }
+  INFO(all_ok << "/" << all_n);
+  CHECK(all_ok >= 0.9 * all_n);
+}
+
+TEST_CASE("a scene file naming what its model lacks is refused, naming the file", "[scene]") {
+  const std::string path = "/tmp/lfh_test_expert_scene.yaml";
+  {
+    std::ofstream f(path);
+    f << "scene: broken\nmodel: tabletop.xml\nobjects: {red cube: 0.029, teapot: 0.05}\n";
+  }
+  CHECK_THROWS_WITH(load_tabletop(path),
+                    Catch::Contains(path) && Catch::Contains("object 'teapot'") && Catch::Contains("tabletop.xml"));
 }
