@@ -181,6 +181,7 @@ LearnerConfig parse_learner(config::Node n) {
   l.auto_cap = n.get_bool("auto_cap", l.auto_cap);
   l.auto_lambda = n.get_bool("auto_lambda", l.auto_lambda);
   l.hindsight_pull = n.get_double("hindsight_pull", l.hindsight_pull, 0.01, 100);
+  l.lambda_rule = n.get_enum("lambda_rule", l.lambda_rule, {"gradient", "loss"});
   l.hindsight_fade = n.get_bool("hindsight_fade", l.hindsight_fade);
   l.auto_cap_steps = static_cast<int>(n.get_int("auto_cap_steps", l.auto_cap_steps, 1, 1000));
   l.auto_cap_quantile = n.get_double("auto_cap_quantile", l.auto_cap_quantile, 0, 1);
@@ -200,6 +201,9 @@ LearnerConfig parse_learner(config::Node n) {
   if (l.dual_clip != 0 && l.dual_clip <= 1)
     throw config::ConfigError(n.file() + ": 'learner.dual_clip' must be 0 (off) or > 1, not " +
                               std::to_string(l.dual_clip));
+  if (l.lambda_rule != "gradient" && !l.auto_lambda)
+    throw config::ConfigError(n.file() + ": 'learner.lambda_rule: " + l.lambda_rule +
+                              "' is how the auto lambda is measured; it needs 'learner.auto_lambda: true'");
   if (l.hindsight_pull != 1 && !l.auto_lambda)
     throw config::ConfigError(n.file() + ": 'learner.hindsight_pull' (" + std::to_string(l.hindsight_pull) +
                               ") aims the auto lambda; it needs 'learner.auto_lambda: true' (or set hindsight_lambda)");
@@ -456,8 +460,8 @@ void dump(YAML::Emitter& e, const LearnerConfig& l) {
       "adam_eps", l.adam_eps)("weight_decay", l.weight_decay)("grad_clip", l.grad_clip)("clip_low", l.clip_low)(
       "clip_high", l.clip_high)("dual_clip", l.dual_clip)("log_ratio_limit", l.log_ratio_limit)("kl_beta", l.kl_beta)(
       "hindsight_lambda", l.hindsight_lambda)("hindsight_cap", l.hindsight_cap)("auto_cap", l.auto_cap)(
-      "auto_lambda", l.auto_lambda)("hindsight_pull", l.hindsight_pull)("hindsight_fade", l.hindsight_fade)(
-      "auto_cap_steps", l.auto_cap_steps)("auto_cap_quantile", l.auto_cap_quantile)(
+      "auto_lambda", l.auto_lambda)("lambda_rule", l.lambda_rule)("hindsight_pull", l.hindsight_pull)(
+      "hindsight_fade", l.hindsight_fade)("auto_cap_steps", l.auto_cap_steps)("auto_cap_quantile", l.auto_cap_quantile)(
       "hindsight_ratio", l.hindsight_ratio)("hindsight_weight_cap", l.hindsight_weight_cap)(
       "kl_hindsight", l.kl_hindsight)("exploration_std", l.exploration_std)("device", l.device)("steps", l.steps)(
       "checkpoint_every", l.checkpoint_every)("keep_checkpoints", l.keep_checkpoints)("seed", l.seed);

@@ -108,10 +108,14 @@ struct LearnerConfig {
   bool auto_cap = false;       // c := quantile of the first auto_cap_steps' hindsight losses
   int auto_cap_steps = 3;
   double auto_cap_quantile = 0.85;
-  // lambda := the median over the first auto_cap_steps steps of |grad L_GRPO| / |grad L_H| (the
-  // first micro batch's, before lambda), so the two terms pull about equally (appendix B's
-  // rule); hindsight_lambda is used until then.
+  // lambda := the median over the first auto_cap_steps steps of the lambda rule's ratio;
+  // hindsight_lambda is used until then.
   bool auto_lambda = false;
+  // "gradient": |grad L_GRPO| / |grad L_H| (the first micro batch's, before lambda), so the two
+  // terms pull about equally; "loss": |L_GRPO| / |min(L_H, c)| (means over the step's micro
+  // batches), the paper's appendix B: "the weighted LfH batch loss roughly equal to the original
+  // batch policy loss".
+  std::string lambda_rule = "gradient";
   // The auto lambda's aim: hindsight's pull as a fraction of the original term's (1: equal, the
   // paper's rule). Below 1 hindsight is a bounded auxiliary, for a learner whose original term
   // has signal from the first step (PPO's critic) and competes with it under the gradient clip.

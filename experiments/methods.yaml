@@ -36,6 +36,13 @@ options:
   lam: {value: number, for: *lfh, not_with: [pull], set: {learner.hindsight_lambda: $, learner.auto_lambda: false}}
   pull: {value: number, for: *lfh, not_with: [lam], set: {learner.auto_lambda: true, learner.hindsight_pull: $}}
   autocap: {for: *lfh, set: {learner.auto_cap: true}}
+  # The paper's LfH exactly (appendix B): its ratio pi(a|o,g')/pi_old(a|o,g), groups below eta 0.8,
+  # c the 85th percentile of the first steps' hindsight losses, lambda so that the weighted
+  # hindsight loss equals the original loss, no fade. lfh-paper is the claim's "paper LfH".
+  paper: {for: [lfh], not_with: [dec, fade, lam, pull, eta, all, random],
+          set: {learner.hindsight_ratio: paper, relabeler.selection: threshold, relabeler.eta: 0.8,
+                learner.auto_cap: true, learner.auto_cap_quantile: 0.85, learner.auto_lambda: true,
+                learner.lambda_rule: loss, learner.hindsight_pull: 1, learner.hindsight_fade: false}}
   # KL to the initial policy, on hindsight samples too.
   kl: {value: number, for: *lfh, set: {learner.kl_beta: $, learner.kl_hindsight: true}}
   # The prompt ablations, and an oracle that judges like a VLM (wrong with probability

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 
@@ -76,14 +77,20 @@ void RunState::advance(const UpdateStats& us, const LearnerConfig& c) {
   ++step;
   ++version;
   if (!lambda_fixed) {
-    // grad_norm_hindsight is of lambda * min(L_H, c): divided by lambda, the term's own pull.
-    if (us.grad_norm_grpo > 0 && us.grad_norm_hindsight > 0 && lambda > 0)
+    if (c.lambda_rule == "loss") {
+      // The step's mean losses; a step without hindsight samples (L_H 0) is no measurement.
+      const double h = std::abs(std::min(us.loss_hindsight, cap));
+      if (h > 0 && us.micro_batches > 0) early_grad_ratios.push_back(std::abs(us.loss_grpo) / h);
+    } else if (us.grad_norm_grpo > 0 && us.grad_norm_hindsight > 0 && lambda > 0) {
+      // grad_norm_hindsight is of lambda * min(L_H, c): divided by lambda, the term's own pull.
       early_grad_ratios.push_back(us.grad_norm_grpo / (us.grad_norm_hindsight / lambda));
+    }
     if (step >= c.auto_cap_steps && !early_grad_ratios.empty()) {
       lambda = std::clamp(c.hindsight_pull * quantile(early_grad_ratios, 0.5), 0.01, 100.0);
       lambda_fixed = true;
-      spdlog::info("auto lambda: lambda = {:.4f}, {} x the median |grad L_original| / |grad L_H| of {} steps", lambda,
-                   c.hindsight_pull, early_grad_ratios.size());
+      spdlog::info("auto lambda: lambda = {:.4f}, {} x the median {} of {} steps", lambda, c.hindsight_pull,
+                   c.lambda_rule == "loss" ? "|L_original| / |min(L_H, c)|" : "|grad L_original| / |grad L_H|",
+                   early_grad_ratios.size());
     }
   }
   if (cap_fixed) return;

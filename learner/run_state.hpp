@@ -22,8 +22,8 @@ struct RunState {
   bool cap_fixed = true;  // false while the auto cap still collects early hindsight losses
   std::vector<double> early_losses;
   double lambda = 1;
-  bool lambda_fixed = true;  // false while the auto lambda still collects gradient-norm ratios
-  std::vector<double> early_grad_ratios;
+  bool lambda_fixed = true;               // false while the auto lambda still collects gradient-norm ratios
+  std::vector<double> early_grad_ratios;  // the lambda rule's per-step ratios (gradients or losses)
   std::mt19937_64 rng;
   // Which run this is: drawn at a fresh start, kept through resumes (a checkpoint from before run
   // ids gets a new one, said in the log); every metrics line carries it.

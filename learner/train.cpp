@@ -449,6 +449,7 @@ std::string legacy_config_hash(const Config& config) {
   // Added later: hashed only when set away from their defaults, so older runs still resume.
   if (c.auto_lambda) j["auto_lambda"] = true;
   if (c.hindsight_pull != 1) j["hindsight_pull"] = c.hindsight_pull;
+  if (c.lambda_rule != "gradient") j["lambda_rule"] = c.lambda_rule;
   if (c.hindsight_ratio != "paper") j["hindsight_ratio"] = {c.hindsight_ratio, c.hindsight_weight_cap};
   if (c.kl_hindsight) j["kl_hindsight"] = true;
   if (uses_critic(c)) j["ppo"] = {c.ppo.gamma, c.ppo.gae_lambda, c.ppo.value_coef};

@@ -63,7 +63,7 @@ struct Paired {
 };
 Paired paired_difference(const std::vector<SeedRun>& method, const std::vector<SeedRun>& reference, int last = 3);
 
-// The sample-efficiency ratio t_ref / t_method (DESIGN.md): s* = the reference's seed-mean final
+// The sample-efficiency ratio t_ref / t_method (the paper's "5x"): s* = the reference's seed-mean final
 // success, t the first step each seed-mean curve reaches s*. `ratio` is NaN when undefined
 // (s* = 0, or the method never reaches s*: then reached = false). The bootstrap resamples the
 // shared seeds with replacement (paired) `resamples` times from a fixed seed and reports the 5th,

@@ -2,7 +2,7 @@ scene: blocks
 description: >
   The world where language can generalise (docs/RESULTS.md): five colours x two shapes of small
   object (a 4 cm cube; a block, 3.2 cm wide and 6 cm tall), a plate and a bowl, so the grammar
-  composes 160 goals from 17 content words. A suite's task names which objects are on the table
+  composes 160 goals from 18 content words. A suite's task names which objects are on the table
   (its layout); the others wait on shelves beside the table, out of view. No fixtures.
 model: blocks.xml
 objects:            # name: footprint radius on the table (m), in the privileged state's order

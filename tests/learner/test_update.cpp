@@ -393,3 +393,37 @@ TEST_CASE("the gradient cosine: 1 when the relabel repeats the original group, -
   const StepBatch plain = build_batch({group}, {}, tok, net->architecture());
   CHECK(std::isnan(update(net, opt, plain, small_update(), rng, nullptr).grad_cosine));
 }
+
+TEST_CASE("the paper's lambda rule: the median |L_GRPO| / |min(L_H, c)| of the first steps", "[update][auto_lambda]") {
+  LearnerConfig c;
+  c.auto_lambda = true;
+  c.lambda_rule = "loss";
+  c.hindsight_lambda = 1.0;
+  c.hindsight_cap = 0.5;
+  c.auto_cap_steps = 3;
+  RunState s = RunState::fresh(c);
+  const double grpo[] = {-0.2, 0.3, 0.1}, hind[] = {0.1, 2.0, -0.05};  // L_H 2.0 is capped at 0.5
+  for (int k = 0; k < 3; ++k) {
+    UpdateStats us;
+    us.micro_batches = 2;
+    us.loss_grpo = grpo[k];
+    us.loss_hindsight = hind[k];
+    us.grad_norm_grpo = 100;  // what the gradient rule would read: ignored here
+    us.grad_norm_hindsight = 1;
+    s.advance(us, c);
+  }
+  // ratios 0.2/0.1 = 2, 0.3/0.5 = 0.6, 0.1/0.05 = 2 -> median 2
+  CHECK(s.lambda_fixed);
+  CHECK(s.lambda == Approx(2.0));
+  // A step without hindsight samples measures nothing.
+  RunState t = RunState::fresh(c);
+  UpdateStats none;
+  none.micro_batches = 1;
+  none.loss_grpo = 0.3;
+  for (int k = 0; k < 3; ++k) t.advance(none, c);
+  CHECK_FALSE(t.lambda_fixed);
+  CHECK_THROWS_WITH(parse_config("learner: {lambda_rule: loss}", "f.yaml"),
+                    Catch::Contains("lambda_rule") && Catch::Contains("auto_lambda"));
+  CHECK_THROWS_WITH(parse_config("learner: {auto_lambda: true, lambda_rule: losses}", "f.yaml"),
+                    Catch::Contains("lambda_rule"));
+}
