@@ -148,6 +148,9 @@ set_tests_properties(test_install PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIM
 # launch_scripts/slurm/ on a one-node Slurm cluster the test starts; needs root, else skipped (77).
 add_test(NAME test_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/test_slurm.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_slurm PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)
+# The same on three nodes in network namespaces (one slurmd each): training across them, a node lost mid-run.
+add_test(NAME test_slurm_nodes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch/test_slurm_nodes.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
+set_tests_properties(test_slurm_nodes PROPERTIES LABELS slow SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)
 
 # An actor of another K refused by the learner and stopped; a second actor with a live one's id refused.
 add_test(NAME test_integrity COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_integrity.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})

@@ -1,23 +1,22 @@
 #!/usr/bin/env bash
 # launch_scripts/slurm/ on a real one-node Slurm cluster this test starts (Debian's slurm-wlm
 # and munge: munged, slurmctld and slurmd on this host, as root, no systemd): a job runs a tiny
-# experiment to its end (metrics, checkpoints, per-process logs); a second one is cancelled
-# (scancel) mid-run, and its resubmission resumes: steps 1..N, each exactly once; the comparison
-# as a job array trains its run and evaluates every checkpoint.
+# experiment to its end (metrics, checkpoints, per-process logs, each process's step with its
+# role's CPUs); a second one is cancelled (scancel) mid-run, its learner stops cleanly, and its
+# resubmission resumes: steps 1..N, each exactly once; a third gets the time limit's signal
+# (SIGUSR1 to the batch shell, as --signal=B:USR1 sends it) mid-run, stops cleanly, requeues
+# itself and finishes 1..N once each without a resubmission; the comparison as a job array trains
+# its run and evaluates every checkpoint.
 # Needs root and slurm-wlm + munge (install_deps.sh); exits 77 (ctest: skipped) with the
 # reason where it cannot run.
 # Usage: test_slurm.sh BIN_DIR SOURCE_DIR
 set -euo pipefail
 bin="$(cd "$1" && pwd)" src="$(cd "$2" && pwd)"
-skip() { echo "test_slurm: SKIPPED: $*"; exit 77; }
 fail() { echo "FAILED: $*" >&2; exit 1; }
-[ "$(id -u)" = 0 ] || skip "needs root to run slurmctld and slurmd"
-for c in munged slurmctld slurmd sbatch squeue scancel scontrol; do
-  command -v "$c" > /dev/null || skip "no '$c' (Debian packages slurm-wlm and munge)"
-done
+source "$src/tests/support/slurm.sh"
+slurm_skip_without_tools test_slurm
 dir="$(mktemp -d)"
 daemons=()
-started_munged=0
 cleanup() {
   for p in "${daemons[@]}"; do kill "$p" 2> /dev/null || true; done
   [ "$started_munged" = 0 ] || pkill -x munged 2> /dev/null || true
@@ -25,16 +24,7 @@ cleanup() {
   rm -rf "$dir"
 }
 trap cleanup EXIT
-
-# munge: the default socket, its key made once if the package left none.
-mkdir -p /run/munge /var/lib/munge /var/log/munge /etc/munge
-[ -s /etc/munge/munge.key ] || { dd if=/dev/urandom of=/etc/munge/munge.key bs=1024 count=1 2> /dev/null; chmod 400 /etc/munge/munge.key; }
-if ! pgrep -x munged > /dev/null; then  # started here, stopped here; one that ran before stays
-  munged --force 2> "$dir/munged.err" || fail "munged did not start: $(cat "$dir/munged.err")"
-  started_munged=1
-fi
-for _ in $(seq 1 20); do munge -n > /dev/null 2>&1 && break; sleep 0.5; done
-munge -n > /dev/null 2>&1 || fail "munge cannot make a credential (munged not answering)"
+slurm_munge
 
 host="$(hostname -s)"
 port=$((17000 + $$ % 2000))
@@ -62,7 +52,7 @@ SlurmctldPort=$port
 SlurmdPort=$((port + 1))
 ReturnToService=2
 KillWait=60
-NodeName=$host NodeAddr=127.0.0.1 CPUs=$(nproc) State=UNKNOWN
+NodeName=$host NodeAddr=127.0.0.1 CPUs=$(nproc) RealMemory=4096 State=UNKNOWN
 PartitionName=lfh Nodes=$host Default=YES MaxTime=INFINITE State=UP
 EOF
 export SLURM_CONF="$dir/slurm.conf"
@@ -88,7 +78,8 @@ EOF
 submit() {  # submit RUN_DIR [sbatch options...]: prints the job id
   local rd="$1"
   shift
-  (cd "$src" && sbatch --parsable "$@" --export=ALL,LFH_BIN="$bin",LFH_SRC="$src",LFH_TORCH_THREADS=1 \
+  (cd "$src" && sbatch --parsable -c "$(nproc)" --mem-per-cpu=256M "$@" \
+    --export=ALL,LFH_BIN="$bin",LFH_SRC="$src",LFH_LEARNER_CPUS=1 \
     -o "$dir/job-%j.out" launch_scripts/slurm/experiment.sbatch "$dir/tiny.yaml" "$rd" "${extra[@]}")
 }
 gone() { [ -z "$(squeue -h -j "$1" 2> /dev/null)" ]; }
@@ -102,6 +93,11 @@ job=$(submit "$dir/run1" --wait) || fail "the job failed: $(cat "$dir"/job-*.out
 [ -f "$dir/run1/checkpoints/step_000003/meta.json" ] || fail "job 1 left no step-3 checkpoint"
 for l in learner relabeler actor0; do [ -s "$dir/run1/logs/$l.log" ] || fail "no $l log"; done
 grep -q "transport: interface 127.0.0.1" "$dir/run1/logs/learner.log" || fail "the learner did not take the route to the hosts list's first"
+# One task per node with the job's CPUs; on one node the actors get what the learner (1 CPU here)
+# and the relabeler leave, at least one.
+want=$(( $(nproc) - 2 > 0 ? $(nproc) - 2 : 1 ))
+grep -q "learner 1 CPU(s), $want actor(s)" "$dir/job-$job.out" || fail "job 1's plan: $(grep slurm/run.sh "$dir/job-$job.out")"
+[ -s "$dir/run1/logs/actor$((want - 1)).log" ] || fail "no log of actor $((want - 1)) of $want"
 
 # 2. scancel in the middle, then the same submission again: it resumes. 20 steps, cancelled at
 # the second: however fast a step runs, the cancel lands long before the last.
@@ -123,8 +119,28 @@ submit "$dir/run2" --wait > /dev/null || fail "the resubmission failed: $(tail -
 [ "$(metric_steps "$dir/run2")" = "$(seq -s ' ' 1 20) " ] ||
   fail "after scancel at step $done_steps and resubmission the steps are '$(metric_steps "$dir/run2")', not 1..20 once each"
 grep -q "resumed from" "$dir/run2/logs/learner.log" || fail "the resubmission did not resume"
+grep -q "stopped after step" "$dir/run2/logs/learner.log" || fail "the cancelled learner did not stop cleanly: $(tail -n 5 "$dir/run2/logs/learner.log")"
 
-# 3. A plan's runs as a job array (one method x one seed here): trained, then every checkpoint
+# 3. The time limit's signal mid-run: a clean stop, then the job requeues itself and resumes.
+extra=(--set learner.steps=20)
+job=$(submit "$dir/run3")
+for _ in $(seq 1 120); do
+  [ "$(lines "$dir/run3/metrics.jsonl")" -ge 2 ] && break
+  gone "$job" && fail "job 3 ended before its signal: $(cat "$dir/job-$job.out")"
+  sleep 1
+done
+scancel -b -s USR1 "$job"
+for _ in $(seq 1 400); do gone "$job" && break; sleep 1; done
+gone "$job" || fail "job 3 still in the queue 400 s after its time-limit signal: $(squeue -j "$job"; cat "$dir/job-$job.out")"
+[ "$(metric_steps "$dir/run3")" = "$(seq -s ' ' 1 20) " ] ||
+  fail "after the time-limit signal and the requeue the steps are '$(metric_steps "$dir/run3")', not 1..20 once each: $(cat "$dir/job-$job.out")"
+grep -q "requeued, it resumes by itself" "$dir/job-$job.out" || fail "job 3 did not requeue itself: $(cat "$dir/job-$job.out")"
+grep -q "stopped after step" "$dir/run3/logs/learner.log" || fail "job 3's learner did not stop cleanly at the signal"
+grep -q "resumed from" "$dir/run3/logs/learner.log" || fail "job 3's second start did not resume"
+state=$(scontrol show job "$job" 2> /dev/null | tr ' ' '\n' | sed -n 's/^JobState=//p')
+[ -z "$state" ] || [ "$state" = COMPLETED ] || fail "job 3 ended $state, not COMPLETED"
+
+# 4. A plan's runs as a job array (one method x one seed here): trained, then every checkpoint
 # evaluated, in lfh-experiment's layout.
 cat > "$dir/plan.yaml" << EOF
 experiment: cmp
@@ -147,4 +163,4 @@ for s in 1 2 3; do
   [ "$(jq -r .suite "$rd/eval/step_00000$s.json" 2> /dev/null)" = heldout_compose ] ||
     fail "no evaluation of checkpoint $s: $(ls "$rd/eval" 2>&1; cat "$dir"/cmp-*.out)"
 done
-echo "test_slurm: passed (cancelled after $done_steps steps, resumed to 20; a comparison array trained and evaluated)"
+echo "test_slurm: passed (cancelled after $done_steps steps, resumed to 20; requeued at the time-limit signal and finished; a comparison array trained and evaluated)"

@@ -1,0 +1,24 @@
+# Sourced by the Slurm tests (tests/launch/test_slurm*.sh): munged started (or the running one
+# used) and checked. Needs `dir` and `fail` (tests/support/shell.sh or the test's own).
+
+# slurm_munge: a munge daemon answering on the default socket; its key made once if the package
+# left none. Sets started_munged=1 when it started one (the test stops it on exit).
+started_munged=0
+slurm_munge() {
+  mkdir -p /run/munge /var/lib/munge /var/log/munge /etc/munge
+  [ -s /etc/munge/munge.key ] || { dd if=/dev/urandom of=/etc/munge/munge.key bs=1024 count=1 2> /dev/null; chmod 400 /etc/munge/munge.key; }
+  if ! pgrep -x munged > /dev/null; then  # started here, stopped here; one that ran before stays
+    munged --force 2> "$dir/munged.err" || fail "munged did not start: $(cat "$dir/munged.err")"
+    started_munged=1
+  fi
+  for _ in $(seq 1 20); do munge -n > /dev/null 2>&1 && break; sleep 0.5; done
+  munge -n > /dev/null 2>&1 || fail "munge cannot make a credential (munged not answering)"
+}
+
+# slurm_skip_without_tools NAME: exit 77 (ctest: skipped) naming what is missing.
+slurm_skip_without_tools() {
+  [ "$(id -u)" = 0 ] || { echo "$1: SKIPPED: needs root to run slurmctld and slurmd"; exit 77; }
+  for c in munged slurmctld slurmd sbatch squeue scancel scontrol; do
+    command -v "$c" > /dev/null || { echo "$1: SKIPPED: no '$c' (Debian packages slurm-wlm and munge)"; exit 77; }
+  done
+}
