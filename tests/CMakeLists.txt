@@ -132,7 +132,7 @@ set_tests_properties(test_exploration_cli PROPERTIES LABELS quick TIMEOUT 120)
 add_test(NAME test_interrupt COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_interrupt.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_interrupt PROPERTIES LABELS quick TIMEOUT 120)
 # lfh-status --fail-stale: a hung (SIGSTOP) or killed (SIGKILL) process is named from its heartbeats.
-add_test(NAME test_status_stale COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_status_stale.sh ${CMAKE_BINARY_DIR}/bin)
+add_test(NAME test_status_stale COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_status_stale.sh ${CMAKE_BINARY_DIR}/bin ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_status_stale PROPERTIES LABELS slow TIMEOUT 120)
 # Every tracked C++ file follows .clang-format (skipped, with the reason, without clang-format 14).
 add_test(NAME test_format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_format.sh ${PROJECT_SOURCE_DIR})

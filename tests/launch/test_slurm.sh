@@ -10,20 +10,10 @@
 # Needs root and slurm-wlm + munge (install_deps.sh); exits 77 (ctest: skipped) with the
 # reason where it cannot run.
 # Usage: test_slurm.sh BIN_DIR SOURCE_DIR
-set -euo pipefail
-bin="$(cd "$1" && pwd)" src="$(cd "$2" && pwd)"
-fail() { echo "FAILED: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/../support/shell.sh"
 source "$src/tests/support/slurm.sh"
 slurm_skip_without_tools test_slurm
-dir="$(mktemp -d)"
-daemons=()
-cleanup() {
-  for p in "${daemons[@]}"; do kill "$p" 2> /dev/null || true; done
-  [ "$started_munged" = 0 ] || pkill -x munged 2> /dev/null || true
-  sleep 1
-  rm -rf "$dir"
-}
-trap cleanup EXIT
+on_exit() { [ "$started_munged" = 0 ] || pkill -x munged 2> /dev/null || true; }
 slurm_munge
 
 host="$(hostname -s)"
@@ -57,9 +47,9 @@ PartitionName=lfh Nodes=$host Default=YES MaxTime=INFINITE State=UP
 EOF
 export SLURM_CONF="$dir/slurm.conf"
 slurmctld -D -f "$SLURM_CONF" > "$dir/ctld.out" 2>&1 &
-daemons+=($!)
+pids+=($!)
 slurmd -D -f "$SLURM_CONF" > "$dir/slurmd.out" 2>&1 &
-daemons+=($!)
+pids+=($!)
 for _ in $(seq 1 60); do
   sinfo -h -o %t 2> /dev/null | grep -q idle && break
   sleep 1

@@ -3,12 +3,7 @@
 # checkpoints record it), a resumed run keeps it, and a resume asking for another noise is
 # refused by name.
 # Usage: test_exploration_cli.sh BIN_DIR SOURCE_DIR
-set -euo pipefail
-bin="$1" src="$2"
-dir="$(mktemp -d)"
-pid=""
-trap '[ -z "$pid" ] || kill "$pid" 2>/dev/null || true; rm -rf "$dir"' EXIT
-fail() { echo "FAILED: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/../support/shell.sh"
 export OMP_NUM_THREADS=1
 cfg="$src/launch_scripts/configs/local.yaml"  # log_std -1.2 (std 0.301), floor -3
 common=(--config "$cfg" --domain 43 --experiment "exploration-test-$$")
@@ -21,6 +16,7 @@ train_bg() {
   shift
   "$bin/lfh-learner" "${common[@]}" train --checkpoint-dir "$dir/ck" --metrics "$dir/m.jsonl" --steps 2 "$@" 2> "$log" &
   pid=$!
+  pids+=("$pid")
 }
 
 # Below the architecture's floor (exp(-3)): refused before anything is published.

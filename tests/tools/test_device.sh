@@ -4,12 +4,7 @@
 # setting, before it reads data or writes anything: lfh-learner train and sft (learner.device),
 # lfh-actor and lfh-eval (actor.device). cpu, the default, runs.
 # Usage: test_device.sh BIN_DIR SOURCE_DIR
-set -euo pipefail
-bin="$(cd "$1" && pwd)" src="$(cd "$2" && pwd)"
-dir="$(mktemp -d)"
-rec=""
-trap 'kill $rec 2> /dev/null || true; rm -rf "$dir"' EXIT
-fail() { echo "FAILED: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/../support/shell.sh"
 export LFH_TORCH_THREADS=1
 common=(--config "$src/launch_scripts/configs/close_start.yaml" --domain 58 --experiment "device-$$")
 demos="$src/tests/data/heldout_noisy_demos.mcap"
@@ -43,6 +38,7 @@ grep -q "actor.device" "$dir/eval.log" || fail "lfh-eval's refusal does not name
 # evaluation, on the CPU.
 "$bin/lfh-record" "${common[@]}" -o "$dir/demos.mcap" --topics TrajectoryGroup --count 3 2> "$dir/demos-rec.log" &
 rec=$!
+pids+=("$rec")
 "$bin/lfh-actor" "${common[@]}" --demos --suite close_start --k 1 --groups 3 2> "$dir/demos-actor.log" ||
   fail "lfh-actor --demos: $(tail -n 2 "$dir/demos-actor.log")"
 wait "$rec" || fail "lfh-record: $(tail -n 2 "$dir/demos-rec.log")"

@@ -3,11 +3,7 @@
 # 16 px network it writes one JSON whose counts add up, the same twice (mean action: no noise),
 # and bad input is refused naming what was wrong, with no result file left behind.
 # Usage: test_eval.sh BIN_DIR SOURCE_DIR
-set -euo pipefail
-bin="$1" src="$2"
-dir="$(mktemp -d)"
-trap 'rm -rf "$dir"' EXIT
-fail() { echo "FAILED: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/../support/shell.sh"
 export OMP_NUM_THREADS=1 LP_NUM_THREADS=1
 
 cfg="$src/launch_scripts/configs/close_start.yaml"  # 16 px policy frames

@@ -6,12 +6,7 @@
 # that cannot do its job says so before it starts: K = 1 for training, a recording with nothing
 # to report; a metrics path without a directory part is fine.
 # Usage: test_interrupt.sh BIN_DIR SOURCE_DIR
-set -euo pipefail
-bin="$1" src="$2"
-dir="$(mktemp -d)"
-pids=()
-trap 'kill "${pids[@]}" 2>/dev/null || true; rm -rf "$dir"' EXIT
-fail() { echo "FAILED: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/../support/shell.sh"
 export OMP_NUM_THREADS=1 LP_NUM_THREADS=1 LFH_TORCH_THREADS=1
 common=(--config "$src/launch_scripts/configs/close_start.yaml" --domain 47 --experiment "interrupt-$$")
 

@@ -2,13 +2,8 @@
 # lfh-status --fail-stale, the launchers' supervisor: a healthy process is left alone; one that
 # stops sending heartbeats (SIGSTOP: hung) or dies without a word (SIGKILL) is named and the
 # supervisor exits 3 within the limit.
-# Usage: test_status_stale.sh BIN_DIR
-set -euo pipefail
-bin="$1"
-dir="$(mktemp -d)"
-pids=()
-trap 'kill -CONT "${pids[@]}" 2>/dev/null || true; kill "${pids[@]}" 2>/dev/null || true; rm -rf "$dir"' EXIT
-fail() { echo "FAILED: $*" >&2; exit 1; }
+# Usage: test_status_stale.sh BIN_DIR SOURCE_DIR
+source "$(dirname "${BASH_SOURCE[0]}")/../support/shell.sh"
 common=(--domain 49 --experiment "stale-$$")
 
 # supervised SIGNAL: a recorder (it heartbeats and records nothing here) under a supervisor with

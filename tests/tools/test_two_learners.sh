@@ -3,12 +3,7 @@
 # the other in a warning while it waits, once, and both keep serving until SIGINT; a lone
 # learner says nothing.
 # Usage: test_two_learners.sh BIN_DIR SOURCE_DIR
-set -euo pipefail
-bin="$1" src="$2"
-dir="$(mktemp -d)"
-pids=()
-trap 'kill -INT "${pids[@]}" 2>/dev/null || true; sleep 1; kill -KILL "${pids[@]}" 2>/dev/null || true; rm -rf "$dir"' EXIT
-fail() { echo "FAILED: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/../support/shell.sh"
 learner() {
   LFH_TORCH_THREADS=1 "$bin/lfh-learner" --domain 53 --experiment "two-$$" --id "$1" train --init "$src/data/base_policy" \
     --checkpoint-dir "$dir/ck$1" --metrics "$dir/m$1.jsonl" 2> "$dir/l$1.log" &
