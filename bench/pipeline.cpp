@@ -6,11 +6,16 @@
 // learner's metrics (wall_s), so the figure is the steady state.
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <sstream>
+#include <iomanip>
+#include <ctime>
+#include <regex>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -27,7 +32,7 @@ namespace {
 using namespace std::chrono_literals;
 
 struct Options {
-  std::vector<int> actors = {1, 2, 4};
+  std::vector<int> actors = {1, 2, 4};  // 8 and 16 on a machine with the cores for them
   std::vector<int> lags = {0, 1};
   int steps = 8;   // timed steps per point
   int warmup = 2;  // steps not timed
@@ -43,7 +48,31 @@ struct Point {
   double lag_mean = 0;  // mean version lag of the timed steps' groups
   double wait_s = 0;    // the learner's mean wait per timed step
   double waste = 0;     // groups thrown away (stale or unwanted) / groups rolled
+  // The share of the timed window the actors spent rolling (and publishing) groups, from each
+  // actor's per-group log lines: 1 is every actor always busy.
+  double busy = 0, busy_min = 0;
 };
+
+using SysClock = std::chrono::system_clock;
+
+// Seconds of [w0, w1] an actor spent rolling (and publishing) groups, from its log's
+// "TIME ... group N task (policy vV): ..., T s, ..." lines: each group ran from TIME - T to TIME.
+double busy_seconds(const std::string& log, SysClock::time_point w0, SysClock::time_point w1) {
+  static const std::regex line(
+      R"((\d{4}-\d\d-\d\d \d\d:\d\d:\d\d)\.(\d{3})[^\n]*\(policy v\d+\): [^\n]*?, ([0-9.]+) s, )");
+  double s = 0;
+  for (auto it = std::sregex_iterator(log.begin(), log.end(), line); it != std::sregex_iterator(); ++it) {
+    std::tm tm{};
+    std::istringstream((*it)[1].str()) >> std::get_time(&tm, "%Y-%m-%d %H:%M:%S");
+    tm.tm_isdst = -1;
+    const auto end = SysClock::from_time_t(std::mktime(&tm)) + std::chrono::milliseconds(std::stoi((*it)[2]));
+    const auto start =
+        end - std::chrono::duration_cast<SysClock::duration>(std::chrono::duration<double>(std::stod((*it)[3])));
+    const auto a = std::max(start, w0), b = std::min(end, w1);
+    if (b > a) s += std::chrono::duration<double>(b - a).count();
+  }
+  return s;
+}
 
 Point measure(const Options& o, int actors, int lag, const std::string& dir) {
   const std::string tag = "a" + std::to_string(actors) + "-lag" + std::to_string(lag);
@@ -65,7 +94,18 @@ Point measure(const Options& o, int actors, int lag, const std::string& dir) {
   for (int i = 0; i < actors; ++i)
     as.push_back(std::make_unique<Subprocess>(
         std::vector<std::string>{bin + "/lfh-actor", "--config", cfg, "--id", std::to_string(i + 1)}, dir, env));
-  const int rc = learner.wait(std::chrono::minutes(30));
+  // The timed window in wall-clock time: when the learner's metrics show the last untimed step
+  // and the last step (polled; the actors' log lines carry wall-clock times).
+  SysClock::time_point w0{}, w1{};
+  int rc = -1;
+  for (const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(30);
+       std::chrono::steady_clock::now() < deadline;) {
+    rc = learner.wait(50ms);
+    const int n = std::filesystem::exists(metrics) ? static_cast<int>(read_jsonl(metrics).size()) : 0;
+    if (n >= o.warmup && w0 == SysClock::time_point{}) w0 = SysClock::now();
+    if (n >= o.warmup + o.steps && w1 == SysClock::time_point{}) w1 = SysClock::now();
+    if (rc != -1) break;
+  }
   for (auto& a : as) a->signal(SIGINT);
   for (auto& a : as) a->wait(30s);
   if (rc != 0)
@@ -84,6 +124,12 @@ Point measure(const Options& o, int actors, int lag, const std::string& dir) {
     p.lag_mean += m[i]["lag_mean"].get<double>() / o.steps;
     p.wait_s += m[i]["time_wait_s"].get<double>() / o.steps;
   }
+  p.busy_min = 1;
+  for (auto& a : as) {
+    const double b = busy_seconds(a->err(), w0, w1) / std::chrono::duration<double>(w1 - w0).count();
+    p.busy += b / actors;
+    p.busy_min = std::min(p.busy_min, b);
+  }
   return p;
 }
 
@@ -96,21 +142,23 @@ int run(const Options& o) {
       "lfh-bench pipeline: learner steps/min, GRPO, B=%d groups of K=%d, <=%d control steps, %d timed steps "
       "after %d; baseline lag 0 with 1 actor (same run)\n",
       o.groups, o.k, o.max_steps, o.steps, o.warmup);
-  std::printf("%-7s %-4s | %10s %9s %11s %7s | %6s\n", "actors", "lag", "steps/min", "lag mean", "wait s/step", "waste",
-              "ratio");
+  std::printf("%-7s %-4s | %10s %9s %11s %7s %6s %8s | %6s\n", "actors", "lag", "steps/min", "lag mean", "wait s/step",
+              "waste", "busy", "busy min", "ratio");
   std::fflush(stdout);
   const Point base = measure(o, 1, 0, dir);
   for (int a : o.actors)
     for (int lag : o.lags) {
       if (shutdown::requested()) return 130;
       const Point p = a == 1 && lag == 0 ? base : measure(o, a, lag, dir);
-      std::printf("%-7d %-4d | %10.2f %9.2f %11.2f %6.1f%% | %6.2f\n", a, lag, p.steps_per_min, p.lag_mean, p.wait_s,
-                  100 * p.waste, p.steps_per_min / base.steps_per_min);
+      std::printf("%-7d %-4d | %10.2f %9.2f %11.2f %6.1f%% %5.0f%% %7.0f%% | %6.2f\n", a, lag, p.steps_per_min,
+                  p.lag_mean, p.wait_s, 100 * p.waste, 100 * p.busy, 100 * p.busy_min,
+                  p.steps_per_min / base.steps_per_min);
       std::fflush(stdout);
     }
   std::printf(
       "ratio = steps/min / (lag 0, 1 actor); waste = groups dropped as stale or unwanted / groups rolled; "
-      "logs and metrics in %s\n",
+      "busy = the timed window's share the actors spent rolling groups (mean; min: the least busy actor); logs and "
+      "metrics in %s\n",
       dir.c_str());
   return 0;
 }
