@@ -5,8 +5,8 @@
 # role's CPUs); a second one is cancelled (scancel) mid-run, its learner stops cleanly, and its
 # resubmission resumes: steps 1..N, each exactly once; a third gets the time limit's signal
 # (SIGUSR1 to the batch shell, as --signal=B:USR1 sends it) mid-run, stops cleanly, requeues
-# itself and finishes 1..N once each without a resubmission; the comparison as a job array trains
-# its run and evaluates every checkpoint.
+# itself and finishes 1..N once each without a resubmission; the comparison as a job array,
+# signalled the same way, requeues itself, trains its run and evaluates every checkpoint.
 # Needs root and slurm-wlm + munge (install_deps.sh); exits 77 (ctest: skipped) with the
 # reason where it cannot run.
 # Usage: test_slurm.sh BIN_DIR SOURCE_DIR
@@ -130,9 +130,10 @@ grep -q "resumed from" "$dir/run3/logs/learner.log" || fail "job 3's second star
 state=$(scontrol show job "$job" 2> /dev/null | tr ' ' '\n' | sed -n 's/^JobState=//p')
 [ -z "$state" ] || [ "$state" = COMPLETED ] || fail "job 3 ended $state, not COMPLETED"
 
-# 4. A plan's runs as a job array (one method x one seed here): trained, then every checkpoint
-# evaluated, in lfh-experiment's layout.
-cat > "$dir/plan.yaml" << EOF
+# 4. A plan's runs as a job array (one method x one seed here), its task signalled as the time
+# limit would mid-run: it stops, requeues itself, trains its run to the end, then every
+# checkpoint is evaluated, in lfh-experiment's layout.
+cat > "$dir/plan.yaml" << PLAN
 experiment: cmp
 config: $dir/tiny.yaml
 init: $src/data/base_policy
@@ -141,16 +142,25 @@ seeds: [1]
 methods: [grpo]
 eval_episodes: 1
 torch_threads: 1
-EOF
+settings: {learner.steps: 10}
+PLAN
 [ "$("$bin/lfh-experiment" runs "$dir/plan.yaml" --runs "$dir" | wc -l)" = 1 ] || fail "lfh-experiment runs: not one run"
-(cd "$src" && sbatch --parsable --wait --array=0 --export=ALL,LFH_BIN="$bin",LFH_SRC="$src" \
-  -o "$dir/cmp-%A_%a.out" launch_scripts/slurm/comparison.sbatch "$dir/plan.yaml" --runs "$dir" > /dev/null) ||
-  fail "the comparison array failed: $(cat "$dir"/cmp-*.out)"
+job=$(cd "$src" && sbatch --parsable --array=0 --export=ALL,LFH_BIN="$bin",LFH_SRC="$src" \
+  -o "$dir/cmp-%A_%a.out" launch_scripts/slurm/comparison.sbatch "$dir/plan.yaml" --runs "$dir")
 rd="$dir/cmp/heldout_compose/grpo/seed1"
-[ "$(metric_steps "$rd")" = "1 2 3 " ] || fail "comparison run steps: '$(metric_steps "$rd")' $(cat "$dir"/cmp-*.out)"
+for _ in $(seq 1 120); do
+  [ "$(lines "$rd/metrics.jsonl")" -ge 2 ] && break
+  gone "$job" && fail "the array task ended before its signal: $(cat "$dir"/cmp-*.out)"
+  sleep 1
+done
+scancel -b -s USR1 "${job}_0"
+for _ in $(seq 1 400); do gone "$job" && break; sleep 1; done
+gone "$job" || fail "the array task still queued 400 s after its signal: $(cat "$dir"/cmp-*.out)"
+grep -q "requeued (restart 1), it resumes by itself" "$dir"/cmp-*.out || fail "the array task did not requeue: $(cat "$dir"/cmp-*.out)"
+[ "$(metric_steps "$rd")" = "$(seq -s ' ' 1 10) " ] || fail "comparison run steps: '$(metric_steps "$rd")' $(cat "$dir"/cmp-*.out)"
 [ ! -s "$rd/logs/relabeler.log" ] || fail "a GRPO run started a relabeler"
-for s in 1 2 3; do
-  [ "$(jq -r .suite "$rd/eval/step_00000$s.json" 2> /dev/null)" = heldout_compose ] ||
+for s in $(seq 1 10); do
+  [ "$(jq -r .suite "$rd/eval/step_$(printf %06d "$s").json" 2> /dev/null)" = heldout_compose ] ||
     fail "no evaluation of checkpoint $s: $(ls "$rd/eval" 2>&1; cat "$dir"/cmp-*.out)"
 done
-echo "test_slurm: passed (cancelled after $done_steps steps, resumed to 20; requeued at the time-limit signal and finished; a comparison array trained and evaluated)"
+echo "test_slurm: passed (cancelled after $done_steps steps, resumed to 20; requeued at the time-limit signal and finished; a comparison array requeued, trained and evaluated)"
