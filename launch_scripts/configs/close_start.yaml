@@ -1,5 +1,5 @@
 # RL from scratch on the close_start suite, small enough for the full comparison on two cores
-# (launch_scripts/run_comparison.sh with LFH_INIT=scratch LFH_SUITES=close_start): 16 px
+# (launch_scripts/run_comparison.sh with --set init=scratch --set 'suites=[close_start]'): 16 px
 # frames, K = 8, 20 to 45 control steps, fixed exploration std 0.5 (~1.5 cm per step).
 experiment: close_start
 

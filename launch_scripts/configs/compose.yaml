@@ -3,8 +3,8 @@
 # heldout_compose, with the paper's LfH defaults on: c the 85th percentile of the first steps'
 # hindsight losses, lambda so that the two terms' gradients pull equally, random selection of
 # 70 % of the groups, an oracle that abstains ("unsure", R~ = 0.5) within 5 mm of a threshold.
-#   LFH_INIT=data/base_policy LFH_SUITES=heldout_compose LFH_SEEDS="1 2 3 4" LFH_METHODS="grpo lfh" \
-#     launch_scripts/run_comparison.sh compose launch_scripts/configs/compose.yaml
+#   launch_scripts/run_comparison.sh compose launch_scripts/configs/compose.yaml --set init=data/base_policy \
+#     --set 'suites=[heldout_compose]' --set 'seeds=[1,2,3,4]' --set 'methods=[grpo,lfh]'
 experiment: compose
 
 transport:

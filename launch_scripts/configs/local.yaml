@@ -51,7 +51,7 @@ learner:
   steps: 40
   checkpoint_every: 10
   seed: 1
-  sft:                        # LFH_INIT=sft and pretrain.sh: on 600 demonstration groups
+  sft:                        # init: sft and pretrain.sh: on 600 demonstration groups
     epochs: 40
     batch: 256
     lr: 1.0e-3
