@@ -13,7 +13,7 @@
 source "$(dirname "${BASH_SOURCE[0]}")/../support/shell.sh"
 source "$src/tests/support/slurm.sh"
 slurm_skip_without_tools test_slurm
-on_exit() { [ "$started_munged" = 0 ] || pkill -x munged 2> /dev/null || true; }
+on_exit() { slurm_stop_munge; }
 slurm_munge
 
 host="$(hostname -s)"

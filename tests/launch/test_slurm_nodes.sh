@@ -23,7 +23,7 @@ on_exit() {
     rm -rf "/etc/netns/lfhq$h$tag"
   done
   ip netns del "$sw" 2> /dev/null || true
-  [ "$started_munged" = 0 ] || pkill -x munged 2> /dev/null || true
+  slurm_stop_munge
 }
 on_fail() {
   for f in "$dir"/job-*.out "$dir"/slurmctld.log; do [ -f "$f" ] && { echo "== $f"; tail -n 15 "$f"; }; done

@@ -7,12 +7,23 @@ started_munged=0
 slurm_munge() {
   mkdir -p /run/munge /var/lib/munge /var/log/munge /etc/munge
   [ -s /etc/munge/munge.key ] || { dd if=/dev/urandom of=/etc/munge/munge.key bs=1024 count=1 2> /dev/null; chmod 400 /etc/munge/munge.key; }
-  if ! pgrep -x munged > /dev/null; then  # started here, stopped here; one that ran before stays
-    munged --force 2> "$dir/munged.err" || fail "munged did not start: $(cat "$dir/munged.err")"
-    started_munged=1
-  fi
+  munge -n > /dev/null 2>&1 && return 0  # one that ran before answers: used, and left running
+  # None answers: none runs, or one is on its way out (a previous test's): wait it out, start ours.
+  for _ in $(seq 1 20); do pgrep -x munged > /dev/null || break; sleep 0.5; done
+  pkill -KILL -x munged 2> /dev/null || true
+  munged --force 2> "$dir/munged.err" || fail "munged did not start: $(cat "$dir/munged.err")"
+  started_munged=1
   for _ in $(seq 1 20); do munge -n > /dev/null 2>&1 && break; sleep 0.5; done
   munge -n > /dev/null 2>&1 || fail "munge cannot make a credential (munged not answering)"
+}
+
+# slurm_stop_munge: the munged slurm_munge started, stopped, and gone before this returns (the
+# next test must not find it on its way out).
+slurm_stop_munge() {
+  [ "$started_munged" = 1 ] || return 0
+  pkill -x munged 2> /dev/null || true
+  for _ in $(seq 1 20); do pgrep -x munged > /dev/null || return 0; sleep 0.25; done
+  pkill -KILL -x munged 2> /dev/null || true
 }
 
 # slurm_skip_without_tools NAME: exit 77 (ctest: skipped) naming what is missing.
