@@ -15,21 +15,23 @@ double Scene::footprint(const std::string& object) const {
   return it->second;
 }
 
+std::string tasks_data_file(const std::string& s, const std::string& folder, const std::string& kind) {
+  if (std::filesystem::is_regular_file(s)) return s;
+  const std::string dir = data_dir(DataKind::Tasks) + "/" + folder;
+  const std::string named = dir + "/" + s + ".yaml";
+  if (std::filesystem::is_regular_file(named)) return named;
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  std::string known;
+  for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+  throw config::ConfigError("unknown " + kind + " '" + s + "': no such file, and no " + named + " (" + kind +
+                            "s: " + known + ")");
+}
+
 Scene load_scene(const std::string& s) {
-  std::string path = s;
-  if (!std::filesystem::is_regular_file(path)) {
-    const std::string dir = data_dir(DataKind::Tasks) + "/scenes";
-    path = dir + "/" + s + ".yaml";
-    if (!std::filesystem::is_regular_file(path)) {
-      std::vector<std::string> names;
-      for (const auto& e : std::filesystem::directory_iterator(dir))
-        if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
-      std::sort(names.begin(), names.end());
-      std::string known;
-      for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-      throw config::ConfigError("unknown scene '" + s + "': no " + path + " (scenes: " + known + ")");
-    }
-  }
+  const std::string path = tasks_data_file(s, "scenes", "scene");
   config::Node root = config::Node::load_file(path);
   Scene scene;
   scene.file = path;

@@ -24,6 +24,11 @@ struct Scene {
   double footprint(const std::string& object) const;
 };
 
+// A data file named by path, or by name in a folder of the tasks' data (tasks/<folder>/<name>.yaml).
+// Throws config::ConfigError for anything else, naming `kind` ("suite", "scene") and the known
+// names.
+std::string tasks_data_file(const std::string& name_or_path, const std::string& folder, const std::string& kind);
+
 // Reads tasks/scenes/<name>.yaml (or a path to such a file). Throws config::ConfigError naming the
 // file and key, or the known scenes for an unknown name.
 Scene load_scene(const std::string& name_or_path);

@@ -2,10 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <random>
 
-#include "common/data_files.hpp"
 #include "common/config_node.hpp"
 #include "common/error.hpp"
 #include "common/messages.hpp"
@@ -145,17 +143,6 @@ void check_layout(const Suite& suite, const std::map<std::string, double>& footp
 
 Suite load_suite(const std::string& path) { return load_suite(path, load_scene(suite_scene(path)).vocabulary()); }
 
-std::string suite_path(const std::string& s) {
-  if (std::filesystem::is_regular_file(s)) return s;
-  const std::string named = data_dir(DataKind::Tasks) + "/suites/" + s + ".yaml";
-  if (std::filesystem::is_regular_file(named)) return named;
-  std::vector<std::string> names;
-  for (const auto& e : std::filesystem::directory_iterator(data_dir(DataKind::Tasks) + "/suites"))
-    if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
-  std::sort(names.begin(), names.end());
-  std::string known;
-  for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-  throw config::ConfigError("unknown suite '" + s + "': no such file, and no " + named + " (suites: " + known + ")");
-}
+std::string suite_path(const std::string& s) { return tasks_data_file(s, "suites", "suite"); }
 
 }  // namespace lfh::tasks
