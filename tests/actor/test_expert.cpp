@@ -31,6 +31,19 @@ Env make_env(int max_steps) {
   return Env(scene(), spec, tabletop().thresholds);
 }
 
+// Successes of the task's scripted expert from the suite's first n seeded initial states.
+int expert_successes(Env& e, const tasks::Suite& suite, const tasks::Task& task, int n) {
+  int ok = 0;
+  for (int k = 0; k < n; ++k) {
+    Observation obs = e.reset(suite.initial_state(task, k), task.goal, task.max_steps);
+    Expert expert(task.goal, e.scene());
+    StepResult r;
+    while (!r.done) r = e.step(expert.act(obs, e.spec().controller).data(), &obs);
+    ok += r.success;
+  }
+  return ok;
+}
+
 // Seeded starts from the training suite's layout.
 InitialState jittered(uint64_t seed) {
   static const tasks::Suite train = [] {
@@ -106,14 +119,7 @@ TEST_CASE("the experts solve every task of every suite from its seeded initial s
       EnvSpec spec;
       spec.max_steps = task.max_steps;
       Env e(scene(), spec, tabletop().thresholds);
-      int ok = 0;
-      for (int k = 0; k < kSample; ++k) {
-        Observation obs = e.reset(suite.initial_state(task, k), task.goal);
-        Expert expert(task.goal, e.scene());
-        StepResult r;
-        while (!r.done) r = e.step(expert.act(obs, spec.controller).data(), &obs);
-        ok += r.success;
-      }
+      const int ok = expert_successes(e, suite, task, kSample);
       INFO(name << "/" << task.id << ": " << ok << "/" << kSample);
       // One miss in six allowed: the full sweep (lfh-bench experts, docs/PERFORMANCE.md) has
       // pretrain's left push of the green cube at 28/30, its pushes ending a few mm short.
@@ -240,14 +246,7 @@ TEST_CASE("the experts solve the blocks world's held-out and retention suites", 
     for (const auto& task : suite.tasks) {
       EnvSpec spec;
       Env e(blocks, spec);
-      int ok = 0;
-      for (int k = 0; k < kSample; ++k) {
-        Observation obs = e.reset(suite.initial_state(task, k), task.goal, task.max_steps);
-        Expert expert(task.goal, e.scene());
-        StepResult r;
-        while (!r.done) r = e.step(expert.act(obs, spec.controller).data(), &obs);
-        ok += r.success;
-      }
+      const int ok = expert_successes(e, suite, task, kSample);
       INFO(name << "/" << task.id << ": " << ok << "/" << kSample);
       CHECK(ok >= kSample - 1);
       all_ok += ok;
