@@ -18,33 +18,16 @@ slurm_munge
 
 host="$(hostname -s)"
 port=$((17000 + $$ % 2000))
-mkdir -p "$dir/state" "$dir/spool"
-cat > "$dir/slurm.conf" <<EOF
-ClusterName=lfhtest
-SlurmctldHost=$host(127.0.0.1)
-SlurmUser=root
-SlurmdUser=root
-AuthType=auth/munge
-CredType=cred/munge
-ProctrackType=proctrack/linuxproc
-TaskPlugin=task/none
-MpiDefault=none
-SchedulerType=sched/builtin
-SelectType=select/cons_tres
-SelectTypeParameters=CR_Core
-StateSaveLocation=$dir/state
-SlurmdSpoolDir=$dir/spool
-SlurmctldPidFile=$dir/slurmctld.pid
-SlurmdPidFile=$dir/slurmd.pid
-SlurmctldLogFile=$dir/slurmctld.log
-SlurmdLogFile=$dir/slurmd.log
-SlurmctldPort=$port
-SlurmdPort=$((port + 1))
+{
+  printf 'ClusterName=lfhtest\nSlurmctldHost=%s(127.0.0.1)\n' "$host"
+  slurm_conf_base "$port"
+  cat << EOF
 ReturnToService=2
 KillWait=60
 NodeName=$host NodeAddr=127.0.0.1 CPUs=$(nproc) RealMemory=4096 State=UNKNOWN
 PartitionName=lfh Nodes=$host Default=YES MaxTime=INFINITE State=UP
 EOF
+} > "$dir/slurm.conf"
 export SLURM_CONF="$dir/slurm.conf"
 slurmctld -D -f "$SLURM_CONF" > "$dir/ctld.out" 2>&1 &
 pids+=($!)
@@ -54,7 +37,7 @@ for _ in $(seq 1 60); do
   sinfo -h -o %t 2> /dev/null | grep -q idle && break
   sleep 1
 done
-sinfo -h -o %t | grep -q idle || fail "the node never came up idle: $(sinfo 2>&1; tail -n 5 "$dir/slurmctld.log" "$dir/slurmd.log")"
+sinfo -h -o %t | grep -q idle || fail "the node never came up idle: $(sinfo 2>&1; tail -n 5 "$dir/slurmctld.log" "$dir"/slurmd-*.log)"
 
 cat > "$dir/tiny.yaml" <<EOF
 experiment: slurm-test
@@ -75,6 +58,15 @@ submit() {  # submit RUN_DIR [sbatch options...]: prints the job id
 gone() { [ -z "$(squeue -h -j "$1" 2> /dev/null)" ]; }
 metric_steps() { [ -s "$1/metrics.jsonl" ] && jq -r .step "$1/metrics.jsonl" | tr '\n' ' ' || true; }
 lines() { if [ -s "$1" ]; then wc -l < "$1"; else echo 0; fi; }
+# two_steps_of JOB METRICS WHAT: waits for the run's second step; fails if JOB ends first.
+two_steps_of() {
+  for _ in $(seq 1 120); do
+    [ "$(lines "$2")" -ge 2 ] && return 0
+    gone "$1" && fail "$3 ended before its second step: $(cat "$dir"/job-*.out "$dir"/cmp-*.out 2> /dev/null)"
+    sleep 1
+  done
+  fail "$3 made no two steps in 120 s"
+}
 
 # 1. A job to its end.
 extra=()
@@ -93,11 +85,7 @@ grep -q "learner 1 CPU(s), $want actor(s)" "$dir/job-$job.out" || fail "job 1's 
 # the second: however fast a step runs, the cancel lands long before the last.
 extra=(--set learner.steps=20)
 job=$(submit "$dir/run2")
-for _ in $(seq 1 120); do
-  [ "$(lines "$dir/run2/metrics.jsonl")" -ge 2 ] && break
-  gone "$job" && fail "job 2 ended before it was cancelled: $(cat "$dir/job-$job.out")"
-  sleep 1
-done
+two_steps_of "$job" "$dir/run2/metrics.jsonl" "job 2"
 scancel "$job"
 for _ in $(seq 1 90); do gone "$job" && break; sleep 1; done
 gone "$job" || fail "job 2 still in the queue 90 s after scancel"
@@ -114,11 +102,7 @@ grep -q "stopped after step" "$dir/run2/logs/learner.log" || fail "the cancelled
 # 3. The time limit's signal mid-run: a clean stop, then the job requeues itself and resumes.
 extra=(--set learner.steps=20)
 job=$(submit "$dir/run3")
-for _ in $(seq 1 120); do
-  [ "$(lines "$dir/run3/metrics.jsonl")" -ge 2 ] && break
-  gone "$job" && fail "job 3 ended before its signal: $(cat "$dir/job-$job.out")"
-  sleep 1
-done
+two_steps_of "$job" "$dir/run3/metrics.jsonl" "job 3"
 scancel -b -s USR1 "$job"
 for _ in $(seq 1 400); do gone "$job" && break; sleep 1; done
 gone "$job" || fail "job 3 still in the queue 400 s after its time-limit signal: $(squeue -j "$job"; cat "$dir/job-$job.out")"
@@ -148,11 +132,7 @@ PLAN
 job=$(cd "$src" && sbatch --parsable --array=0 --export=ALL,LFH_BIN="$bin",LFH_SRC="$src" \
   -o "$dir/cmp-%A_%a.out" launch_scripts/slurm/comparison.sbatch "$dir/plan.yaml" --runs "$dir")
 rd="$dir/cmp/heldout_compose/grpo/seed1"
-for _ in $(seq 1 120); do
-  [ "$(lines "$rd/metrics.jsonl")" -ge 2 ] && break
-  gone "$job" && fail "the array task ended before its signal: $(cat "$dir"/cmp-*.out)"
-  sleep 1
-done
+two_steps_of "$job" "$rd/metrics.jsonl" "the array task"
 scancel -b -s USR1 "${job}_0"
 for _ in $(seq 1 400); do gone "$job" && break; sleep 1; done
 gone "$job" || fail "the array task still queued 400 s after its signal: $(cat "$dir"/cmp-*.out)"

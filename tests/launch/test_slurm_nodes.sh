@@ -51,28 +51,10 @@ done
 slurm_munge
 
 port=$((19000 + tag % 2000))
-mkdir -p "$dir/state"
-cat > "$dir/slurm.conf" << CONF
-ClusterName=lfhnodes
-SlurmctldHost=lfhnode1($net.1)
-SlurmUser=root
-SlurmdUser=root
-AuthType=auth/munge
-CredType=cred/munge
-ProctrackType=proctrack/linuxproc
-TaskPlugin=task/none
-MpiDefault=none
-SchedulerType=sched/builtin
-SelectType=select/cons_tres
-SelectTypeParameters=CR_Core
-StateSaveLocation=$dir/state
-SlurmdSpoolDir=$dir/spool-%n
-SlurmctldPidFile=$dir/slurmctld.pid
-SlurmdPidFile=$dir/slurmd-%n.pid
-SlurmctldLogFile=$dir/slurmctld.log
-SlurmdLogFile=$dir/slurmd-%n.log
-SlurmctldPort=$port
-SlurmdPort=$((port + 1))
+{
+  printf 'ClusterName=lfhnodes\nSlurmctldHost=lfhnode1(%s.1)\n' "$net"
+  slurm_conf_base "$port"
+  cat << CONF
 SlurmdTimeout=10
 ReturnToService=2
 KillWait=30
@@ -81,6 +63,7 @@ NodeName=lfhnode2 NodeAddr=$net.2 CPUs=2 RealMemory=2048 State=UNKNOWN
 NodeName=lfhnode3 NodeAddr=$net.3 CPUs=2 RealMemory=2048 State=UNKNOWN
 PartitionName=lfh Nodes=lfhnode[1-3] Default=YES MaxTime=INFINITE State=UP
 CONF
+} > "$dir/slurm.conf"
 export SLURM_CONF="$dir/slurm.conf"
 # Daemons enter only the node's network namespace (nsenter), not `ip netns exec`'s fresh /sys,
 # which lacks the cgroup hierarchy slurmd reads at start; their own mount and UTS namespaces give

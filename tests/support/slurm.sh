@@ -26,6 +26,33 @@ slurm_stop_munge() {
   pkill -KILL -x munged 2> /dev/null || true
 }
 
+# slurm_conf_base PORT: the lines of a test cluster's slurm.conf that do not depend on its nodes
+# (root daemons, munge, no cgroups, state and per-node spool, pid and log files under `dir`,
+# slurmctld on PORT and slurmd on PORT + 1).
+slurm_conf_base() {
+  mkdir -p "$dir/state"
+  cat << CONF
+SlurmUser=root
+SlurmdUser=root
+AuthType=auth/munge
+CredType=cred/munge
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+MpiDefault=none
+SchedulerType=sched/builtin
+SelectType=select/cons_tres
+SelectTypeParameters=CR_Core
+StateSaveLocation=$dir/state
+SlurmdSpoolDir=$dir/spool-%n
+SlurmctldPidFile=$dir/slurmctld.pid
+SlurmdPidFile=$dir/slurmd-%n.pid
+SlurmctldLogFile=$dir/slurmctld.log
+SlurmdLogFile=$dir/slurmd-%n.log
+SlurmctldPort=$1
+SlurmdPort=$(($1 + 1))
+CONF
+}
+
 # slurm_skip_without_tools NAME: exit 77 (ctest: skipped) naming what is missing.
 slurm_skip_without_tools() {
   [ "$(id -u)" = 0 ] || { echo "$1: SKIPPED: needs root to run slurmctld and slurmd"; exit 77; }
