@@ -17,6 +17,8 @@
 #include <ctime>
 #include <regex>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -60,7 +62,7 @@ using SysClock = std::chrono::system_clock;
 double busy_seconds(const std::string& log, SysClock::time_point w0, SysClock::time_point w1) {
   static const std::regex line(
       R"((\d{4}-\d\d-\d\d \d\d:\d\d:\d\d)\.(\d{3})[^\n]*\(policy v\d+\): [^\n]*?, ([0-9.]+) s, )");
-  double s = 0;
+  std::vector<std::pair<SysClock::time_point, SysClock::time_point>> spans;
   for (auto it = std::sregex_iterator(log.begin(), log.end(), line); it != std::sregex_iterator(); ++it) {
     std::tm tm{};
     std::istringstream((*it)[1].str()) >> std::get_time(&tm, "%Y-%m-%d %H:%M:%S");
@@ -69,7 +71,17 @@ double busy_seconds(const std::string& log, SysClock::time_point w0, SysClock::t
     const auto start =
         end - std::chrono::duration_cast<SysClock::duration>(std::chrono::duration<double>(std::stod((*it)[3])));
     const auto a = std::max(start, w0), b = std::min(end, w1);
-    if (b > a) s += std::chrono::duration<double>(b - a).count();
+    if (b > a) spans.emplace_back(a, b);
+  }
+  // The union, not the sum: a group's logged duration is rounded to 0.1 s, so consecutive spans
+  // may overlap by a few milliseconds.
+  std::sort(spans.begin(), spans.end());
+  double s = 0;
+  SysClock::time_point covered = w0;
+  for (const auto& [a, b] : spans) {
+    const auto from = std::max(a, covered);
+    if (b > from) s += std::chrono::duration<double>(b - from).count();
+    covered = std::max(covered, b);
   }
   return s;
 }
@@ -101,9 +113,12 @@ Point measure(const Options& o, int actors, int lag, const std::string& dir) {
   for (const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(30);
        std::chrono::steady_clock::now() < deadline;) {
     rc = learner.wait(50ms);
-    const int n = std::filesystem::exists(metrics) ? static_cast<int>(read_jsonl(metrics).size()) : 0;
-    if (n >= o.warmup && w0 == SysClock::time_point{}) w0 = SysClock::now();
-    if (n >= o.warmup + o.steps && w1 == SysClock::time_point{}) w1 = SysClock::now();
+    if (w1 == SysClock::time_point{}) {  // lines so far: one per step
+      const std::string text = read_text_file(metrics);
+      const auto n = std::count(text.begin(), text.end(), '\n');
+      if (n >= o.warmup && w0 == SysClock::time_point{}) w0 = SysClock::now();
+      if (n >= o.warmup + o.steps) w1 = SysClock::now();
+    }
     if (rc != -1) break;
   }
   for (auto& a : as) a->signal(SIGINT);
